@@ -12,3 +12,7 @@
 //! solvers → rheology → analysis and fits → I/O → CLI.
 
 pub mod geometry;
+pub mod model;
+pub mod tiling;
+pub mod tissue;
+pub mod topology;

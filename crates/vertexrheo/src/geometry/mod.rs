@@ -7,7 +7,9 @@
 mod deformation;
 mod periodic_box;
 
-pub use deformation::{Deformation, Mat2, Predeformation, StrainMode};
+pub use deformation::{
+    det, inverse, mat_mul, mat_vec, Deformation, Mat2, Predeformation, StrainMode, IDENTITY,
+};
 pub use periodic_box::PeriodicBox;
 
 /// A 2D vector `[x, y]`.

@@ -1,0 +1,25 @@
+//! Tilings: regular hexagonal (optionally perturbed, pre-deformed and
+//! rescaled to zero residual stress).
+
+pub mod hex;
+mod rescale;
+
+pub use hex::{hexagonal, HexOptions};
+pub use rescale::{rescale, stress_free_scale};
+
+/// Errors building a tiling.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TilingError {
+    /// An option is out of range.
+    #[error("{0}")]
+    BadOption(String),
+    /// Bad model parameters.
+    #[error("{0}")]
+    Params(#[from] crate::model::ParamError),
+    /// The tissue could not be assembled.
+    #[error("{0}")]
+    Tissue(#[from] crate::tissue::TissueError),
+    /// No stress-free rescaling exists.
+    #[error("no box rescaling removes the residual pressure: {0}")]
+    NoStressFreeScale(String),
+}

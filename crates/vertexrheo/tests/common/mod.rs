@@ -1,0 +1,38 @@
+//! Shared helpers of the integration tests.
+#![allow(dead_code)]
+
+use vertexrheo::geometry::StrainMode;
+use vertexrheo::model::{energy, ModelParams};
+use vertexrheo::tiling::{hexagonal, HexOptions};
+use vertexrheo::tissue::Tissue;
+
+/// Small hexagonal tissue, optionally perturbed.
+pub fn hex(nx: usize, p0: f64, sigma: f64, seed: u64) -> Tissue {
+    hexagonal(&HexOptions {
+        nx,
+        model: ModelParams::default().with_p0(p0),
+        perturb: sigma,
+        seed,
+        ..HexOptions::default()
+    })
+    .expect("valid tiling")
+}
+
+/// The tissue strained affinely by `e` in `mode`.
+pub fn strained(t: &Tissue, mode: StrainMode, e: f64) -> Tissue {
+    let mut u = t.clone();
+    u.deform(&mode.gradient(e)).unwrap();
+    u
+}
+
+/// Energy of the tissue with degree of freedom `dof` displaced by `h`.
+pub fn energy_displaced(t: &Tissue, dof: usize, h: f64) -> f64 {
+    let mut u = t.clone();
+    u.positions[dof / 2][dof % 2] += h;
+    energy(&u)
+}
+
+/// Relative difference with an absolute floor.
+pub fn rel_err(a: f64, b: f64, floor: f64) -> f64 {
+    (a - b).abs() / b.abs().max(floor)
+}
