@@ -1,1 +1,69 @@
-fn main() {}
+//! `vertexrheo`: command-line interface of the vertexrheo library.
+//!
+//! Every command prints JSON (or CSV) to stdout or writes it atomically to
+//! `-o FILE`. Errors are one line on stderr with a non-zero exit status.
+
+mod cmd;
+mod output;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Mechanics and linear rheology of epithelial tissues in the 2D vertex model.
+///
+/// Units: lengths sqrt(A0), stresses and moduli K A0, time gamma/(K A0).
+#[derive(Debug, Parser)]
+#[command(name = "vertexrheo", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Commands,
+}
+
+#[derive(Debug, Subcommand)]
+enum Commands {
+    /// Run the built-in quick-start job: build the default hexagonal
+    /// tissue, relax it, and print its measurements.
+    Run(cmd::run::RunArgs),
+    /// Build a tiling and write it as a tissue file.
+    #[command(subcommand)]
+    Tissue(cmd::tissue::TissueCommand),
+    /// Relax a tissue to a force-free state with FIRE.
+    Relax(cmd::relax::RelaxArgs),
+    /// Print measurements of a tissue as JSON.
+    Measure(cmd::measure::MeasureArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            use clap::error::ErrorKind;
+            if matches!(
+                e.kind(),
+                ErrorKind::DisplayHelp
+                    | ErrorKind::DisplayVersion
+                    | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+            ) {
+                let _ = e.print();
+                return ExitCode::SUCCESS;
+            }
+            let text = e.to_string();
+            let first = text.lines().next().unwrap_or("invalid arguments");
+            eprintln!("{first}");
+            return ExitCode::from(2);
+        }
+    };
+    let result = match &cli.command {
+        Commands::Run(a) => cmd::run::run(a),
+        Commands::Tissue(c) => cmd::tissue::run(c),
+        Commands::Relax(a) => cmd::relax::run(a),
+        Commands::Measure(a) => cmd::measure::run(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {}", format!("{e:#}").replace('\n', " "));
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -12,7 +12,10 @@
 //! solvers → rheology → analysis and fits → I/O → CLI.
 
 pub mod geometry;
+pub mod io;
+pub mod measure;
 pub mod model;
+pub mod solvers;
 pub mod tiling;
 pub mod tissue;
 pub mod topology;

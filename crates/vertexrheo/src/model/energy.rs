@@ -126,3 +126,11 @@ fn kernel<const STRESS: bool>(t: &Tissue, ws: &mut Workspace, forces: &mut [Vec2
     };
     (energy, stress)
 }
+
+/// Convenience: energy, forces and average stress with fresh buffers.
+pub fn evaluate(t: &Tissue) -> (f64, Vec<Vec2>, Mat2) {
+    let mut ws = Workspace::new();
+    let mut f = vec![[0.0; 2]; t.n_vertices()];
+    let (e, s) = energy_forces_stress(t, &mut ws, &mut f);
+    (e, f, s)
+}

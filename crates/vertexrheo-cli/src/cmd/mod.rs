@@ -1,0 +1,6 @@
+//! One module per subcommand.
+
+pub mod measure;
+pub mod relax;
+pub mod run;
+pub mod tissue;

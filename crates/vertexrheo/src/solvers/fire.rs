@@ -1,0 +1,276 @@
+//! FIRE minimisation (Bitzek, Koskinen, Gähler, Moseler, Gumbsch,
+//! PRL 97, 170201 (2006)) with the standard parameters.
+//!
+//! Convergence is relative: the largest vertex force, divided by the force
+//! unit `K A0^{3/2}` (mean over cells), must fall below `ftol` (default
+//! 1e-12, the paper's relative accuracy). Hitting the iteration limit is an
+//! error, never a silently unconverged state.
+
+use crate::geometry::Vec2;
+use crate::model::{energy_and_forces, Workspace};
+use crate::tissue::Tissue;
+use serde::{Deserialize, Serialize};
+use std::ops::ControlFlow;
+
+/// FIRE parameters (TOML table `[fire]`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FireParams {
+    /// Convergence: max |F_i| / (K A0^{3/2}) <= ftol (default 1e-12).
+    pub ftol: f64,
+    /// Initial MD time step (default 0.01, unit mass, time in
+    /// `gamma/(K A0)` formally; FIRE's dynamics is fictitious).
+    pub dt_start: f64,
+    /// Largest time step (default 0.1).
+    pub dt_max: f64,
+    /// Largest displacement of any vertex in one step, in `sqrt(A0)`
+    /// (default 0.02), which keeps cells from inverting.
+    pub max_step: f64,
+    /// Steps with `P = F.v > 0` before the time step may grow (default 5).
+    pub n_min: usize,
+    /// Time-step growth factor (default 1.1).
+    pub f_inc: f64,
+    /// Time-step reduction factor (default 0.5).
+    pub f_dec: f64,
+    /// Initial mixing parameter (default 0.1).
+    pub alpha_start: f64,
+    /// Mixing decay factor (default 0.99).
+    pub f_alpha: f64,
+    /// Iteration limit (default 2 000 000).
+    pub max_iter: usize,
+}
+
+impl Default for FireParams {
+    fn default() -> Self {
+        FireParams {
+            ftol: 1e-12,
+            dt_start: 0.01,
+            dt_max: 0.1,
+            max_step: 0.02,
+            n_min: 5,
+            f_inc: 1.1,
+            f_dec: 0.5,
+            alpha_start: 0.1,
+            f_alpha: 0.99,
+            max_iter: 2_000_000,
+        }
+    }
+}
+
+/// Why the minimiser stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Termination {
+    /// The force criterion was met.
+    Converged,
+    /// The observer asked to stop.
+    ObserverStop,
+}
+
+/// Snapshot passed to observers every iteration.
+#[derive(Debug, Clone, Copy)]
+pub struct FireStatus {
+    /// Iteration number.
+    pub iteration: usize,
+    /// Energy (`K A0^2`).
+    pub energy: f64,
+    /// Largest force relative to the force unit.
+    pub max_force: f64,
+    /// Current FIRE time step.
+    pub dt: f64,
+}
+
+/// Observer of a FIRE run (progress, logging, snapshots).
+pub trait FireObserver {
+    /// Called every iteration before the convergence check; return
+    /// `ControlFlow::Break(())` to stop early.
+    fn observe(&mut self, _tissue: &Tissue, _status: &FireStatus) -> ControlFlow<()> {
+        ControlFlow::Continue(())
+    }
+}
+
+/// The observer that does nothing.
+impl FireObserver for () {}
+
+/// Outcome of a converged (or observer-stopped) run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FireReport {
+    /// Why it stopped.
+    pub termination: Termination,
+    /// Iterations used.
+    pub iterations: usize,
+    /// Final energy (`K A0^2`).
+    pub energy: f64,
+    /// Final largest force relative to the force unit.
+    pub max_force: f64,
+    /// Final relative energy change over the last 100 iterations.
+    pub relative_energy_change: f64,
+}
+
+/// Failures of the minimiser.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FireError {
+    /// Iteration limit reached.
+    #[error("FIRE did not converge in {iterations} iterations: max force {max_force:.3e} > ftol {ftol:.1e}")]
+    NotConverged {
+        /// Iterations used.
+        iterations: usize,
+        /// Largest relative force reached.
+        max_force: f64,
+        /// Requested tolerance.
+        ftol: f64,
+    },
+    /// Energy or forces became NaN or infinite.
+    #[error("FIRE produced a non-finite energy or force at iteration {0}")]
+    NonFinite(usize),
+    /// Invalid parameters.
+    #[error("invalid FIRE parameter: {0}")]
+    BadParams(String),
+}
+
+impl FireParams {
+    fn validate(&self) -> Result<(), FireError> {
+        let pos = [
+            ("ftol", self.ftol),
+            ("dt_start", self.dt_start),
+            ("dt_max", self.dt_max),
+            ("max_step", self.max_step),
+            ("f_inc", self.f_inc),
+            ("f_dec", self.f_dec),
+            ("alpha_start", self.alpha_start),
+            ("f_alpha", self.f_alpha),
+        ];
+        for (name, v) in pos {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(FireError::BadParams(format!("{name} = {v} must be > 0")));
+            }
+        }
+        Ok(())
+    }
+}
+
+fn force_unit(t: &Tissue) -> f64 {
+    let p = &t.params;
+    let n = p.len().max(1) as f64;
+    p.k.iter()
+        .zip(&p.a0)
+        .map(|(k, a)| k * a.powf(1.5))
+        .sum::<f64>()
+        / n
+}
+
+fn max_norm(f: &[Vec2]) -> f64 {
+    f.iter()
+        .map(|v| (v[0] * v[0] + v[1] * v[1]).sqrt())
+        .fold(0.0, f64::max)
+}
+
+/// Minimise the energy of `tissue` in place; vertices are wrapped into the
+/// box at the end.
+pub fn minimize(
+    params: &FireParams,
+    tissue: &mut Tissue,
+    observer: &mut dyn FireObserver,
+) -> Result<FireReport, FireError> {
+    params.validate()?;
+    let n = tissue.n_vertices();
+    let unit = force_unit(tissue);
+    let mut ws = Workspace::new();
+    let mut f = vec![[0.0; 2]; n];
+    let mut v = vec![[0.0; 2]; n];
+    let mut dt = params.dt_start;
+    let mut alpha = params.alpha_start;
+    let mut n_pos = 0usize;
+    let mut history = std::collections::VecDeque::with_capacity(101);
+    for it in 0..=params.max_iter {
+        let e = energy_and_forces(tissue, &mut ws, &mut f);
+        let fmax = max_norm(&f) / unit;
+        if !(e.is_finite() && fmax.is_finite()) {
+            return Err(FireError::NonFinite(it));
+        }
+        if history.len() == 101 {
+            history.pop_front();
+        }
+        history.push_back(e);
+        let rel_de =
+            (history.front().copied().unwrap_or(e) - e).abs() / e.abs().max(f64::MIN_POSITIVE);
+        let status = FireStatus {
+            iteration: it,
+            energy: e,
+            max_force: fmax,
+            dt,
+        };
+        let stop = observer.observe(tissue, &status).is_break();
+        if fmax <= params.ftol || stop {
+            tissue.wrap_vertices();
+            return Ok(FireReport {
+                termination: if fmax <= params.ftol {
+                    Termination::Converged
+                } else {
+                    Termination::ObserverStop
+                },
+                iterations: it,
+                energy: e,
+                max_force: fmax,
+                relative_energy_change: rel_de,
+            });
+        }
+        if it == params.max_iter {
+            return Err(FireError::NotConverged {
+                iterations: it,
+                max_force: fmax,
+                ftol: params.ftol,
+            });
+        }
+        // FIRE mixing
+        let p: f64 = v
+            .iter()
+            .zip(&f)
+            .map(|(a, b)| a[0] * b[0] + a[1] * b[1])
+            .sum();
+        if p > 0.0 {
+            let vn = v
+                .iter()
+                .map(|a| a[0] * a[0] + a[1] * a[1])
+                .sum::<f64>()
+                .sqrt();
+            let fnorm = f
+                .iter()
+                .map(|a| a[0] * a[0] + a[1] * a[1])
+                .sum::<f64>()
+                .sqrt();
+            let mix = alpha * vn / fnorm.max(f64::MIN_POSITIVE);
+            for (vi, fi) in v.iter_mut().zip(&f) {
+                vi[0] = (1.0 - alpha) * vi[0] + mix * fi[0];
+                vi[1] = (1.0 - alpha) * vi[1] + mix * fi[1];
+            }
+            if n_pos > params.n_min {
+                dt = (dt * params.f_inc).min(params.dt_max);
+                alpha *= params.f_alpha;
+            }
+            n_pos += 1;
+        } else {
+            v.iter_mut().for_each(|vi| *vi = [0.0; 2]);
+            dt *= params.f_dec;
+            alpha = params.alpha_start;
+            n_pos = 0;
+        }
+        // semi-implicit Euler step with unit mass, capped displacement
+        let mut big: f64 = 0.0;
+        for (vi, fi) in v.iter_mut().zip(&f) {
+            vi[0] += dt * fi[0];
+            vi[1] += dt * fi[1];
+            big = big.max((vi[0] * vi[0] + vi[1] * vi[1]).sqrt() * dt);
+        }
+        let scale = if big > params.max_step {
+            params.max_step / big
+        } else {
+            1.0
+        };
+        for (r, vi) in tissue.positions.iter_mut().zip(&v) {
+            r[0] += scale * dt * vi[0];
+            r[1] += scale * dt * vi[1];
+        }
+    }
+    unreachable!("the loop returns at max_iter")
+}
