@@ -19,6 +19,7 @@ pub enum TissueCommand {
 
 /// Options of `tissue hex`.
 #[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
 pub struct HexArgs {
     /// Cells per row (15 -> 240 cells, 37 -> 1406, 51 -> 2652).
     #[arg(long, default_value_t = 15)]

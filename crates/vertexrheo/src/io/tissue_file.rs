@@ -152,7 +152,7 @@ impl TissueFile {
         let inverted = crate::model::CellMeasures::of(&t)
             .area
             .iter()
-            .position(|a| !(*a > 0.0));
+            .position(|a| a.is_nan() || *a <= 0.0);
         if let Some(c) = inverted {
             return Err(format!(
                 "cell {c} has non-positive area (clockwise or inverted)"

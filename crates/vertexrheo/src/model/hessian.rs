@@ -59,9 +59,9 @@ impl Hessian {
     /// `y = H x`.
     pub fn mul_vec(&self, x: &[f64]) -> Vec<f64> {
         let mut y = vec![0.0; self.n];
-        for c in 0..self.n {
+        for (c, xc) in x.iter().enumerate().take(self.n) {
             for k in self.col_ptr[c]..self.col_ptr[c + 1] {
-                y[self.row_idx[k]] += self.values[k] * x[c];
+                y[self.row_idx[k]] += self.values[k] * xc;
             }
         }
         y

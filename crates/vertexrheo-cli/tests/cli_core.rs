@@ -1,0 +1,171 @@
+//! End-to-end tests of the core commands, with good and bad input fixtures.
+
+use std::path::Path;
+use std::process::Command;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_vertexrheo"))
+}
+
+fn fixture(name: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures")
+        .join(name)
+        .display()
+        .to_string()
+}
+
+/// Run and return (exit code, stdout, stderr).
+fn run(args: &[&str]) -> (i32, String, String) {
+    let out = bin().args(args).output().expect("binary runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn assert_one_line_error(args: &[&str], expected: &str) {
+    let (code, stdout, stderr) = run(args);
+    assert!(
+        code != 0 && code != 101,
+        "exit {code} for {args:?}: {stderr}"
+    );
+    assert_eq!(
+        stderr.trim_end().lines().count(),
+        1,
+        "not one line: {stderr}"
+    );
+    assert!(
+        stderr.contains(expected),
+        "{args:?}: '{stderr}' lacks '{expected}'"
+    );
+    assert!(stdout.is_empty());
+}
+
+#[test]
+fn hex_relax_measure_pipeline() {
+    let dir = tempfile::tempdir().unwrap();
+    let t = dir.path().join("t.json");
+    let r = dir.path().join("r.json");
+    let (code, _, err) = run(&[
+        "tissue",
+        "hex",
+        "--nx",
+        "5",
+        "--p0",
+        "3.5",
+        "--perturb",
+        "0.001",
+        "--seed",
+        "4",
+        "-o",
+        t.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let (code, _, err) = run(&["relax", t.to_str().unwrap(), "-o", r.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let (code, out, err) = run(&["measure", r.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let m: serde_json::Value = serde_json::from_str(&out).unwrap();
+    for key in [
+        "cells",
+        "vertices",
+        "energy",
+        "area_mean",
+        "perimeter_mean",
+        "shape_index_mean",
+        "stress",
+        "pressure",
+        "max_force",
+        "neighbour_counts",
+        "shear_modulus_affine",
+        "bulk_modulus_affine",
+    ] {
+        assert!(m.get(key).is_some(), "missing {key}");
+    }
+    assert_eq!(m["cells"], 30);
+    assert_eq!(m["neighbour_counts"]["6"], 30);
+    assert!(m["max_force"].as_f64().unwrap() < 1e-12);
+    // relaxed back to the regular hexagon: affine modulus equals the closed form
+    let g = m["shear_modulus_affine"].as_f64().unwrap();
+    let pc = (8.0 * 3f64.sqrt()).sqrt();
+    let closed = 3.0 * 3f64.sqrt() * (1.0 / (2.0 * 3f64.sqrt())) * (1.0 - 3.5 / pc);
+    assert!((g - closed).abs() < 1e-8 * closed, "{g} vs {closed}");
+    for key in ["xx", "xy", "yy"] {
+        assert!(m["stress"][key].is_number());
+    }
+}
+
+#[test]
+fn good_fixture_measures() {
+    let (code, out, err) = run(&["measure", &fixture("good_hex_nx3.json")]);
+    assert_eq!(code, 0, "{err}");
+    let m: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(m["cells"], 12);
+}
+
+#[test]
+fn bad_inputs_give_one_line_errors() {
+    assert_one_line_error(&["measure", "/nonexistent/t.json"], "No such file");
+    assert_one_line_error(
+        &["measure", &fixture("bad_malformed.json")],
+        "not a valid tissue file",
+    );
+    assert_one_line_error(
+        &["measure", &fixture("bad_unknown_field.json")],
+        "unknown field `colour`",
+    );
+    assert_one_line_error(&["measure", &fixture("bad_negative_p0.json")], "p0 = -3.6");
+    assert_one_line_error(&["measure", &fixture("bad_topology.json")], "vertex 99");
+    assert_one_line_error(&["tissue", "hex", "--p0", "0"], "p0 = 0");
+    assert_one_line_error(&["tissue", "hex", "--p0", "-1"], "p0");
+    assert_one_line_error(&["tissue", "hex", "--nx", "1"], "Nx = 1");
+    assert_one_line_error(
+        &["tissue", "hex", "--predeform", "uniaxial:0"],
+        "must be positive",
+    );
+    assert_one_line_error(
+        &["tissue", "hex", "--predeform", "uniaxial:-0.5"],
+        "must be positive",
+    );
+    assert_one_line_error(
+        &["tissue", "hex", "--predeform", "twist:1"],
+        "unknown pre-deformation",
+    );
+    assert_one_line_error(&["tissue", "hex", "--nx", "x"], "invalid value");
+}
+
+#[test]
+fn failed_relaxation_leaves_no_output_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("never.json");
+    let (code, _, err) = run(&[
+        "relax",
+        &fixture("good_hex_nx3.json"),
+        "--max-iter",
+        "0",
+        "--ftol",
+        "1e-300",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    // the fixture is the regular hexagon (forces ~1e-16): with ftol 1e-300
+    // and no iterations it cannot converge
+    assert_ne!(code, 0);
+    assert!(err.contains("did not converge"), "{err}");
+    assert!(!out.exists());
+    assert_eq!(
+        std::fs::read_dir(dir.path()).unwrap().count(),
+        0,
+        "temporary file left behind"
+    );
+}
+
+#[test]
+fn run_without_arguments_prints_measurements() {
+    let (code, out, err) = run(&["run"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["measurements"]["cells"], 240);
+}
