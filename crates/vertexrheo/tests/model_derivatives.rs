@@ -152,3 +152,33 @@ fn affine_modulus_matches_stress_differences() {
         }
     }
 }
+
+/// The paper's stress formula read literally (each cell's own tension
+/// `Gamma (P_C - P0)` with the prefactor `1/(2 A_C)`) averages to a stress
+/// whose perimeter part is half the virial: the finite-difference virial
+/// decides for the junction-tension reading implemented in
+/// `model::stress` (see docs/paper-notes.md).
+#[test]
+fn paper_literal_stress_misses_half_the_perimeter_term() {
+    let t = hex(5, 3.6, 0.0, 0);
+    let m = CellMeasures::of(&t);
+    let p = &t.params;
+    let mut literal = 0.0;
+    for c in 0..t.n_cells() {
+        let cell = t.topology.cell(c);
+        let mut sxx = 0.0;
+        for k in 0..cell.len() {
+            let a = t.corner_position(cell[k]);
+            let b = t.corner_position(cell[(k + 1) % cell.len()]);
+            let l = [b[0] - a[0], b[1] - a[1]];
+            let len = (l[0] * l[0] + l[1] * l[1]).sqrt();
+            sxx += p.gamma[c] * (m.perimeter[c] - p.p0[c]) * l[0] * l[0] / len;
+        }
+        let sigma_c = p.k[c] * (m.area[c] - p.a0[c]) + sxx / (2.0 * m.area[c]);
+        literal += sigma_c * m.area[c] / t.pbox.area();
+    }
+    let virial = average_stress(&t)[0][0];
+    // regular hexagons have A = A0: the stress is all perimeter term
+    assert!((literal - 0.5 * virial).abs() < 1e-14, "{literal} vs {virial}");
+    assert!(virial > 0.06);
+}
