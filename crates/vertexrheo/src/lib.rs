@@ -10,3 +10,4 @@
 //!
 //! Modules follow the data flow: box and topology → tilings → model →
 //! solvers → rheology → analysis and fits → I/O → CLI.
+pub mod fit;

@@ -1,0 +1,193 @@
+//! Data-derived initial guesses for the fits.
+//!
+//! Ingredients: the low- and high-frequency plateaus of `G'` (first and last
+//! positive storage values), the positions of the loss peaks (interior local
+//! maxima of `G''`, a Maxwell element of time `tau` peaks at `omega = 1/tau`
+//! with height `E/2`), the low-frequency slope `G''/omega` (the total
+//! viscosity of a fluid, `eta1` of an SLS), and, for several sets of trial
+//! relaxation times, the spring constants from the linear least-squares
+//! problem that remains once the times are fixed (`G*` is linear in the `E`).
+
+use super::csv::ModuliData;
+use super::models::Model;
+use nalgebra::{DMatrix, DVector};
+
+/// Summary statistics of a data set used by the guesses.
+struct Features {
+    w_min: f64,
+    w_max: f64,
+    gp_lo: Option<f64>,
+    gp_hi: f64,
+    /// Frequencies of interior loss maxima, by decreasing height.
+    peaks: Vec<f64>,
+    /// `G''/omega` at the lowest frequency with positive loss.
+    eta_lo: Option<f64>,
+    /// `(omega, G'')` of the two lowest positive loss points.
+    low_loss: Vec<(f64, f64)>,
+    floor: f64,
+}
+
+fn features(d: &ModuliData) -> Features {
+    let n = d.len();
+    let gp_pos: Vec<f64> = d.storage.iter().copied().filter(|&g| g > 0.0).collect();
+    let gmax = d
+        .storage
+        .iter()
+        .chain(&d.loss)
+        .fold(0.0f64, |a, &b| a.max(b))
+        .max(f64::MIN_POSITIVE);
+    let mut peaks: Vec<(f64, f64)> = (1..n.saturating_sub(1))
+        .filter(|&i| d.loss[i] > 0.0 && d.loss[i] > d.loss[i - 1] && d.loss[i] >= d.loss[i + 1])
+        .map(|i| (d.loss[i], d.omega[i]))
+        .collect();
+    peaks.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let low_loss: Vec<(f64, f64)> = (0..n)
+        .filter(|&i| d.loss[i] > 0.0)
+        .take(2)
+        .map(|i| (d.omega[i], d.loss[i]))
+        .collect();
+    Features {
+        w_min: d.omega[0],
+        w_max: d.omega[n - 1],
+        gp_lo: gp_pos.first().copied(),
+        gp_hi: gp_pos.last().copied().unwrap_or(gmax),
+        peaks: peaks.into_iter().map(|p| p.1).collect(),
+        eta_lo: low_loss.first().map(|&(w, g)| g / w),
+        low_loss,
+        floor: 1e-4 * gmax,
+    }
+}
+
+/// `n` log-uniform times `1/omega` over `[w_lo, w_hi]`, slowest first.
+fn log_uniform_taus(w_lo: f64, w_hi: f64, n: usize) -> Vec<f64> {
+    let (a, b) = (w_lo.ln(), w_hi.ln());
+    (0..n)
+        .map(|k| 1.0 / (a + (k as f64 + 0.5) / n as f64 * (b - a)).exp())
+        .collect()
+}
+
+/// Peak times first, completed greedily from a log-uniform grid.
+fn peak_taus(f: &Features, n: usize) -> Vec<f64> {
+    let mut taus: Vec<f64> = f.peaks.iter().take(n).map(|w| 1.0 / w).collect();
+    let grid = log_uniform_taus(f.w_min, f.w_max, 2 * n + 1);
+    while taus.len() < n {
+        let dist = |t: f64| {
+            taus.iter()
+                .map(|s| (t / s).ln().abs())
+                .fold(f64::INFINITY, f64::min)
+        };
+        let best = grid
+            .iter()
+            .copied()
+            .max_by(|a, b| dist(*a).total_cmp(&dist(*b)))
+            .expect("grid is non-empty");
+        taus.push(best);
+    }
+    taus
+}
+
+/// Spring constants for fixed times by relative linear least squares.
+fn springs_for_taus(d: &ModuliData, taus: &[f64], spring: bool, floor: f64) -> (Option<f64>, Vec<f64>) {
+    let o = usize::from(spring);
+    let ncol = taus.len() + o;
+    let mut rows: Vec<Vec<f64>> = Vec::new();
+    let mut rhs = Vec::new();
+    for i in 0..d.len() {
+        let w = d.omega[i];
+        if d.storage[i] > 0.0 {
+            let mut r = vec![0.0; ncol];
+            if spring {
+                r[0] = 1.0;
+            }
+            for (k, t) in taus.iter().enumerate() {
+                r[o + k] = super::models::maxwell_element(1.0, *t, w).0;
+            }
+            rows.push(r.into_iter().map(|v| v / d.storage[i]).collect());
+            rhs.push(1.0);
+        }
+        if d.loss[i] > 0.0 {
+            let mut r = vec![0.0; ncol];
+            for (k, t) in taus.iter().enumerate() {
+                r[o + k] = super::models::maxwell_element(1.0, *t, w).1;
+            }
+            rows.push(r.into_iter().map(|v| v / d.loss[i]).collect());
+            rhs.push(1.0);
+        }
+    }
+    let a = DMatrix::from_fn(rows.len(), ncol, |i, j| rows[i][j]);
+    let b = DVector::from_vec(rhs);
+    let x = a
+        .svd(true, true)
+        .solve(&b, 1e-12)
+        .map(|v| v.iter().copied().collect::<Vec<f64>>())
+        .unwrap_or_else(|_| vec![floor; ncol]);
+    let clamp = |v: f64| if v.is_finite() && v > floor { v } else { floor };
+    let e: Vec<f64> = x.iter().skip(o).map(|&v| clamp(v)).collect();
+    (spring.then(|| clamp(x[0])), e)
+}
+
+/// Assemble a spring–dashpot parameter vector in the model's order.
+fn assemble(model: &Model, spring: Option<f64>, e: &[f64], taus: &[f64]) -> Vec<f64> {
+    let lay = model.layout().expect("spring-dashpot model");
+    let mut p = vec![0.0; model.n_params()];
+    if let (Some(i), Some(v)) = (lay.spring, spring) {
+        p[i] = v;
+    }
+    for (k, &(ie, ieta)) in lay.elements.iter().enumerate() {
+        p[ie] = e[k];
+        p[ieta] = e[k] * taus[k];
+    }
+    p
+}
+
+/// Initial guesses (physical parameters) for `model` on `data`.
+pub(crate) fn initial_guesses(model: &Model, data: &ModuliData) -> Vec<Vec<f64>> {
+    let f = features(data);
+    let mut out = Vec::new();
+    if *model == Model::Fractional {
+        let e2 = f.gp_lo.unwrap_or(f.floor).max(f.floor);
+        let e1 = (f.gp_hi - e2).max(f.floor);
+        let tau = f.peaks.first().map_or(1.0 / (f.w_min * f.w_max).sqrt(), |w| 1.0 / w);
+        let mut alphas = vec![0.5, 0.8];
+        if let [(w0, g0), (w1, g1)] = f.low_loss[..] {
+            alphas.insert(0, ((g1 / g0).ln() / (w1 / w0).ln()).clamp(0.2, 0.95));
+        }
+        for a in alphas {
+            out.push(vec![e1, e2, e1 * tau.powf(a), a]);
+        }
+        return out;
+    }
+    let lay = model.layout().expect("spring-dashpot model");
+    let n = lay.elements.len();
+    let spring = lay.spring.is_some();
+    let decade = 10.0;
+    for taus in [
+        peak_taus(&f, n),
+        log_uniform_taus(f.w_min, f.w_max, n),
+        log_uniform_taus(f.w_min / decade, f.w_max * decade, n),
+    ] {
+        let (e0, e) = springs_for_taus(data, &taus, spring, f.floor);
+        out.push(assemble(model, e0, &e, &taus));
+    }
+    // Plateau guesses: SLS-like (solid) and Burgers-like (fluid).
+    if spring && n == 1 {
+        let e2 = f.gp_lo.unwrap_or(f.floor).max(f.floor);
+        let e1 = (f.gp_hi - e2).max(f.floor);
+        let eta1 = match f.peaks.first() {
+            Some(w) => e1 / w,
+            None => f.eta_lo.unwrap_or(e1 / f.w_min),
+        };
+        out.push(assemble(model, Some(e2), &[e1], &[eta1 / e1]));
+    }
+    if !spring && n == 2 {
+        if let (Some(eta), Some(&(w0, _))) = (f.eta_lo, f.low_loss.first()) {
+            let gp0 = data.storage.iter().copied().find(|&g| g > 0.0).unwrap_or(f.floor);
+            let e1 = (eta * eta * w0 * w0 / gp0).clamp(f.floor, f.gp_hi);
+            let e2 = (f.gp_hi - e1).max(f.floor);
+            let tau2 = f.peaks.iter().copied().fold(f.w_min, f64::max).recip();
+            let tau1 = (eta / e1).max(tau2);
+            out.push(assemble(model, None, &[e1, e2], &[tau1, tau2]));
+        }
+    }
+    out
+}

@@ -1,0 +1,75 @@
+//! Viscoelastic model fits of storage and loss moduli, scaling collapses and
+//! local exponents (issue 5).
+//!
+//! Units: moduli and spring constants in `K A0`, angular frequency in
+//! `(K A0)/gamma`, viscosities in `gamma`, relaxation times in
+//! `gamma/(K A0)`. Sign convention: `G* = G' + i G''` with
+//! `sigma(t) = Re[G* e0 exp(i omega t)]`, so `G'' >= 0` is dissipation.
+//!
+//! Typical use:
+//! ```no_run
+//! use vertexrheo::fit::{fit, read_moduli_csv, ModelSpec};
+//! let data = read_moduli_csv("moduli.csv").unwrap();
+//! let res = fit(&data, "sls".parse::<ModelSpec>().unwrap()).unwrap();
+//! println!("{}", serde_json::to_string_pretty(&res).unwrap());
+//! ```
+//!
+//! * [`csv`]: moduli CSV reader ([`read_moduli_csv`]).
+//! * [`models`]: SLS, Burgers, generalised Maxwell and fractional models.
+//! * [`guess`](self) / [`lm`]: data-derived starts and the least-squares fit.
+//! * [`select`]: choice of model by BIC (`auto`, `maxwell:auto`).
+//! * [`collapse`]: rescaled moduli of the paper's collapse figures.
+//! * [`slopes`]: local exponents `d ln G / d ln omega`.
+
+pub mod collapse;
+pub mod csv;
+mod guess;
+pub mod lm;
+pub mod models;
+pub mod select;
+pub mod slopes;
+mod result;
+
+pub use collapse::{collapse, write_collapse_csv, CollapseElement, CollapseOptions, CollapsePoint};
+pub use csv::{parse_moduli_csv, read_moduli_csv, CsvError, CsvProblem, ModuliData};
+pub use models::{burgers_pq_modulus, maxwell_element, sls_modulus, Model, ModelSpec, ParseModelError};
+pub use result::{Candidate, FitResult, Named};
+pub use select::fit;
+pub use slopes::{local_slopes, write_slopes_csv, Slopes};
+
+/// Errors of the fitting functions.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FitError {
+    #[error("{rows} data rows give {residuals} usable residuals, fewer than needed (more than {params}) for the {params} parameters of model {model}")]
+    TooFewPoints {
+        model: String,
+        rows: usize,
+        residuals: usize,
+        params: usize,
+    },
+    #[error("model {0}: no start gave a finite residual")]
+    NoFiniteStart(String),
+    #[error("model {model} has no parameter `{name}`")]
+    MissingParameter { model: String, name: String },
+    #[error("model {0} has no parallel spring to subtract")]
+    NoSpring(String),
+    #[error("need at least 2 frequencies, got {0}")]
+    TooFewFrequencies(usize),
+}
+
+/// Fit one fixed model to the data.
+pub fn fit_model(data: &ModuliData, model: Model) -> Result<FitResult, FitError> {
+    let pts = lm::Points::new(data);
+    let n = model.n_params();
+    if pts.len() <= n {
+        return Err(FitError::TooFewPoints {
+            model: model.to_string(),
+            rows: data.len(),
+            residuals: pts.len(),
+            params: n,
+        });
+    }
+    let guesses = guess::initial_guesses(&model, data);
+    let opt = lm::minimize(&model, &pts, &guesses).ok_or_else(|| FitError::NoFiniteStart(model.to_string()))?;
+    Ok(FitResult::from_optimum(model, data.len(), opt))
+}
