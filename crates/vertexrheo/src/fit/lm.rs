@@ -22,13 +22,19 @@
 //! `BIC = k ln m - 2 ln L`.
 
 use super::csv::ModuliData;
-use super::models::Model;
+use super::models::{Layout, Model};
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
 use nalgebra::{storage::Owned, Complex, DMatrix, DVector, Dyn};
 
 /// Data values at or below this fraction of their channel's maximum are
 /// left out of the fit.
 pub const TINY_RELATIVE: f64 = 1e-12;
+
+/// Bound on the internal (log) parameters.
+const THETA_MAX: f64 = 200.0;
+
+/// Levenberg–Marquardt patience: at most `PATIENCE (n + 1)` evaluations per start.
+const PATIENCE: usize = 100;
 
 /// The points entering the fit: `(omega, is_loss, ln data)`.
 #[derive(Debug, Clone)]
@@ -89,10 +95,12 @@ pub(crate) fn to_physical(model: &Model, t: &[f64]) -> Vec<f64> {
         .collect()
 }
 
-/// `(G', G'')` and their derivatives with respect to the internal parameters.
-fn value_and_grad(model: &Model, p: &[f64], w: f64, dg: &mut [(f64, f64)]) -> (f64, f64) {
+/// `(G', G'')` and, if `dg` is given, their derivatives with respect to the
+/// internal parameters.
+fn value_and_grad(model: &Model, lay: Option<&Layout>, p: &[f64], w: f64, dg: Option<&mut [(f64, f64)]>) -> (f64, f64) {
     let g = model.modulus(p, w);
-    if let Some(lay) = model.layout() {
+    let Some(dg) = dg else { return g };
+    if let Some(lay) = lay {
         if let Some(i) = lay.spring {
             dg[i] = (p[i], 0.0);
         }
@@ -101,7 +109,12 @@ fn value_and_grad(model: &Model, p: &[f64], w: f64, dg: &mut [(f64, f64)]) -> (f
             let (gp, gpp) = super::models::maxwell_element(e, eta, w);
             let x = w * eta / e;
             // c = 1/(1+x^2), evaluated without overflow.
-            let c = if x <= 1.0 { 1.0 / (1.0 + x * x) } else { let y = 1.0 / x; y * y / (1.0 + y * y) };
+            let c = if x <= 1.0 {
+                1.0 / (1.0 + x * x)
+            } else {
+                let y = 1.0 / x;
+                y * y / (1.0 + y * y)
+            };
             dg[ieta] = (2.0 * gp * c, gpp * (2.0 * c - 1.0));
             dg[ie] = (gp - 2.0 * gp * c, 2.0 * gpp * (1.0 - c));
         }
@@ -119,23 +132,33 @@ fn value_and_grad(model: &Model, p: &[f64], w: f64, dg: &mut [(f64, f64)]) -> (f
     g
 }
 
-/// Residual vector and Jacobian in internal parameters.
-pub(crate) fn residuals_and_jacobian(model: &Model, pts: &Points, theta: &[f64]) -> (DVector<f64>, DMatrix<f64>) {
+/// Residual vector and, if `want_jac`, the Jacobian in internal parameters.
+fn evaluate(model: &Model, pts: &Points, theta: &[f64], want_jac: bool) -> (DVector<f64>, Option<DMatrix<f64>>) {
+    let lay = model.layout();
     let p = to_physical(model, theta);
     let n = p.len();
     let mut r = DVector::zeros(pts.len());
-    let mut jac = DMatrix::zeros(pts.len(), n);
+    let mut jac = want_jac.then(|| DMatrix::zeros(pts.len(), n));
     let mut dg = vec![(0.0, 0.0); n];
     for i in 0..pts.len() {
-        let (gp, gpp) = value_and_grad(model, &p, pts.omega[i], &mut dg);
+        let grad = jac.is_some().then_some(dg.as_mut_slice());
+        let (gp, gpp) = value_and_grad(model, lay.as_ref(), &p, pts.omega[i], grad);
         let g = if pts.loss[i] { gpp } else { gp };
         let g = g.max(f64::MIN_POSITIVE);
         r[i] = g.ln() - pts.ln_data[i];
-        for j in 0..n {
-            jac[(i, j)] = if pts.loss[i] { dg[j].1 } else { dg[j].0 } / g;
+        if let Some(jac) = jac.as_mut() {
+            for j in 0..n {
+                jac[(i, j)] = if pts.loss[i] { dg[j].1 } else { dg[j].0 } / g;
+            }
         }
     }
     (r, jac)
+}
+
+/// Residual vector and Jacobian in internal parameters.
+pub(crate) fn residuals_and_jacobian(model: &Model, pts: &Points, theta: &[f64]) -> (DVector<f64>, DMatrix<f64>) {
+    let (r, j) = evaluate(model, pts, theta, true);
+    (r, j.expect("jacobian requested"))
 }
 
 struct Problem<'a> {
@@ -151,6 +174,9 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_> {
 
     fn set_params(&mut self, x: &DVector<f64>) {
         self.theta.copy_from(x);
+        // Keep runaway directions (an element whose E -> 0 or tau -> inf)
+        // finite; |ln p| <= 200 is far outside any physical range.
+        self.theta.apply(|v| *v = v.clamp(-THETA_MAX, THETA_MAX));
     }
 
     fn params(&self) -> DVector<f64> {
@@ -158,7 +184,7 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_> {
     }
 
     fn residuals(&self) -> Option<DVector<f64>> {
-        let (r, _) = residuals_and_jacobian(&self.model, self.pts, self.theta.as_slice());
+        let (r, _) = evaluate(&self.model, self.pts, self.theta.as_slice(), false);
         r.iter().all(|v| v.is_finite()).then_some(r)
     }
 
@@ -206,7 +232,7 @@ fn perturbed(theta: &[f64]) -> Vec<Vec<f64>> {
 /// Minimise from every guess and its perturbations; keep the lowest RSS.
 pub(crate) fn minimize(model: &Model, pts: &Points, guesses: &[Vec<f64>]) -> Option<Optimum> {
     let n = model.n_params();
-    let lm = LevenbergMarquardt::new().with_patience(500);
+    let lm = LevenbergMarquardt::new().with_patience(PATIENCE);
     let mut best: Option<(f64, Vec<f64>, String, bool)> = None;
     for g in guesses {
         for start in perturbed(&to_internal(model, g)) {

@@ -125,11 +125,11 @@ impl Model {
             Model::Burgers => {
                 burgers_pq_modulus(params[0], params[1], params[2], params[3], omega)
             }
-            Model::Maxwell { .. } => {
-                let lay = self.layout().expect("maxwell has a layout");
-                let mut g = (lay.spring.map_or(0.0, |i| params[i]), 0.0);
-                for &(ie, ieta) in &lay.elements {
-                    let (a, b) = maxwell_element(params[ie], params[ieta], omega);
+            Model::Maxwell { n, spring } => {
+                let o = usize::from(spring);
+                let mut g = (if spring { params[0] } else { 0.0 }, 0.0);
+                for k in 0..n {
+                    let (a, b) = maxwell_element(params[o + k], params[o + n + k], omega);
                     g.0 += a;
                     g.1 += b;
                 }

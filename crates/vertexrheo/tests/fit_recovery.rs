@@ -1,0 +1,81 @@
+//! Parameter recovery from synthetic data, starting from the data-derived guesses.
+
+mod common;
+use common::*;
+use vertexrheo::fit::{fit, fit_model, Model, ModelSpec};
+
+fn assert_exact(model: Model, truth: &[f64]) {
+    let d = synthetic(model, truth);
+    let r = fit_model(&d, model).unwrap();
+    assert!(r.converged, "{model}: {}", r.termination);
+    for (name, &t) in model.param_names().iter().zip(truth) {
+        let v = r.parameters.get(name).unwrap();
+        assert!(((v - t) / t).abs() < 1e-6, "{model} {name}: fitted {v}, true {t}");
+    }
+    assert!(r.rms_log_residual < 1e-8, "{model}: rms {}", r.rms_log_residual);
+}
+
+#[test]
+fn sls_exact_recovery() {
+    assert_exact(Model::Sls, &SLS);
+}
+
+#[test]
+fn burgers_exact_recovery() {
+    assert_exact(Model::Burgers, &BURGERS);
+}
+
+#[test]
+fn maxwell3_exact_recovery() {
+    assert_exact(Model::Maxwell { n: 3, spring: true }, &MAXWELL3);
+}
+
+#[test]
+fn fractional_exact_recovery() {
+    assert_exact(Model::Fractional, &[0.8, 0.3, 2.0, 0.73]);
+}
+
+fn assert_within_3_sigma(model: Model, truth: &[f64], seed: u64) {
+    let d = noisy(model, truth, seed);
+    let r = fit_model(&d, model).unwrap();
+    assert!(r.converged, "{model}: {}", r.termination);
+    for (name, &t) in model.param_names().iter().zip(truth) {
+        let v = r.parameters.get(name).unwrap();
+        let se = r.stderr.get(name).unwrap().expect("finite stderr");
+        assert!(se > 0.0 && se < 0.5 * t, "{model} {name}: stderr {se}");
+        assert!((v - t).abs() < 3.0 * se, "{model} {name}: fitted {v} +- {se}, true {t}");
+    }
+    // 1% noise: the rms log residual is close to 0.01.
+    assert!((r.rms_log_residual - 0.01).abs() < 0.003, "rms {}", r.rms_log_residual);
+}
+
+#[test]
+fn sls_noisy_recovery_within_stderr() {
+    assert_within_3_sigma(Model::Sls, &SLS, 11);
+}
+
+#[test]
+fn burgers_noisy_recovery_within_stderr() {
+    assert_within_3_sigma(Model::Burgers, &BURGERS, 12);
+}
+
+#[test]
+fn maxwell3_noisy_recovery_within_stderr() {
+    assert_within_3_sigma(Model::Maxwell { n: 3, spring: true }, &MAXWELL3, 13);
+}
+
+/// Stand-in for the hexagonal-solid test at p0 = 3.6 (needs the linear
+/// response code): SLS-shaped moduli built from given plateaus
+/// `G'(0) = E2` and `G'(inf) = E1 + E2`; the fit must reproduce both.
+#[test]
+fn sls_fit_reproduces_plateaus() {
+    let (g0, ginf, tau) = (0.137, 0.912, 3.3);
+    let truth = [ginf - g0, g0, (ginf - g0) * tau];
+    let d = synthetic(Model::Sls, &truth);
+    let r = fit(&d, "sls".parse::<ModelSpec>().unwrap()).unwrap();
+    let e1 = r.parameters.get("E1").unwrap();
+    let e2 = r.parameters.get("E2").unwrap();
+    assert!(((e2 - g0) / g0).abs() < 1e-6, "G'(0): {e2} vs {g0}");
+    assert!(((e1 + e2 - ginf) / ginf).abs() < 1e-6, "G'(inf): {} vs {ginf}", e1 + e2);
+    assert!(((r.timescales.get("tau1").unwrap() - tau) / tau).abs() < 1e-6);
+}
