@@ -10,9 +10,16 @@ fn assert_exact(model: Model, truth: &[f64]) {
     assert!(r.converged, "{model}: {}", r.termination);
     for (name, &t) in model.param_names().iter().zip(truth) {
         let v = r.parameters.get(name).unwrap();
-        assert!(((v - t) / t).abs() < 1e-6, "{model} {name}: fitted {v}, true {t}");
+        assert!(
+            ((v - t) / t).abs() < 1e-6,
+            "{model} {name}: fitted {v}, true {t}"
+        );
     }
-    assert!(r.rms_log_residual < 1e-8, "{model}: rms {}", r.rms_log_residual);
+    assert!(
+        r.rms_log_residual < 1e-8,
+        "{model}: rms {}",
+        r.rms_log_residual
+    );
 }
 
 #[test]
@@ -43,10 +50,17 @@ fn assert_within_3_sigma(model: Model, truth: &[f64], seed: u64) {
         let v = r.parameters.get(name).unwrap();
         let se = r.stderr.get(name).unwrap().expect("finite stderr");
         assert!(se > 0.0 && se < 0.5 * t, "{model} {name}: stderr {se}");
-        assert!((v - t).abs() < 3.0 * se, "{model} {name}: fitted {v} +- {se}, true {t}");
+        assert!(
+            (v - t).abs() < 3.0 * se,
+            "{model} {name}: fitted {v} +- {se}, true {t}"
+        );
     }
     // 1% noise: the rms log residual is close to 0.01.
-    assert!((r.rms_log_residual - 0.01).abs() < 0.003, "rms {}", r.rms_log_residual);
+    assert!(
+        (r.rms_log_residual - 0.01).abs() < 0.003,
+        "rms {}",
+        r.rms_log_residual
+    );
 }
 
 #[test]
@@ -76,6 +90,10 @@ fn sls_fit_reproduces_plateaus() {
     let e1 = r.parameters.get("E1").unwrap();
     let e2 = r.parameters.get("E2").unwrap();
     assert!(((e2 - g0) / g0).abs() < 1e-6, "G'(0): {e2} vs {g0}");
-    assert!(((e1 + e2 - ginf) / ginf).abs() < 1e-6, "G'(inf): {} vs {ginf}", e1 + e2);
+    assert!(
+        ((e1 + e2 - ginf) / ginf).abs() < 1e-6,
+        "G'(inf): {} vs {ginf}",
+        e1 + e2
+    );
     assert!(((r.timescales.get("tau1").unwrap() - tau) / tau).abs() < 1e-6);
 }

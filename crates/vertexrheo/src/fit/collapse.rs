@@ -46,13 +46,19 @@ pub struct CollapsePoint {
 }
 
 /// Rescale `data` with the parameters of `fit` (see module docs).
-pub fn collapse(fit: &FitResult, data: &ModuliData, opts: CollapseOptions) -> Result<Vec<CollapsePoint>, FitError> {
+pub fn collapse(
+    fit: &FitResult,
+    data: &ModuliData,
+    opts: CollapseOptions,
+) -> Result<Vec<CollapsePoint>, FitError> {
     let model = fit.fitted_model;
     let get = |name: &str| {
-        fit.parameters.get(name).ok_or_else(|| FitError::MissingParameter {
-            model: fit.model.clone(),
-            name: name.to_string(),
-        })
+        fit.parameters
+            .get(name)
+            .ok_or_else(|| FitError::MissingParameter {
+                model: fit.model.clone(),
+                name: name.to_string(),
+            })
     };
     let n_el = match model {
         Model::Sls | Model::Fractional => 1,
@@ -65,10 +71,14 @@ pub fn collapse(fit: &FitResult, data: &ModuliData, opts: CollapseOptions) -> Re
     };
     let e = get(&format!("E{k}"))?;
     let tau = match model {
-        Model::Fractional => fit.timescales.get("tau1").ok_or_else(|| FitError::MissingParameter {
-            model: fit.model.clone(),
-            name: "tau1".to_string(),
-        })?,
+        Model::Fractional => {
+            fit.timescales
+                .get("tau1")
+                .ok_or_else(|| FitError::MissingParameter {
+                    model: fit.model.clone(),
+                    name: "tau1".to_string(),
+                })?
+        }
         _ => get(&format!("eta{k}"))? / e,
     };
     let spring = if opts.subtract_spring {
@@ -94,7 +104,11 @@ pub fn collapse(fit: &FitResult, data: &ModuliData, opts: CollapseOptions) -> Re
 pub fn write_collapse_csv(points: &[CollapsePoint], mut out: impl Write) -> std::io::Result<()> {
     writeln!(out, "omega,x,storage_scaled,loss_scaled")?;
     for p in points {
-        writeln!(out, "{:e},{:e},{:e},{:e}", p.omega, p.x, p.storage_scaled, p.loss_scaled)?;
+        writeln!(
+            out,
+            "{:e},{:e},{:e},{:e}",
+            p.omega, p.x, p.storage_scaled, p.loss_scaled
+        )?;
     }
     Ok(())
 }

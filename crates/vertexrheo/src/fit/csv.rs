@@ -186,11 +186,27 @@ mod tests {
 
     #[test]
     fn errors_name_the_line() {
-        assert_eq!(msg(""), "m.csv: line 1: empty file: expected a header starting `omega,storage,loss`");
-        assert!(msg("# c\nomega,storage\n1,2\n").starts_with("m.csv: line 2: header has no column `loss`"));
-        assert_eq!(msg("omega,storage,loss\n1,2,3\n1,2,3\n"), "m.csv: line 3: omega = 1 is not greater than omega = 1 on the previous row");
-        assert_eq!(msg("omega,storage,loss\n1,2,inf\n"), "m.csv: line 2: column `loss`: value `inf` is not finite");
-        assert_eq!(msg("omega,storage,loss\n1,2\n"), "m.csv: line 2: expected at least 3 fields, found 2");
-        assert_eq!(msg("omega,storage,loss\n# only comments\n"), "m.csv: line 1: no data rows after the header");
+        assert_eq!(
+            msg(""),
+            "m.csv: line 1: empty file: expected a header starting `omega,storage,loss`"
+        );
+        assert!(msg("# c\nomega,storage\n1,2\n")
+            .starts_with("m.csv: line 2: header has no column `loss`"));
+        assert_eq!(
+            msg("omega,storage,loss\n1,2,3\n1,2,3\n"),
+            "m.csv: line 3: omega = 1 is not greater than omega = 1 on the previous row"
+        );
+        assert_eq!(
+            msg("omega,storage,loss\n1,2,inf\n"),
+            "m.csv: line 2: column `loss`: value `inf` is not finite"
+        );
+        assert_eq!(
+            msg("omega,storage,loss\n1,2\n"),
+            "m.csv: line 2: expected at least 3 fields, found 2"
+        );
+        assert_eq!(
+            msg("omega,storage,loss\n# only comments\n"),
+            "m.csv: line 1: no data rows after the header"
+        );
     }
 }

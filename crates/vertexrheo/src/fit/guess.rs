@@ -87,7 +87,12 @@ fn peak_taus(f: &Features, n: usize) -> Vec<f64> {
 }
 
 /// Spring constants for fixed times by relative linear least squares.
-fn springs_for_taus(d: &ModuliData, taus: &[f64], spring: bool, floor: f64) -> (Option<f64>, Vec<f64>) {
+fn springs_for_taus(
+    d: &ModuliData,
+    taus: &[f64],
+    spring: bool,
+    floor: f64,
+) -> (Option<f64>, Vec<f64>) {
     let o = usize::from(spring);
     let ncol = taus.len() + o;
     let mut rows: Vec<Vec<f64>> = Vec::new();
@@ -147,7 +152,10 @@ pub(crate) fn initial_guesses(model: &Model, data: &ModuliData) -> Vec<Vec<f64>>
     if *model == Model::Fractional {
         let e2 = f.gp_lo.unwrap_or(f.floor).max(f.floor);
         let e1 = (f.gp_hi - e2).max(f.floor);
-        let tau = f.peaks.first().map_or(1.0 / (f.w_min * f.w_max).sqrt(), |w| 1.0 / w);
+        let tau = f
+            .peaks
+            .first()
+            .map_or(1.0 / (f.w_min * f.w_max).sqrt(), |w| 1.0 / w);
         let mut alphas = vec![0.5, 0.8];
         if let [(w0, g0), (w1, g1)] = f.low_loss[..] {
             alphas.insert(0, ((g1 / g0).ln() / (w1 / w0).ln()).clamp(0.2, 0.95));
@@ -181,7 +189,12 @@ pub(crate) fn initial_guesses(model: &Model, data: &ModuliData) -> Vec<Vec<f64>>
     }
     if !spring && n == 2 {
         if let (Some(eta), Some(&(w0, _))) = (f.eta_lo, f.low_loss.first()) {
-            let gp0 = data.storage.iter().copied().find(|&g| g > 0.0).unwrap_or(f.floor);
+            let gp0 = data
+                .storage
+                .iter()
+                .copied()
+                .find(|&g| g > 0.0)
+                .unwrap_or(f.floor);
             let e1 = (eta * eta * w0 * w0 / gp0).clamp(f.floor, f.gp_hi);
             let e2 = (f.gp_hi - e1).max(f.floor);
             let tau2 = f.peaks.iter().copied().fold(f.w_min, f64::max).recip();

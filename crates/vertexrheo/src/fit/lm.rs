@@ -83,7 +83,13 @@ fn logistic(s: f64) -> f64 {
 pub(crate) fn to_internal(model: &Model, p: &[f64]) -> Vec<f64> {
     p.iter()
         .enumerate()
-        .map(|(j, &v)| if is_logit(model, j) { (v / (1.0 - v)).ln() } else { v.ln() })
+        .map(|(j, &v)| {
+            if is_logit(model, j) {
+                (v / (1.0 - v)).ln()
+            } else {
+                v.ln()
+            }
+        })
         .collect()
 }
 
@@ -91,13 +97,25 @@ pub(crate) fn to_internal(model: &Model, p: &[f64]) -> Vec<f64> {
 pub(crate) fn to_physical(model: &Model, t: &[f64]) -> Vec<f64> {
     t.iter()
         .enumerate()
-        .map(|(j, &v)| if is_logit(model, j) { logistic(v) } else { v.exp() })
+        .map(|(j, &v)| {
+            if is_logit(model, j) {
+                logistic(v)
+            } else {
+                v.exp()
+            }
+        })
         .collect()
 }
 
 /// `(G', G'')` and, if `dg` is given, their derivatives with respect to the
 /// internal parameters.
-fn value_and_grad(model: &Model, lay: Option<&Layout>, p: &[f64], w: f64, dg: Option<&mut [(f64, f64)]>) -> (f64, f64) {
+fn value_and_grad(
+    model: &Model,
+    lay: Option<&Layout>,
+    p: &[f64],
+    w: f64,
+    dg: Option<&mut [(f64, f64)]>,
+) -> (f64, f64) {
     let g = model.modulus(p, w);
     let Some(dg) = dg else { return g };
     if let Some(lay) = lay {
@@ -123,7 +141,8 @@ fn value_and_grad(model: &Model, lay: Option<&Layout>, p: &[f64], w: f64, dg: Op
         let z = super::models::springpot_ratio(e1, p[2], alpha, w);
         let dz = z / ((z + 1.0) * (z + 1.0)) * e1; // dG*/d ln z
         let d_e1 = z * dz;
-        let d_alpha = dz * Complex::new(w.ln(), std::f64::consts::FRAC_PI_2) * (alpha * (1.0 - alpha));
+        let d_alpha =
+            dz * Complex::new(w.ln(), std::f64::consts::FRAC_PI_2) * (alpha * (1.0 - alpha));
         dg[0] = (d_e1.re, d_e1.im);
         dg[1] = (e2, 0.0);
         dg[2] = (dz.re, dz.im);
@@ -133,7 +152,12 @@ fn value_and_grad(model: &Model, lay: Option<&Layout>, p: &[f64], w: f64, dg: Op
 }
 
 /// Residual vector and, if `want_jac`, the Jacobian in internal parameters.
-fn evaluate(model: &Model, pts: &Points, theta: &[f64], want_jac: bool) -> (DVector<f64>, Option<DMatrix<f64>>) {
+fn evaluate(
+    model: &Model,
+    pts: &Points,
+    theta: &[f64],
+    want_jac: bool,
+) -> (DVector<f64>, Option<DMatrix<f64>>) {
     let lay = model.layout();
     let p = to_physical(model, theta);
     let n = p.len();
@@ -156,7 +180,11 @@ fn evaluate(model: &Model, pts: &Points, theta: &[f64], want_jac: bool) -> (DVec
 }
 
 /// Residual vector and Jacobian in internal parameters.
-pub(crate) fn residuals_and_jacobian(model: &Model, pts: &Points, theta: &[f64]) -> (DVector<f64>, DMatrix<f64>) {
+pub(crate) fn residuals_and_jacobian(
+    model: &Model,
+    pts: &Points,
+    theta: &[f64],
+) -> (DVector<f64>, DMatrix<f64>) {
     let (r, j) = evaluate(model, pts, theta, true);
     (r, j.expect("jacobian requested"))
 }
@@ -209,7 +237,11 @@ pub(crate) struct Optimum {
 /// Sort the Maxwell elements by decreasing relaxation time (element 1 slowest).
 fn canonicalize(model: &Model, theta: &mut [f64]) {
     let Some(lay) = model.layout() else { return };
-    let mut pairs: Vec<(f64, f64)> = lay.elements.iter().map(|&(ie, ieta)| (theta[ie], theta[ieta])).collect();
+    let mut pairs: Vec<(f64, f64)> = lay
+        .elements
+        .iter()
+        .map(|&(ie, ieta)| (theta[ie], theta[ieta]))
+        .collect();
     // ln tau = ln eta - ln E
     pairs.sort_by(|a, b| (b.1 - b.0).total_cmp(&(a.1 - a.0)));
     for (&(ie, ieta), (le, leta)) in lay.elements.iter().zip(pairs) {
@@ -224,8 +256,16 @@ fn perturbed(theta: &[f64]) -> Vec<Vec<f64>> {
     let sign = |j: usize| if j % 2 == 0 { 1.0 } else { -1.0 };
     vec![
         theta.to_vec(),
-        theta.iter().enumerate().map(|(j, v)| v + 0.5 * sign(j)).collect(),
-        theta.iter().enumerate().map(|(j, v)| v - 0.5 * sign(j)).collect(),
+        theta
+            .iter()
+            .enumerate()
+            .map(|(j, v)| v + 0.5 * sign(j))
+            .collect(),
+        theta
+            .iter()
+            .enumerate()
+            .map(|(j, v)| v - 0.5 * sign(j))
+            .collect(),
     ]
 }
 
@@ -262,13 +302,19 @@ pub(crate) fn minimize(model: &Model, pts: &Points, guesses: &[Vec<f64>]) -> Opt
     let (_, jac) = residuals_and_jacobian(model, pts, &theta);
     let m = pts.len();
     let s2 = rss / (m - n) as f64;
-    let cov = (jac.transpose() * &jac).cholesky().map(|c| c.inverse() * s2);
+    let cov = (jac.transpose() * &jac)
+        .cholesky()
+        .map(|c| c.inverse() * s2);
     let params = to_physical(model, &theta);
     let stderr = (0..n)
         .map(|j| {
             let c = cov.as_ref()?[(j, j)];
             let sd = c.sqrt();
-            let f = if is_logit(model, j) { params[j] * (1.0 - params[j]) } else { params[j] };
+            let f = if is_logit(model, j) {
+                params[j] * (1.0 - params[j])
+            } else {
+                params[j]
+            };
             (sd.is_finite()).then_some(f * sd)
         })
         .collect();
@@ -301,7 +347,10 @@ mod tests {
         let cases: [(Model, Vec<f64>); 4] = [
             (Model::Sls, vec![0.8, 0.3, 2.0]),
             (Model::Burgers, vec![0.2, 1.0, 40.0, 0.5]),
-            (Model::Maxwell { n: 2, spring: true }, vec![0.1, 0.5, 0.3, 50.0, 0.03]),
+            (
+                Model::Maxwell { n: 2, spring: true },
+                vec![0.1, 0.5, 0.3, 50.0, 0.03],
+            ),
             (Model::Fractional, vec![0.8, 0.3, 2.0, 0.7]),
         ];
         let omega: Vec<f64> = (0..30).map(|k| 10f64.powf(-3.0 + 0.2 * k as f64)).collect();
@@ -324,7 +373,11 @@ mod tests {
                 let (rm, _) = residuals_and_jacobian(&model, &pts, &tm);
                 for i in 0..pts.len() {
                     let fd = (rp[i] - rm[i]) / (2.0 * h);
-                    assert!((fd - jac[(i, j)]).abs() < 1e-6 * (1.0 + fd.abs()), "{model} i={i} j={j}: {fd} vs {}", jac[(i, j)]);
+                    assert!(
+                        (fd - jac[(i, j)]).abs() < 1e-6 * (1.0 + fd.abs()),
+                        "{model} i={i} j={j}: {fd} vs {}",
+                        jac[(i, j)]
+                    );
                 }
             }
         }

@@ -26,13 +26,15 @@ pub mod csv;
 mod guess;
 pub mod lm;
 pub mod models;
+mod result;
 pub mod select;
 pub mod slopes;
-mod result;
 
 pub use collapse::{collapse, write_collapse_csv, CollapseElement, CollapseOptions, CollapsePoint};
 pub use csv::{parse_moduli_csv, read_moduli_csv, CsvError, CsvProblem, ModuliData};
-pub use models::{burgers_pq_modulus, maxwell_element, sls_modulus, Model, ModelSpec, ParseModelError};
+pub use models::{
+    burgers_pq_modulus, maxwell_element, sls_modulus, Model, ModelSpec, ParseModelError,
+};
 pub use result::{Candidate, FitResult, Named};
 pub use select::fit;
 pub use slopes::{local_slopes, write_slopes_csv, Slopes};
@@ -70,6 +72,7 @@ pub fn fit_model(data: &ModuliData, model: Model) -> Result<FitResult, FitError>
         });
     }
     let guesses = guess::initial_guesses(&model, data);
-    let opt = lm::minimize(&model, &pts, &guesses).ok_or_else(|| FitError::NoFiniteStart(model.to_string()))?;
+    let opt = lm::minimize(&model, &pts, &guesses)
+        .ok_or_else(|| FitError::NoFiniteStart(model.to_string()))?;
     Ok(FitResult::from_optimum(model, data.len(), opt))
 }

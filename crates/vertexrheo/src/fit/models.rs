@@ -107,10 +107,7 @@ impl Model {
 
     /// Whether the model has a spring in parallel (finite `G'(0)`).
     pub fn has_parallel_spring(&self) -> bool {
-        !matches!(
-            self,
-            Model::Burgers | Model::Maxwell { spring: false, .. }
-        )
+        !matches!(self, Model::Burgers | Model::Maxwell { spring: false, .. })
     }
 
     /// `(G', G'')` at angular frequency `omega` for physical parameters
@@ -122,9 +119,7 @@ impl Model {
         assert_eq!(params.len(), self.n_params(), "wrong parameter count");
         match *self {
             Model::Sls => sls_modulus(params[0], params[1], params[2], omega),
-            Model::Burgers => {
-                burgers_pq_modulus(params[0], params[1], params[2], params[3], omega)
-            }
+            Model::Burgers => burgers_pq_modulus(params[0], params[1], params[2], params[3], omega),
             Model::Maxwell { n, spring } => {
                 let o = usize::from(spring);
                 let mut g = (if spring { params[0] } else { 0.0 }, 0.0);
@@ -298,7 +293,11 @@ mod tests {
 
     #[test]
     fn burgers_pq_equals_two_parallel_maxwell() {
-        for &(e1, e2, eta1, eta2) in &[(0.2, 1.0, 40.0, 0.5), (1.3, 0.4, 2.0, 0.9), (0.05, 0.3, 9.0, 0.01)] {
+        for &(e1, e2, eta1, eta2) in &[
+            (0.2, 1.0, 40.0, 0.5),
+            (1.3, 0.4, 2.0, 0.9),
+            (0.05, 0.3, 9.0, 0.01),
+        ] {
             for k in -50..=40 {
                 let w = 10f64.powf(k as f64 / 10.0);
                 let g = c_maxwell(e1, eta1 / e1, w) + c_maxwell(e2, eta2 / e2, w);
@@ -332,11 +331,20 @@ mod tests {
 
     #[test]
     fn parse_and_display_round_trip() {
-        for s in ["sls", "burgers", "fractional", "maxwell:3", "maxwell-fluid:2"] {
+        for s in [
+            "sls",
+            "burgers",
+            "fractional",
+            "maxwell:3",
+            "maxwell-fluid:2",
+        ] {
             let m: Model = s.parse().unwrap();
             assert_eq!(m.to_string(), s);
         }
-        assert_eq!("maxwell:auto".parse(), Ok(ModelSpec::MaxwellAuto { spring: true }));
+        assert_eq!(
+            "maxwell:auto".parse(),
+            Ok(ModelSpec::MaxwellAuto { spring: true })
+        );
         assert_eq!("auto".parse(), Ok(ModelSpec::Auto));
         assert!("maxwell:0".parse::<ModelSpec>().is_err());
         assert!("kelvin".parse::<ModelSpec>().is_err());

@@ -80,11 +80,20 @@ impl FitResult {
                 .enumerate()
                 .map(|(k, &(ie, ieta))| (format!("tau{}", k + 1), o.params[ieta] / o.params[ie]))
                 .collect(),
-            None => vec![("tau1".to_string(), (o.params[2] / o.params[0]).powf(1.0 / o.params[3]))],
+            None => vec![(
+                "tau1".to_string(),
+                (o.params[2] / o.params[0]).powf(1.0 / o.params[3]),
+            )],
         };
         FitResult {
             model: model.to_string(),
-            parameters: Named(names.iter().cloned().zip(o.params.iter().copied()).collect()),
+            parameters: Named(
+                names
+                    .iter()
+                    .cloned()
+                    .zip(o.params.iter().copied())
+                    .collect(),
+            ),
             stderr: Named(names.into_iter().zip(o.stderr.iter().copied()).collect()),
             rms_log_residual: (o.rss / o.m as f64).sqrt(),
             aic,

@@ -16,7 +16,9 @@ pub const MAXWELL_AUTO_MAX: usize = 6;
 pub fn candidates(spec: ModelSpec) -> Vec<Model> {
     let mut v = match spec {
         ModelSpec::Fixed(m) => vec![m],
-        ModelSpec::MaxwellAuto { spring } => (1..=MAXWELL_AUTO_MAX).map(|n| Model::Maxwell { n, spring }).collect(),
+        ModelSpec::MaxwellAuto { spring } => (1..=MAXWELL_AUTO_MAX)
+            .map(|n| Model::Maxwell { n, spring })
+            .collect(),
         ModelSpec::Auto => {
             let mut v = vec![Model::Sls, Model::Burgers];
             v.extend((2..=4).map(|n| Model::Maxwell { n, spring: true }));

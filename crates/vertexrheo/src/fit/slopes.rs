@@ -39,7 +39,8 @@ fn slope(u: &[f64], f: &[f64]) -> Vec<f64> {
                 (f[n - 1] - f[n - 2]) / (u[n - 1] - u[n - 2])
             } else {
                 let (hm, hp) = (u[i] - u[i - 1], u[i + 1] - u[i]);
-                (hm * hm * f[i + 1] - hp * hp * f[i - 1] + (hp * hp - hm * hm) * f[i]) / (hm * hp * (hm + hp))
+                (hm * hm * f[i + 1] - hp * hp * f[i - 1] + (hp * hp - hm * hm) * f[i])
+                    / (hm * hp * (hm + hp))
             }
         })
         .collect()
@@ -88,7 +89,11 @@ mod tests {
 
     #[test]
     fn non_positive_values_give_nan() {
-        let d = ModuliData { omega: vec![1.0, 2.0, 3.0], storage: vec![1.0, 0.0, 1.0], loss: vec![1.0, 2.0, 3.0] };
+        let d = ModuliData {
+            omega: vec![1.0, 2.0, 3.0],
+            storage: vec![1.0, 0.0, 1.0],
+            loss: vec![1.0, 2.0, 3.0],
+        };
         let s = local_slopes(&d).unwrap();
         assert!(s.storage.iter().all(|v| v.is_nan()));
         assert!(s.loss.iter().all(|v| v.is_finite()));

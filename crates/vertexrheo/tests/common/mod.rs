@@ -8,14 +8,20 @@ use vertexrheo::fit::{Model, ModuliData};
 
 /// `n` log-spaced frequencies from `1e-4` to `1e3` (7 decades).
 pub fn omega_grid(n: usize) -> Vec<f64> {
-    (0..n).map(|k| 10f64.powf(-4.0 + 7.0 * k as f64 / (n - 1) as f64)).collect()
+    (0..n)
+        .map(|k| 10f64.powf(-4.0 + 7.0 * k as f64 / (n - 1) as f64))
+        .collect()
 }
 
 /// Exact moduli of `model` with parameters `p` on the standard grid.
 pub fn synthetic(model: Model, p: &[f64]) -> ModuliData {
     let omega = omega_grid(40);
     let (storage, loss) = omega.iter().map(|&w| model.modulus(p, w)).unzip();
-    ModuliData { omega, storage, loss }
+    ModuliData {
+        omega,
+        storage,
+        loss,
+    }
 }
 
 /// Same with 1% multiplicative Gaussian noise `G (1 + 0.01 xi)`.

@@ -1,0 +1,5 @@
+//! Subcommands.
+
+pub mod atomic;
+pub mod fit;
+pub mod slopes;
