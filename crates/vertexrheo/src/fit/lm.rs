@@ -253,7 +253,7 @@ fn canonicalize(model: &Model, theta: &mut [f64]) {
 /// Deterministic multiplicative perturbations of a start: factors
 /// `exp(+-0.5)` with alternating signs across parameters.
 fn perturbed(theta: &[f64]) -> Vec<Vec<f64>> {
-    let sign = |j: usize| if j % 2 == 0 { 1.0 } else { -1.0 };
+    let sign = |j: usize| [1.0, -1.0][j % 2];
     vec![
         theta.to_vec(),
         theta
@@ -291,7 +291,7 @@ pub(crate) fn minimize(model: &Model, pts: &Points, guesses: &[Vec<f64>]) -> Opt
             if !rss.is_finite() || theta.iter().any(|v| !v.is_finite()) {
                 continue;
             }
-            if best.as_ref().map_or(true, |b| rss < b.0) {
+            if !matches!(&best, Some(b) if rss >= b.0) {
                 let ok = report.termination.was_successful();
                 best = Some((rss, theta, format!("{:?}", report.termination), ok));
             }

@@ -47,7 +47,7 @@ pub fn fit(data: &ModuliData, spec: ModelSpec) -> Result<FitResult, FitError> {
                     bic: r.bic,
                     converged: r.converged,
                 });
-                if best.as_ref().map_or(true, |b| r.bic < b.bic) {
+                if !matches!(&best, Some(b) if r.bic >= b.bic) {
                     best = Some(r);
                 }
             }
