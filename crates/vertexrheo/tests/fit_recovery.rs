@@ -78,6 +78,11 @@ fn maxwell3_noisy_recovery_within_stderr() {
     assert_within_3_sigma(Model::Maxwell { n: 3, spring: true }, &MAXWELL3, 13);
 }
 
+#[test]
+fn fractional_noisy_recovery_within_stderr() {
+    assert_within_3_sigma(Model::Fractional, &[0.8, 0.3, 2.0, 0.73], 14);
+}
+
 /// Stand-in for the hexagonal-solid test at p0 = 3.6 (needs the linear
 /// response code): SLS-shaped moduli built from given plateaus
 /// `G'(0) = E2` and `G'(inf) = E1 + E2`; the fit must reproduce both.
