@@ -25,3 +25,12 @@ fn auto_picks_sls_on_sls_data() {
     let r = fit(&d, ModelSpec::Auto).unwrap();
     assert_eq!(r.model, "sls", "candidates: {:?}", r.candidates);
 }
+
+/// On noise-free data every candidate that contains the truth fits to
+/// round-off; the residual floor makes BIC pick the smallest such model.
+#[test]
+fn auto_picks_sls_on_exact_sls_data() {
+    let d = synthetic(Model::Sls, &SLS);
+    let r = fit(&d, ModelSpec::Auto).unwrap();
+    assert_eq!(r.model, "sls", "candidates: {:?}", r.candidates);
+}

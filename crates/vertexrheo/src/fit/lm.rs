@@ -17,9 +17,12 @@
 //! `stderr(p) = p sqrt(C_ii)` for log parameters and
 //! `alpha (1 - alpha) sqrt(C_ii)` for `alpha` (first-order propagation).
 //! Gaussian log-likelihood of the residuals with the maximum-likelihood
-//! variance `RSS/m`: `ln L = -(m/2) (ln(2 pi RSS/m) + 1)`; with `k = n + 1`
-//! (the variance counts as a parameter), `AIC = 2k - 2 ln L`,
-//! `BIC = k ln m - 2 ln L`.
+//! variance `v = max(RSS/m, LOG_RESIDUAL_FLOOR^2)`:
+//! `ln L = -(m/2) (ln(2 pi v) + 1)`; with `k = n + 1` (the variance counts as
+//! a parameter), `AIC = 2k - 2 ln L`, `BIC = k ln m - 2 ln L`. The floor
+//! (`1e-9`, a relative precision no simulated or printed modulus exceeds)
+//! keeps models that all fit to round-off from being ranked by how well they
+//! fit the round-off: among such fits the one with fewer parameters wins.
 
 use super::csv::ModuliData;
 use super::models::{Layout, Model};
@@ -29,6 +32,9 @@ use nalgebra::{storage::Owned, Complex, DMatrix, DVector, Dyn};
 /// Data values at or below this fraction of their channel's maximum are
 /// left out of the fit.
 pub const TINY_RELATIVE: f64 = 1e-12;
+
+/// Smallest rms log residual the information criteria resolve (see module docs).
+pub const LOG_RESIDUAL_FLOOR: f64 = 1e-9;
 
 /// Bound on the internal (log) parameters.
 const THETA_MAX: f64 = 200.0;
@@ -331,7 +337,7 @@ pub(crate) fn minimize(model: &Model, pts: &Points, guesses: &[Vec<f64>]) -> Opt
 /// `(ln L, AIC, BIC)` of an optimum with `n` model parameters (see module docs).
 pub(crate) fn information_criteria(rss: f64, m: usize, n: usize) -> (f64, f64, f64) {
     let mf = m as f64;
-    let var = (rss / mf).max(f64::MIN_POSITIVE);
+    let var = (rss / mf).max(LOG_RESIDUAL_FLOOR * LOG_RESIDUAL_FLOOR);
     let ln_l = -0.5 * mf * ((2.0 * std::f64::consts::PI * var).ln() + 1.0);
     let k = (n + 1) as f64;
     (ln_l, 2.0 * k - 2.0 * ln_l, k * mf.ln() - 2.0 * ln_l)
@@ -390,5 +396,10 @@ mod tests {
         assert!((ln_l - expect).abs() < 1e-12);
         assert!((aic - (8.0 - 2.0 * expect)).abs() < 1e-12);
         assert!((bic - (4.0 * 50f64.ln() - 2.0 * expect)).abs() < 1e-12);
+        // Below the floor, fits are indistinguishable and only k matters.
+        let (_, _, b0) = information_criteria(0.0, 50, 3);
+        let (_, _, b1) = information_criteria(1e-30, 50, 3);
+        assert_eq!(b0, b1);
+        assert!(information_criteria(0.0, 50, 4).2 > b0);
     }
 }
