@@ -1,7 +1,7 @@
 //! Collapse scales follow the paper's figures.
 
-mod common;
-use common::*;
+mod fit_common;
+use fit_common::*;
 use vertexrheo::fit::{
     collapse, fit_model, write_collapse_csv, CollapseElement, CollapseOptions, Model,
 };

@@ -1,7 +1,7 @@
 //! Parameter recovery from synthetic data, starting from the data-derived guesses.
 
-mod common;
-use common::*;
+mod fit_common;
+use fit_common::*;
 use vertexrheo::fit::{fit, fit_model, Model, ModelSpec};
 
 fn assert_exact(model: Model, truth: &[f64]) {

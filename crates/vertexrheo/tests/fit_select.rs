@@ -1,7 +1,7 @@
 //! Automatic model choice by BIC.
 
-mod common;
-use common::*;
+mod fit_common;
+use fit_common::*;
 use vertexrheo::fit::{fit, Model, ModelSpec};
 
 #[test]
