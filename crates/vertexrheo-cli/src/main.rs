@@ -31,6 +31,11 @@ enum Commands {
     Relax(cmd::relax::RelaxArgs),
     /// Print measurements of a tissue as JSON.
     Measure(cmd::measure::MeasureArgs),
+    /// Fit viscoelastic models (SLS, Burgers, generalised Maxwell,
+    /// fractional) to a moduli CSV.
+    Fit(cmd::fit::FitArgs),
+    /// Local exponents d ln G'/d ln w and d ln G''/d ln w of a moduli CSV.
+    Slopes(cmd::slopes::SlopesArgs),
 }
 
 fn main() -> ExitCode {
@@ -58,6 +63,8 @@ fn main() -> ExitCode {
         Commands::Tissue(c) => cmd::tissue::run(c),
         Commands::Relax(a) => cmd::relax::run(a),
         Commands::Measure(a) => cmd::measure::run(a),
+        Commands::Fit(a) => cmd::fit::run(a),
+        Commands::Slopes(a) => cmd::slopes::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

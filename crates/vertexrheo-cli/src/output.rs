@@ -29,3 +29,15 @@ pub fn json<T: serde::Serialize>(value: &T) -> anyhow::Result<String> {
 pub fn command_line() -> String {
     std::env::args().collect::<Vec<_>>().join(" ")
 }
+
+/// Write what `fill` produces to `path` atomically (buffered in memory, then
+/// a temporary file renamed over the target).
+pub fn write_with(
+    path: &Path,
+    fill: impl FnOnce(&mut dyn std::io::Write) -> std::io::Result<()>,
+) -> anyhow::Result<()> {
+    let mut buf = Vec::new();
+    fill(&mut buf).with_context(|| format!("cannot format {}", path.display()))?;
+    vertexrheo::io::write_atomic(path, &buf)
+        .with_context(|| format!("cannot write {}", path.display()))
+}

@@ -11,6 +11,7 @@
 //! Modules follow the data flow: box and topology → tilings → model →
 //! solvers → rheology → analysis and fits → I/O → CLI.
 
+pub mod fit;
 pub mod geometry;
 pub mod io;
 pub mod measure;

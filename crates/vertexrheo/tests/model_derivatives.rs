@@ -179,6 +179,9 @@ fn paper_literal_stress_misses_half_the_perimeter_term() {
     }
     let virial = average_stress(&t)[0][0];
     // regular hexagons have A = A0: the stress is all perimeter term
-    assert!((literal - 0.5 * virial).abs() < 1e-14, "{literal} vs {virial}");
+    assert!(
+        (literal - 0.5 * virial).abs() < 1e-14,
+        "{literal} vs {virial}"
+    );
     assert!(virial > 0.06);
 }

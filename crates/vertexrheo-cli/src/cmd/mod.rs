@@ -1,6 +1,8 @@
 //! One module per subcommand.
 
+pub mod fit;
 pub mod measure;
 pub mod relax;
 pub mod run;
+pub mod slopes;
 pub mod tissue;
