@@ -12,3 +12,4 @@
 //! solvers → rheology → analysis and fits → I/O → CLI.
 
 pub mod geometry;
+pub mod theory;
