@@ -52,15 +52,14 @@ mod sls;
 mod tests;
 
 pub use predeformed::{
-    bulk_modulus_affine_predeformed, p_c_predeformed, predeformed_cell,
-    predeformed_vertex_force, shear_modulus_affine_predeformed, DeformedHexagon,
+    bulk_modulus_affine_predeformed, p_c_predeformed, predeformed_cell, predeformed_vertex_force,
+    shear_modulus_affine_predeformed, DeformedHexagon,
 };
 pub use report::{theory_report, TheoryReport};
 pub use sls::{
-    hex_dynamic_shear_modulus, hex_shear_relaxation_rate,
-    hex_shear_relaxation_stiffness, hex_shear_relaxation_stiffness_scaled,
-    hex_shear_relaxed_modulus, hex_shear_relaxed_modulus_scaled, hex_sls_parameters,
-    hex_sls_parameters_scaled, SlsParameters,
+    hex_dynamic_shear_modulus, hex_shear_relaxation_rate, hex_shear_relaxation_stiffness,
+    hex_shear_relaxation_stiffness_scaled, hex_shear_relaxed_modulus,
+    hex_shear_relaxed_modulus_scaled, hex_sls_parameters, hex_sls_parameters_scaled, SlsParameters,
 };
 
 use thiserror::Error;

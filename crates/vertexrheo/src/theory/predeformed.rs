@@ -104,8 +104,10 @@ pub fn shear_modulus_affine_predeformed(
 ) -> Result<f64, TheoryError> {
     params.validate()?;
     let c = predeformed_cell(params.a0, pre)?;
-    Ok(params.gamma * (c.perimeter - params.preferred_perimeter()) * c.perimeter_shear_curvature
-        / c.area)
+    Ok(
+        params.gamma * (c.perimeter - params.preferred_perimeter()) * c.perimeter_shear_curvature
+            / c.area,
+    )
 }
 
 /// Affine bulk modulus of the pre-deformed tiling under `F = (1+e) I`

@@ -245,9 +245,19 @@ fn predeformed_affine_moduli_match_fd() {
             for pre in kinds(a) {
                 let f = pre_matrix(&pre);
                 let g = shear_modulus_affine_predeformed(&p, &pre).unwrap();
-                assert_rel(g, fd_modulus(Mode::Shear, &f, &p), REL, &format!("G {pre:?}"));
+                assert_rel(
+                    g,
+                    fd_modulus(Mode::Shear, &f, &p),
+                    REL,
+                    &format!("G {pre:?}"),
+                );
                 let b = bulk_modulus_affine_predeformed(&p, &pre).unwrap();
-                assert_rel(b, fd_modulus(Mode::Bulk, &f, &p), REL, &format!("B {pre:?}"));
+                assert_rel(
+                    b,
+                    fd_modulus(Mode::Bulk, &f, &p),
+                    REL,
+                    &format!("B {pre:?}"),
+                );
             }
         }
     }
@@ -328,7 +338,12 @@ fn p_c_predeformed_is_zero_of_affine_shear_modulus() {
             assert!(below > 0.0 && above < 0.0, "{pre:?}: sign change");
             // Linear in p0: |G(p_c)| far below the slope times the step.
             assert!(at.abs() < 1e-8 * below, "{pre:?}: G(p_c) = {at:e}");
-            assert!(shear_modulus_affine_predeformed(&paper(pc), &pre).unwrap().abs() < 1e-14);
+            assert!(
+                shear_modulus_affine_predeformed(&paper(pc), &pre)
+                    .unwrap()
+                    .abs()
+                    < 1e-14
+            );
         }
     }
 }
@@ -337,7 +352,10 @@ fn p_c_predeformed_is_zero_of_affine_shear_modulus() {
 fn alpha_makes_mean_normal_stress_vanish() {
     let mut sets = param_sets();
     // Small Gamma: G p_c^2 < 2, where the cubic is not monotonic.
-    sets.extend(P0S.iter().map(|&p0| HexParams::new(1.0, 1.0, 0.05, p0).unwrap()));
+    sets.extend(
+        P0S.iter()
+            .map(|&p0| HexParams::new(1.0, 1.0, 0.05, p0).unwrap()),
+    );
     for p in sets {
         let alpha = rescaling_factor_alpha(&p).unwrap();
         assert!(alpha > 0.0 && alpha < 1.0, "alpha = {alpha} in the solid");
@@ -356,7 +374,12 @@ fn alpha_makes_mean_normal_stress_vanish() {
         let dde = 6.0 * alpha * alpha - 2.0 + g * pc * pc;
         assert!(dde > 0.0, "minimum of e_C");
     }
-    assert_rel(rescaling_factor_alpha(&paper(p_c())).unwrap(), 1.0, 1e-14, "alpha(p_c)");
+    assert_rel(
+        rescaling_factor_alpha(&paper(p_c())).unwrap(),
+        1.0,
+        1e-14,
+        "alpha(p_c)",
+    );
     assert!(rescaling_factor_alpha(&paper(3.9)).unwrap() > 1.0);
 }
 
@@ -380,7 +403,11 @@ fn non_physical_input_is_rejected() {
     };
     assert!(rescaling_factor_alpha(&edited).is_err());
     assert!(e2_quasistatic_murisic(&edited).is_err());
-    for pre in kinds(0.0).into_iter().chain(kinds(-1.0)).chain(kinds(f64::NAN)) {
+    for pre in kinds(0.0)
+        .into_iter()
+        .chain(kinds(-1.0))
+        .chain(kinds(f64::NAN))
+    {
         assert!(shear_modulus_affine_predeformed(&paper(3.5), &pre).is_err());
         assert!(p_c_predeformed(&pre).is_err());
         assert!(theory_report(3.5, 0.3, 1.0, 1.0, Some(pre)).is_err());
@@ -471,10 +498,7 @@ fn linearize(p: &HexParams, f: &M2, mode: Mode) -> Linearized {
             H,
         )
     });
-    let e_ee = d11(
-        |e1, e2| unit_cell_energy(p, f, mode, e1 + e2, &[0.0; 4]),
-        H,
-    );
+    let e_ee = d11(|e1, e2| unit_cell_energy(p, f, mode, e1 + e2, &[0.0; 4]), H);
     let volume = shoelace(&UnitCell::new(p.a0, f).corners(&[0.0; 4])).abs();
     Linearized {
         hessian,
@@ -508,13 +532,13 @@ fn jacobi(mut a: [[f64; 4]; 4]) -> ([f64; 4], [[f64; 4]; 4]) {
                 let t = theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt());
                 let c = 1.0 / (t * t + 1.0).sqrt();
                 let s = t * c;
-                for k in 0..4 {
-                    let (akp, akq) = (a[k][p], a[k][q]);
-                    a[k][p] = c * akp - s * akq;
-                    a[k][q] = s * akp + c * akq;
+                for row in a.iter_mut() {
+                    let (akp, akq) = (row[p], row[q]);
+                    row[p] = c * akp - s * akq;
+                    row[q] = s * akp + c * akq;
                 }
-                for k in 0..4 {
-                    let (apk, aqk) = (a[p][k], a[q][k]);
+                let (row_p, row_q) = (a[p], a[q]);
+                for (k, (&apk, &aqk)) in row_p.iter().zip(row_q.iter()).enumerate() {
                     a[p][k] = c * apk - s * aqk;
                     a[q][k] = s * apk + c * aqk;
                 }
@@ -533,7 +557,10 @@ fn jacobi(mut a: [[f64; 4]; 4]) -> ([f64; 4], [[f64; 4]; 4]) {
 fn unit_cell_hessian_gives_relaxed_modulus_rate_and_sls() {
     let friction = 1.7;
     let mut sets = param_sets();
-    sets.extend(P0S.iter().map(|&p0| HexParams::new(5.0, 1.0, 0.2887, p0).unwrap()));
+    sets.extend(
+        P0S.iter()
+            .map(|&p0| HexParams::new(5.0, 1.0, 0.2887, p0).unwrap()),
+    );
     for p in sets {
         let alpha = rescaling_factor_alpha(&p).unwrap();
         for scale in [1.0, alpha] {
@@ -687,7 +714,12 @@ fn report_is_consistent_and_serializes() {
         r.relaxation_rate,
         Some(hex_shear_relaxation_rate(&p, 1.0).unwrap())
     );
-    assert_rel(r.e2_quasistatic, r.shear_modulus_relaxed_stress_free, 1e-12, "E2");
+    assert_rel(
+        r.e2_quasistatic,
+        r.shear_modulus_relaxed_stress_free,
+        1e-12,
+        "E2",
+    );
     let sls = r.sls.unwrap();
     assert_rel(sls.e1 + sls.e2, r.shear_modulus_affine, 1e-14, "E1+E2");
     let json = serde_json::to_string(&r).unwrap();
