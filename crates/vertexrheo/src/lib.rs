@@ -20,3 +20,4 @@ pub mod solvers;
 pub mod tiling;
 pub mod tissue;
 pub mod topology;
+pub mod theory;
