@@ -31,6 +31,9 @@ enum Commands {
     Relax(cmd::relax::RelaxArgs),
     /// Print measurements of a tissue as JSON.
     Measure(cmd::measure::MeasureArgs),
+    /// Closed-form predictions for the hexagonal tiling (p_c, affine and
+    /// relaxed moduli, alpha, bulk modulus), optionally pre-deformed.
+    Theory(cmd::theory::TheoryArgs),
     /// Fit viscoelastic models (SLS, Burgers, generalised Maxwell,
     /// fractional) to a moduli CSV.
     Fit(cmd::fit::FitArgs),
@@ -63,6 +66,7 @@ fn main() -> ExitCode {
         Commands::Tissue(c) => cmd::tissue::run(c),
         Commands::Relax(a) => cmd::relax::run(a),
         Commands::Measure(a) => cmd::measure::run(a),
+        Commands::Theory(a) => cmd::theory::run(a),
         Commands::Fit(a) => cmd::fit::run(a),
         Commands::Slopes(a) => cmd::slopes::run(a),
     };

@@ -169,3 +169,30 @@ fn run_without_arguments_prints_measurements() {
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["measurements"]["cells"], 240);
 }
+
+#[test]
+fn theory_prints_closed_forms() {
+    let (code, out, err) = run(&["theory", "--p0", "3.6"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    for key in [
+        "p_c",
+        "shear_modulus_affine",
+        "alpha",
+        "e2_quasistatic",
+        "bulk_modulus",
+    ] {
+        assert!(v[key].is_number(), "missing {key}");
+    }
+    let pc = (8.0 * 3f64.sqrt()).sqrt();
+    assert!((v["p_c"].as_f64().unwrap() - pc).abs() < 1e-14);
+    let (code, out, err) = run(&["theory", "--p0", "3.6", "--predeform", "biaxial:1.05"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!((v["p_c"].as_f64().unwrap() - 1.05 * pc).abs() < 1e-12);
+    assert_one_line_error(&["theory", "--p0", "-2"], "p0");
+    assert_one_line_error(
+        &["theory", "--p0", "3.6", "--predeform", "biaxial:0"],
+        "must be positive",
+    );
+}

@@ -5,4 +5,5 @@ pub mod measure;
 pub mod relax;
 pub mod run;
 pub mod slopes;
+pub mod theory;
 pub mod tissue;

@@ -1,0 +1,40 @@
+//! `vertexrheo theory --p0 P [--predeform KIND:A]`: closed forms.
+
+use crate::output::{emit, json};
+use clap::Args;
+use std::path::PathBuf;
+use vertexrheo::geometry::Predeformation;
+use vertexrheo::model::ModelParams;
+use vertexrheo::theory::theory_report;
+
+/// Options of `theory`.
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct TheoryArgs {
+    /// Target shape index p0.
+    #[arg(long)]
+    pub p0: f64,
+    /// Pre-deformation uniaxial:A, biaxial:A or pure-shear:A; p_c and the
+    /// affine shear modulus are then those of the pre-deformed tiling.
+    #[arg(long, value_parser = Predeformation::parse)]
+    pub predeform: Option<Predeformation>,
+    /// Perimeter modulus Gamma in K A0 (default 1/(2 sqrt 3)).
+    #[arg(long)]
+    pub gamma: Option<f64>,
+    /// Area modulus K (default 1).
+    #[arg(long, default_value_t = 1.0)]
+    pub k: f64,
+    /// Preferred area A0 (default 1).
+    #[arg(long, default_value_t = 1.0)]
+    pub a0: f64,
+    /// Output file (JSON to stdout if absent).
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+}
+
+/// Print the closed forms.
+pub fn run(a: &TheoryArgs) -> anyhow::Result<()> {
+    let gamma = a.gamma.unwrap_or(ModelParams::default().gamma);
+    let report = theory_report(a.p0, gamma, a.k, a.a0, a.predeform)?;
+    emit(a.output.as_deref(), &json(&report)?)
+}
