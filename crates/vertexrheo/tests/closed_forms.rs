@@ -5,7 +5,7 @@
 mod common;
 use common::*;
 use vertexrheo::geometry::{Predeformation, StrainMode};
-use vertexrheo::model::{affine_modulus, hessian, ModelParams};
+use vertexrheo::model::{affine_modulus, ModelParams};
 use vertexrheo::theory::{self, HexParams};
 use vertexrheo::tiling::{hexagonal, stress_free_scale, HexOptions};
 
@@ -89,25 +89,13 @@ fn stress_free_rescaling_matches_alpha() {
     }
 }
 
-fn lowest_nontrivial(t: &vertexrheo::tissue::Tissue) -> f64 {
-    let ev = hessian(t)
-        .to_dense()
-        .self_adjoint_eigenvalues(faer::Side::Lower)
-        .unwrap();
-    let mut by_mag = ev.clone();
-    by_mag.sort_by(|a, b| a.abs().partial_cmp(&b.abs()).unwrap());
-    let mut rest = by_mag[2..].to_vec();
-    rest.sort_by(|a, b| a.partial_cmp(b).unwrap());
-    rest[0]
-}
-
 #[test]
 fn biaxial_transition_matches_hessian_stability() {
     for a in [0.95, 1.05] {
         let pre = Predeformation::Biaxial(a);
         let pc = theory::p_c_predeformed(&pre).unwrap();
-        assert!(lowest_nontrivial(&tiling(pc - 0.02, Some(pre), false)) > 1e-6);
-        assert!(lowest_nontrivial(&tiling(pc + 0.02, Some(pre), false)) < -1e-6);
+        assert!(lowest_nontrivial_eigenvalue(&tiling(pc - 0.02, Some(pre), false)) > 1e-6);
+        assert!(lowest_nontrivial_eigenvalue(&tiling(pc + 0.02, Some(pre), false)) < -1e-6);
     }
 }
 

@@ -3,19 +3,9 @@
 
 mod common;
 use common::*;
-use vertexrheo::model::hessian;
 
 fn lowest_nontrivial(p0: f64) -> f64 {
-    let t = hex(5, p0, 0.0, 0);
-    let h = hessian(&t).to_dense();
-    let ev = h.self_adjoint_eigenvalues(faer::Side::Lower).unwrap();
-    // the two smallest in magnitude are the rigid translations
-    let mut by_mag: Vec<f64> = ev.clone();
-    by_mag.sort_by(|a, b| a.abs().partial_cmp(&b.abs()).unwrap());
-    assert!(by_mag[0].abs() < 1e-10 && by_mag[1].abs() < 1e-10);
-    let mut rest: Vec<f64> = by_mag[2..].to_vec();
-    rest.sort_by(|a, b| a.partial_cmp(b).unwrap());
-    rest[0]
+    lowest_nontrivial_eigenvalue(&hex(5, p0, 0.0, 0))
 }
 
 #[test]

@@ -36,3 +36,18 @@ pub fn energy_displaced(t: &Tissue, dof: usize, h: f64) -> f64 {
 pub fn rel_err(a: f64, b: f64, floor: f64) -> f64 {
     (a - b).abs() / b.abs().max(floor)
 }
+
+/// The lowest Hessian eigenvalue after removing the two rigid translations
+/// (the two eigenvalues smallest in magnitude, which must vanish).
+pub fn lowest_nontrivial_eigenvalue(t: &Tissue) -> f64 {
+    let ev = vertexrheo::model::hessian(t)
+        .to_dense()
+        .self_adjoint_eigenvalues(faer::Side::Lower)
+        .unwrap();
+    let mut by_mag = ev.clone();
+    by_mag.sort_by(|a, b| a.abs().partial_cmp(&b.abs()).unwrap());
+    assert!(by_mag[0].abs() < 1e-10 && by_mag[1].abs() < 1e-10);
+    let mut rest = by_mag[2..].to_vec();
+    rest.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    rest[0]
+}
