@@ -17,6 +17,7 @@ pub mod io;
 pub mod measure;
 pub mod model;
 pub mod solvers;
+pub mod study;
 pub mod theory;
 pub mod tiling;
 pub mod tissue;

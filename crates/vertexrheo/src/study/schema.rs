@@ -1,0 +1,356 @@
+//! The study file (TOML): what to compute, and which figures to draw.
+//!
+//! ```toml
+//! name = "quickstart"                  # results go to results/<name>/
+//! description = "hexagonal solid and fluid"
+//!
+//! [frequencies]                        # log-spaced, K A0/gamma
+//! min = 1e-5
+//! max = 1e3
+//! points = 40
+//!
+//! [[tissues]]                          # a family of tissues
+//! name = "hex"
+//! kind = "hex"                         # "hex" or "disordered"
+//! nx = 15                              # hex: cells per row
+//! p0 = [3.6, 3.8]
+//! perturb = 1.5e-4                     # hex: Gaussian vertex perturbation (sqrt(A0))
+//! seeds = [1, 2, 3]                    # perturbation / disordered seeds
+//! predeform = ["uniaxial:0.95"]        # optional list of pre-deformations
+//! stress_free = false                  # hex: rescale by alpha
+//! relax = true                         # FIRE (with T1s for disordered) before probing
+//! # disordered: cells = 200, box = 15.0, exclusion = 0.53
+//!
+//! [analysis]
+//! modes = ["shear", "bulk"]
+//! method = "linear"                    # or "time" (the paper's protocol)
+//!
+//! [[plots]]
+//! kind = "moduli"                      # see PlotKind
+//! tissues = ["hex"]
+//! mode = "shear"
+//! ```
+//! Unknown keys and bad values are rejected with line and column.
+
+use crate::geometry::{Predeformation, StrainMode};
+use serde::{Deserialize, Serialize};
+
+/// A whole study.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Study {
+    /// Name; results are written to `results/<name>/`.
+    pub name: String,
+    /// Free text shown in the report.
+    #[serde(default)]
+    pub description: String,
+    /// Frequency grid.
+    #[serde(default)]
+    pub frequencies: FrequencyGrid,
+    /// Tissue families.
+    pub tissues: Vec<TissueFamily>,
+    /// What to compute on each tissue.
+    #[serde(default)]
+    pub analysis: Analysis,
+    /// Figures.
+    #[serde(default)]
+    pub plots: Vec<PlotSpec>,
+}
+
+/// Log-spaced angular frequencies.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FrequencyGrid {
+    /// Lowest frequency (`K A0/gamma`, default 1e-5).
+    pub min: f64,
+    /// Highest frequency (default 1e3).
+    pub max: f64,
+    /// Number of points (default 40).
+    pub points: usize,
+}
+
+impl Default for FrequencyGrid {
+    fn default() -> Self {
+        FrequencyGrid {
+            min: 1e-5,
+            max: 1e3,
+            points: 40,
+        }
+    }
+}
+
+/// Kind of tiling.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TilingKind {
+    /// Regular hexagonal tiling.
+    Hex,
+    /// Random sequential addition + periodic Voronoi.
+    Disordered,
+}
+
+fn default_seeds() -> Vec<u64> {
+    vec![0]
+}
+
+/// A family of tissues: the product of its `p0`, `seeds` and `predeform`
+/// lists.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TissueFamily {
+    /// Label used in file names, plots and the report (letters, digits, `-`, `_`).
+    pub name: String,
+    /// Tiling kind.
+    pub kind: TilingKind,
+    /// Target shape indices.
+    pub p0: Vec<f64>,
+    /// Seeds (hex perturbation or disordered seed points).
+    #[serde(default = "default_seeds")]
+    pub seeds: Vec<u64>,
+    /// Pre-deformations (`uniaxial:A`, `biaxial:A`, `pure-shear:A`); none if empty.
+    #[serde(default)]
+    pub predeform: Vec<String>,
+    /// Hex: cells per row (default 15).
+    #[serde(default)]
+    pub nx: Option<usize>,
+    /// Hex: standard deviation of the vertex perturbation (default 0).
+    #[serde(default)]
+    pub perturb: Option<f64>,
+    /// Hex: rescale to zero residual pressure (default false).
+    #[serde(default)]
+    pub stress_free: bool,
+    /// Disordered: number of cells (default 200).
+    #[serde(default)]
+    pub cells: Option<usize>,
+    /// Disordered: box side in input units (default 15).
+    #[serde(default, rename = "box")]
+    pub side: Option<f64>,
+    /// Disordered: RSA exclusion distance (default 0.5 L/sqrt(N)).
+    #[serde(default)]
+    pub exclusion: Option<f64>,
+    /// Relax with FIRE before probing (default: true for disordered and
+    /// perturbed tilings, false for exact hexagonal ones).
+    #[serde(default)]
+    pub relax: Option<bool>,
+    /// Perimeter modulus `Gamma` (default 1/(2 sqrt 3)).
+    #[serde(default)]
+    pub gamma: Option<f64>,
+}
+
+/// Probing method.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Method {
+    /// Exact frequency-domain linear response from the Hessian.
+    Linear,
+    /// The paper's time-domain oscillatory protocol.
+    Time,
+}
+
+/// What to compute on each tissue.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Analysis {
+    /// Strain modes (default shear and bulk).
+    pub modes: Vec<StrainMode>,
+    /// Method (default linear).
+    pub method: Method,
+    /// Model fitted in the solid phase, per mode name (default shear: sls,
+    /// bulk: spring).
+    pub fit_solid: ModeModels,
+    /// Model fitted in the fluid phase (default shear: burgers, bulk: sls).
+    pub fit_fluid: ModeModels,
+}
+
+impl Default for Analysis {
+    fn default() -> Self {
+        Analysis {
+            modes: vec![StrainMode::Shear, StrainMode::Bulk],
+            method: Method::Linear,
+            fit_solid: ModeModels {
+                shear: "sls".into(),
+                bulk: "spring".into(),
+            },
+            fit_fluid: ModeModels {
+                shear: "burgers".into(),
+                bulk: "sls".into(),
+            },
+        }
+    }
+}
+
+/// A model name per strain mode: any `fit --model` name, `spring` (a
+/// frequency-independent modulus) or `none`.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModeModels {
+    /// For shear.
+    pub shear: String,
+    /// For bulk.
+    pub bulk: String,
+}
+
+impl ModeModels {
+    /// The model for `mode`.
+    pub fn get(&self, mode: StrainMode) -> &str {
+        match mode {
+            StrainMode::Shear => &self.shear,
+            StrainMode::Bulk => &self.bulk,
+        }
+    }
+}
+
+/// Kinds of figures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PlotKind {
+    /// Ensemble-mean G', G'' against frequency, one curve per p0, fits dashed.
+    Moduli,
+    /// Every member's G', G'' (raw data).
+    ModuliRaw,
+    /// The collapse: `omega tau1` against `G/E1` from the fits.
+    Collapse,
+    /// Fitted spring constants against p0, closed forms dashed.
+    Springs,
+    /// Fitted dashpot constants against p0.
+    Dashpots,
+    /// Timescales `eta/E` against p0.
+    Timescales,
+    /// Fraction of fluid members against p0.
+    FluidFraction,
+    /// Cumulative density of states.
+    Dos,
+}
+
+/// One figure.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlotSpec {
+    /// Kind of figure.
+    pub kind: PlotKind,
+    /// File stem (default `<kind>-<tissues>-<mode>`).
+    #[serde(default)]
+    pub name: Option<String>,
+    /// Tissue families shown (default all).
+    #[serde(default)]
+    pub tissues: Vec<String>,
+    /// Strain mode (default shear).
+    #[serde(default)]
+    pub mode: Option<StrainMode>,
+    /// Caption for the report.
+    #[serde(default)]
+    pub caption: String,
+}
+
+/// Errors in a study file.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum StudyError {
+    /// TOML syntax or schema error (the message has line and column).
+    #[error("{path}: {message}")]
+    Parse {
+        /// File.
+        path: String,
+        /// Message.
+        message: String,
+    },
+    /// A value that parses but is not allowed.
+    #[error("{path}: {message}")]
+    Invalid {
+        /// File.
+        path: String,
+        /// Message.
+        message: String,
+    },
+}
+
+impl Study {
+    /// Parse and validate a study from TOML text.
+    pub fn from_toml(text: &str, path: &str) -> Result<Self, StudyError> {
+        let study: Study = toml::from_str(text).map_err(|e| StudyError::Parse {
+            path: path.into(),
+            message: e.to_string().trim().replace('\n', " "),
+        })?;
+        study.validate().map_err(|message| StudyError::Invalid {
+            path: path.into(),
+            message,
+        })?;
+        Ok(study)
+    }
+
+    fn validate(&self) -> Result<(), String> {
+        let ok_name = |s: &str| {
+            !s.is_empty()
+                && s.chars()
+                    .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_' || c == '.')
+        };
+        if !ok_name(&self.name) {
+            return Err(format!(
+                "study name '{}' must be letters, digits, '-', '_' or '.'",
+                self.name
+            ));
+        }
+        let f = &self.frequencies;
+        if !(f.min > 0.0 && f.max >= f.min && f.min.is_finite() && f.max.is_finite()) {
+            return Err(format!(
+                "frequencies: need 0 < min <= max, got min = {}, max = {}",
+                f.min, f.max
+            ));
+        }
+        if f.points == 0 {
+            return Err("frequencies: points must be >= 1".into());
+        }
+        if self.tissues.is_empty() {
+            return Err("no [[tissues]] given".into());
+        }
+        let mut names = std::collections::HashSet::new();
+        for t in &self.tissues {
+            if !ok_name(&t.name) {
+                return Err(format!(
+                    "tissue name '{}' must be letters, digits, '-', '_' or '.'",
+                    t.name
+                ));
+            }
+            if !names.insert(&t.name) {
+                return Err(format!("tissue name '{}' used twice", t.name));
+            }
+            if t.p0.is_empty() {
+                return Err(format!("tissues '{}': p0 list is empty", t.name));
+            }
+            if let Some(p) = t.p0.iter().find(|p| !(p.is_finite() && **p > 0.0)) {
+                return Err(format!("tissues '{}': p0 = {p} must be > 0", t.name));
+            }
+            if t.seeds.is_empty() {
+                return Err(format!("tissues '{}': seeds list is empty", t.name));
+            }
+            for pd in &t.predeform {
+                Predeformation::parse(pd).map_err(|e| format!("tissues '{}': {e}", t.name))?;
+            }
+            let hex_only = t.nx.is_some() || t.perturb.is_some() || t.stress_free;
+            let dis_only = t.cells.is_some() || t.side.is_some() || t.exclusion.is_some();
+            match t.kind {
+                TilingKind::Hex if dis_only => {
+                    return Err(format!(
+                        "tissues '{}': cells/box/exclusion are for disordered tilings",
+                        t.name
+                    ))
+                }
+                TilingKind::Disordered if hex_only => {
+                    return Err(format!(
+                        "tissues '{}': nx/perturb/stress_free are for hexagonal tilings",
+                        t.name
+                    ))
+                }
+                _ => {}
+            }
+        }
+        if self.analysis.modes.is_empty() {
+            return Err("analysis: modes list is empty".into());
+        }
+        for p in &self.plots {
+            if let Some(bad) = p.tissues.iter().find(|n| !names.contains(n)) {
+                return Err(format!("plots: unknown tissue family '{bad}'"));
+            }
+        }
+        Ok(())
+    }
+}

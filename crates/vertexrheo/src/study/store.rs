@@ -1,0 +1,80 @@
+//! The results directory of a study: every finished tissue and point is
+//! one JSON file written atomically, so a killed run loses at most the
+//! points in progress, and a rerun skips what is there.
+//!
+//! Layout of `results/<study>/`: `study.toml` (the study file itself),
+//! `tissues/<tissue>.json`, `points/<point>.json`, then the merged outputs
+//! `data/`, `figures/` and `report.md`.
+
+use crate::io::{write_atomic, IoError};
+use serde::{de::DeserializeOwned, Serialize};
+use std::path::{Path, PathBuf};
+
+/// A study's results directory.
+#[derive(Debug, Clone)]
+pub struct Store {
+    root: PathBuf,
+}
+
+impl Store {
+    /// Open (creating the folders) `root`.
+    pub fn open(root: &Path) -> Result<Self, IoError> {
+        for sub in ["", "tissues", "points", "data", "figures"] {
+            let d = root.join(sub);
+            std::fs::create_dir_all(&d).map_err(|source| IoError::Io {
+                path: d.display().to_string(),
+                source,
+            })?;
+        }
+        Ok(Store {
+            root: root.to_path_buf(),
+        })
+    }
+
+    /// Root folder.
+    pub fn root(&self) -> &Path {
+        &self.root
+    }
+
+    /// Path of an item in a sub-folder.
+    pub fn path(&self, sub: &str, name: &str) -> PathBuf {
+        self.root.join(sub).join(name)
+    }
+
+    /// Read a JSON item if present and valid; `None` if absent.
+    pub fn load<T: DeserializeOwned>(&self, sub: &str, id: &str) -> Result<Option<T>, IoError> {
+        let p = self.path(sub, &format!("{id}.json"));
+        match std::fs::read_to_string(&p) {
+            Ok(text) => serde_json::from_str(&text)
+                .map(Some)
+                .map_err(|e| IoError::Parse {
+                    path: p.display().to_string(),
+                    message: format!("corrupt result file (delete it to recompute): {e}"),
+                }),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
+            Err(source) => Err(IoError::Io {
+                path: p.display().to_string(),
+                source,
+            }),
+        }
+    }
+
+    /// Write a JSON item atomically.
+    pub fn save<T: Serialize>(&self, sub: &str, id: &str, value: &T) -> Result<(), IoError> {
+        let mut text = serde_json::to_string_pretty(value).expect("results serialise");
+        text.push('\n');
+        write_atomic(&self.path(sub, &format!("{id}.json")), text.as_bytes())
+    }
+
+    /// Write a text file atomically (relative path under the root).
+    pub fn write_text(&self, rel: &str, text: &str) -> Result<(), IoError> {
+        let p = self.root.join(rel);
+        if let Some(parent) = p.parent() {
+            std::fs::create_dir_all(parent).map_err(|source| IoError::Io {
+                path: parent.display().to_string(),
+                source,
+            })?;
+        }
+        write_atomic(&p, text.as_bytes())
+    }
+}
