@@ -16,6 +16,7 @@ pub mod io;
 pub mod measure;
 pub mod model;
 pub mod solvers;
+pub mod t1;
 pub mod tiling;
 pub mod tissue;
 pub mod topology;

@@ -5,9 +5,18 @@
 //! unit `K A0^{3/2}` (mean over cells), must fall below `ftol` (default
 //! 1e-12, the paper's relative accuracy). Hitting the iteration limit is an
 //! error, never a silently unconverged state.
+//!
+//! T1 transitions are off by default (`FireParams::t1 = None`, the original
+//! behaviour). With `t1 = Some(T1Params)`, a [`crate::t1::t1_sweep`] runs
+//! every `t1.every` iterations and always before convergence is accepted;
+//! when it changes the topology, the FIRE velocities, time step and mixing
+//! are reset (the old velocities belong to the old configuration). Every
+//! T1 candidate (performed or skipped) is passed to
+//! [`FireObserver::t1_events`] and counted in the [`FireReport`].
 
 use crate::geometry::Vec2;
 use crate::model::{energy_and_forces, Workspace};
+use crate::t1::{t1_sweep, T1Event, T1Params};
 use crate::tissue::Tissue;
 use serde::{Deserialize, Serialize};
 use std::ops::ControlFlow;
@@ -38,6 +47,9 @@ pub struct FireParams {
     pub f_alpha: f64,
     /// Iteration limit (default 2 000 000).
     pub max_iter: usize,
+    /// T1 transitions during the minimisation (default `None`: topology
+    /// fixed). See the module documentation.
+    pub t1: Option<T1Params>,
 }
 
 impl Default for FireParams {
@@ -53,6 +65,7 @@ impl Default for FireParams {
             alpha_start: 0.1,
             f_alpha: 0.99,
             max_iter: 2_000_000,
+            t1: None,
         }
     }
 }
@@ -87,6 +100,10 @@ pub trait FireObserver {
     fn observe(&mut self, _tissue: &Tissue, _status: &FireStatus) -> ControlFlow<()> {
         ControlFlow::Continue(())
     }
+
+    /// Called after every T1 sweep that found candidates, with the FIRE
+    /// iteration and the candidates' outcomes (`time` = iteration).
+    fn t1_events(&mut self, _iteration: usize, _events: &[T1Event]) {}
 }
 
 /// The observer that does nothing.
@@ -105,6 +122,12 @@ pub struct FireReport {
     pub max_force: f64,
     /// Final relative energy change over the last 100 iterations.
     pub relative_energy_change: f64,
+    /// T1 transitions carried out (0 when T1s are off).
+    #[serde(default)]
+    pub t1_transitions: usize,
+    /// T1 candidates skipped (would-be 2-gons, inversions, non-three-fold).
+    #[serde(default)]
+    pub t1_skipped: usize,
 }
 
 /// Failures of the minimiser.
@@ -145,6 +168,9 @@ impl FireParams {
                 return Err(FireError::BadParams(format!("{name} = {v} must be > 0")));
             }
         }
+        if let Some(t1) = &self.t1 {
+            t1.validate().map_err(FireError::BadParams)?;
+        }
         Ok(())
     }
 }
@@ -182,11 +208,36 @@ pub fn minimize(
     let mut alpha = params.alpha_start;
     let mut n_pos = 0usize;
     let mut history = std::collections::VecDeque::with_capacity(101);
+    let (mut n_t1, mut n_skip) = (0usize, 0usize);
     for it in 0..=params.max_iter {
-        let e = energy_and_forces(tissue, &mut ws, &mut f);
-        let fmax = max_norm(&f) / unit;
+        let mut e = energy_and_forces(tissue, &mut ws, &mut f);
+        let mut fmax = max_norm(&f) / unit;
         if !(e.is_finite() && fmax.is_finite()) {
             return Err(FireError::NonFinite(it));
+        }
+        if let Some(t1) = &params.t1 {
+            if it % t1.every == 0 || fmax <= params.ftol {
+                let mut events = t1_sweep(tissue, t1);
+                if !events.is_empty() {
+                    events.iter_mut().for_each(|ev| ev.time = it as f64);
+                    observer.t1_events(it, &events);
+                    let done = events.iter().filter(|ev| ev.performed()).count();
+                    n_t1 += done;
+                    n_skip += events.len() - done;
+                    if done > 0 {
+                        v.iter_mut().for_each(|vi| *vi = [0.0; 2]);
+                        dt = params.dt_start;
+                        alpha = params.alpha_start;
+                        n_pos = 0;
+                        history.clear();
+                        e = energy_and_forces(tissue, &mut ws, &mut f);
+                        fmax = max_norm(&f) / unit;
+                        if !(e.is_finite() && fmax.is_finite()) {
+                            return Err(FireError::NonFinite(it));
+                        }
+                    }
+                }
+            }
         }
         if history.len() == 101 {
             history.pop_front();
@@ -213,6 +264,8 @@ pub fn minimize(
                 energy: e,
                 max_force: fmax,
                 relative_energy_change: rel_de,
+                t1_transitions: n_t1,
+                t1_skipped: n_skip,
             });
         }
         if it == params.max_iter {

@@ -199,9 +199,8 @@ pub fn periodic_voronoi(seeds_frac: &[Vec2], side: f64) -> Result<Voronoi, Voron
         }
         let tri: Key = [label[ids[0]], label[ids[1]], label[ids[2]]];
         let key = canonical(&tri);
-        if !keys.contains_key(&key) {
-            let id = vertices.len() as u32;
-            keys.insert(key, id);
+        if let std::collections::hash_map::Entry::Vacant(slot) = keys.entry(key) {
+            slot.insert(vertices.len() as u32);
             let w = [c[0].floor(), c[1].floor()];
             vertices.push([c[0] - w[0], c[1] - w[1]]);
             // store the seeds relative to the wrapped vertex

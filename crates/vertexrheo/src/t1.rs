@@ -1,0 +1,353 @@
+//! T1 transitions (neighbour exchanges).
+//!
+//! # Rule
+//!
+//! A junction `a -> b` shorter than [`T1Params::threshold`] (default
+//! `0.01 sqrt(A0)`) between cells `C1` (traversing `a -> b`) and `C2`
+//! (traversing `b -> a`) is replaced by a junction rotated by 90 degrees
+//! about its midpoint, of length `new_length_factor * threshold` (default
+//! factor 1.5, so the new junction starts 50 % above the threshold: a
+//! freshly created junction is never itself a T1 candidate, and it flips
+//! back only if the mechanics drives it below the threshold again). After
+//! the transition `C1` and `C2` are no longer neighbours and the other two
+//! cells at the junction's ends, `C3` (at `a`) and `C4` (at `b`), are.
+//! Vertex `a` keeps its index and moves to the `C1` side, `b` to the `C2`
+//! side.
+//!
+//! Across periodic boundaries nothing special happens: both new vertex
+//! positions are computed in the frame of `a`'s stored image, and every
+//! corner of `a` and `b` in the four cells gets the image shift of that frame
+//! as seen from its cell (cells holding `b` but not `a` use `b`'s corner
+//! shift minus the junction's relative image).
+//!
+//! # Safety checks (the T1 is skipped and reported, never half applied)
+//!
+//! * `C1` or `C2` has only three sides (it would become a 2-gon):
+//!   [`T1Outcome::SkippedTwoGon`];
+//! * `a` or `b` is not three-fold, or the four cells are not distinct
+//!   (tiny periodic systems): [`T1Outcome::SkippedNotThreeFold`];
+//! * after the move one of the four cells has non-positive area or is not a
+//!   simple polygon: [`T1Outcome::SkippedInverted`] (the tissue is restored).
+//!
+//! [`t1_sweep`] scans all junction lengths in one pass over the corner array
+//! (no allocation when nothing is short), so it is cheap to call often.
+
+use crate::geometry::{cross, sub, Vec2};
+use crate::tissue::Tissue;
+use crate::topology::{Corner, Junction};
+use serde::{Deserialize, Serialize};
+
+/// Parameters of the T1 rule (TOML table `[fire.t1]` when used in FIRE).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct T1Params {
+    /// Junctions shorter than this (in `sqrt(A0)`) are flipped (default 0.01).
+    pub threshold: f64,
+    /// Length of the new junction in units of `threshold` (default 1.5; must
+    /// be > 1 so that a new junction is not immediately a candidate again).
+    pub new_length_factor: f64,
+    /// In FIRE: run a T1 sweep every this many iterations (default 10), and
+    /// always before accepting convergence.
+    pub every: usize,
+}
+
+impl Default for T1Params {
+    fn default() -> Self {
+        T1Params {
+            threshold: 0.01,
+            new_length_factor: 1.5,
+            every: 10,
+        }
+    }
+}
+
+impl T1Params {
+    /// Validate: `threshold > 0`, `new_length_factor > 1`, `every >= 1`.
+    pub fn validate(&self) -> Result<(), String> {
+        if !(self.threshold.is_finite() && self.threshold > 0.0) {
+            return Err(format!("T1 threshold {} must be > 0", self.threshold));
+        }
+        if !(self.new_length_factor.is_finite() && self.new_length_factor > 1.0) {
+            return Err(format!(
+                "T1 new_length_factor {} must be > 1",
+                self.new_length_factor
+            ));
+        }
+        if self.every == 0 {
+            return Err("T1 check interval `every` must be >= 1".into());
+        }
+        Ok(())
+    }
+
+    /// Length given to a new junction, in `sqrt(A0)`.
+    pub fn new_length(&self) -> f64 {
+        self.threshold * self.new_length_factor
+    }
+}
+
+/// What happened to a T1 candidate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum T1Outcome {
+    /// The neighbour exchange was carried out.
+    Performed,
+    /// Skipped: `C1` or `C2` would drop below three sides.
+    SkippedTwoGon,
+    /// Skipped: a vertex is not three-fold or the cells are not distinct.
+    SkippedNotThreeFold,
+    /// Skipped: a cell would be inverted or self-intersecting.
+    SkippedInverted,
+}
+
+/// A T1 candidate and its outcome.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct T1Event {
+    /// The two vertices of the junction (indices are kept by the T1).
+    pub vertices: [u32; 2],
+    /// `[C1, C2, C3, C4]`: `C1`, `C2` shared the old junction (and lose
+    /// contact), `C3`, `C4` share the new one. `C3 = C4 = u32::MAX` when the
+    /// candidate was skipped before they were identified.
+    pub cells: [u32; 4],
+    /// Junction length before, in `sqrt(A0)`.
+    pub old_length: f64,
+    /// Junction length after (equal to `old_length` if skipped).
+    pub new_length: f64,
+    /// What happened.
+    pub outcome: T1Outcome,
+    /// Caller's clock: FIRE iteration or simulation time (set by the caller;
+    /// `0` from [`t1_sweep`]).
+    pub time: f64,
+}
+
+impl T1Event {
+    /// True if the T1 was carried out.
+    pub fn performed(&self) -> bool {
+        self.outcome == T1Outcome::Performed
+    }
+}
+
+fn loop_index(loop_: &[Corner], v: u32) -> Option<usize> {
+    loop_.iter().position(|c| c.vertex == v)
+}
+
+fn cell_polygon(t: &Tissue, loop_: &[Corner]) -> Vec<Vec2> {
+    loop_.iter().map(|&c| t.corner_position(c)).collect()
+}
+
+fn signed_area(q: &[Vec2]) -> f64 {
+    let m = q.len();
+    (0..m).map(|k| cross(q[k], q[(k + 1) % m])).sum::<f64>() * 0.5
+}
+
+fn segments_cross(p1: Vec2, p2: Vec2, q1: Vec2, q2: Vec2) -> bool {
+    let d1 = cross(sub(p2, p1), sub(q1, p1));
+    let d2 = cross(sub(p2, p1), sub(q2, p1));
+    let d3 = cross(sub(q2, q1), sub(p1, q1));
+    let d4 = cross(sub(q2, q1), sub(p2, q1));
+    ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0))
+        && ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0))
+}
+
+/// Positive area and no two non-adjacent edges crossing.
+fn is_simple_ccw(q: &[Vec2]) -> bool {
+    let m = q.len();
+    if signed_area(q) <= 0.0 {
+        return false;
+    }
+    for i in 0..m {
+        for j in i + 2..m {
+            if i == 0 && j == m - 1 {
+                continue;
+            }
+            if segments_cross(q[i], q[(i + 1) % m], q[j], q[(j + 1) % m]) {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// Carry out (or refuse) a T1 on junction `j` (as listed by
+/// [`crate::topology::Topology::junctions`]: `cells[0]` traverses `a -> b`),
+/// giving the new junction length `new_length` (in `sqrt(A0)`). On any skip
+/// the tissue is unchanged.
+pub fn t1_transition(t: &mut Tissue, j: &Junction, new_length: f64) -> T1Event {
+    let (a, b) = (j.a, j.b);
+    let [c1, c2] = j.cells;
+    let mut ev = T1Event {
+        vertices: [a, b],
+        cells: [c1, c2, u32::MAX, u32::MAX],
+        old_length: 0.0,
+        new_length: 0.0,
+        outcome: T1Outcome::SkippedNotThreeFold,
+        time: 0.0,
+    };
+    let topo = &t.topology;
+    let l1 = topo.cell(c1 as usize).to_vec();
+    let l2 = topo.cell(c2 as usize).to_vec();
+    // positions of a and b in C1
+    let (Some(ia1), Some(ib2)) = (loop_index(&l1, a), loop_index(&l2, b)) else {
+        return ev;
+    };
+    let ib1 = (ia1 + 1) % l1.len();
+    let ia2 = (ib2 + 1) % l2.len();
+    if l1[ib1].vertex != b || l2[ia2].vertex != a || c1 == c2 {
+        return ev;
+    }
+    let pa = t.corner_position(l1[ia1]);
+    let pb = t.corner_position(l1[ib1]);
+    let d = sub(pb, pa);
+    let len = d[0].hypot(d[1]);
+    ev.old_length = len;
+    ev.new_length = len;
+    if l1.len() <= 3 || l2.len() <= 3 {
+        ev.outcome = T1Outcome::SkippedTwoGon;
+        return ev;
+    }
+    // the third cells at a and at b: C3 holds the edge a -> p (p = next of a
+    // in C3 equals prev of a in C1), C4 holds the edge q -> b.
+    let mut c3 = None;
+    let mut c4 = None;
+    let mut count_a = 0;
+    let mut count_b = 0;
+    for (ci, cell) in topo.cells().enumerate() {
+        for (k, c) in cell.iter().enumerate() {
+            if c.vertex == a {
+                count_a += 1;
+                if ci as u32 != c1 && ci as u32 != c2 {
+                    c3 = Some((ci, k));
+                }
+            }
+            if c.vertex == b {
+                count_b += 1;
+                if ci as u32 != c1 && ci as u32 != c2 {
+                    c4 = Some((ci, k));
+                }
+            }
+        }
+    }
+    let (Some((c3, ia3)), Some((c4, ib4))) = (c3, c4) else {
+        return ev;
+    };
+    if count_a != 3 || count_b != 3 || c3 == c4 {
+        return ev;
+    }
+    ev.cells = [c1, c2, c3 as u32, c4 as u32];
+    let l3 = topo.cell(c3).to_vec();
+    let l4 = topo.cell(c4).to_vec();
+    // relative image of b seen from a
+    let delta = [
+        l1[ib1].shift[0] - l1[ia1].shift[0],
+        l1[ib1].shift[1] - l1[ia1].shift[1],
+    ];
+    // new positions in the frame of a's stored image
+    let ra = t.positions[a as usize];
+    let rb_in_a = [ra[0] + d[0], ra[1] + d[1]];
+    let mid = [0.5 * (ra[0] + rb_in_a[0]), 0.5 * (ra[1] + rb_in_a[1])];
+    let (ux, uy) = if len > 0.0 {
+        (d[0] / len, d[1] / len)
+    } else {
+        (1.0, 0.0)
+    };
+    let nl = [-uy, ux]; // left normal: towards C1
+    let h = 0.5 * new_length;
+    let rx = [mid[0] + h * nl[0], mid[1] + h * nl[1]];
+    let ry = [mid[0] - h * nl[0], mid[1] - h * nl[1]];
+    let fa = |s: [i32; 2]| s; // frame shift of a cell holding a
+    let fb = |s: [i32; 2]| [s[0] - delta[0], s[1] - delta[1]];
+    // C1: ... p, a, b, q ... -> ... p, a, q ...
+    let mut n1 = l1.clone();
+    n1.remove(ib1);
+    // C2: ... q', b, a, p' ... -> ... q', b, p' ... (b in a's frame)
+    let f2 = fa(l2[ia2].shift);
+    let mut n2 = l2.clone();
+    n2[ib2] = Corner::new(b, f2);
+    n2.remove(ia2);
+    // C3: ... p', a, p ... -> ... p', b, a, p ...
+    let f3 = fa(l3[ia3].shift);
+    let mut n3 = l3.clone();
+    n3[ia3] = Corner::new(a, f3);
+    n3.insert(ia3, Corner::new(b, f3));
+    // C4: ... q, b, q' ... -> ... q, a, b, q' ...
+    let f4 = fb(l4[ib4].shift);
+    let mut n4 = l4.clone();
+    n4[ib4] = Corner::new(b, f4);
+    n4.insert(ib4, Corner::new(a, f4));
+    let saved = (t.positions[a as usize], t.positions[b as usize]);
+    t.positions[a as usize] = rx;
+    t.positions[b as usize] = ry;
+    let ok = [&n1, &n2, &n3, &n4]
+        .iter()
+        .all(|l| is_simple_ccw(&cell_polygon(t, l)));
+    let replaced = ok
+        && t.topology
+            .replace_cells(
+                &[(c1 as usize, n1), (c2 as usize, n2), (c3, n3), (c4, n4)],
+                t.topology.n_vertices(),
+            )
+            .is_ok();
+    if !replaced {
+        t.positions[a as usize] = saved.0;
+        t.positions[b as usize] = saved.1;
+        ev.outcome = T1Outcome::SkippedInverted;
+        return ev;
+    }
+    ev.new_length = new_length;
+    ev.outcome = T1Outcome::Performed;
+    ev
+}
+
+/// Short junctions: `(cell, k)` of corner `k` starting an edge shorter than
+/// `threshold`, listed once per junction (from the cell traversing it with
+/// the smaller start vertex). One pass over the corners, no allocation
+/// unless something is short.
+fn short_edges(t: &Tissue, threshold: f64) -> Vec<(u32, u32)> {
+    let th2 = threshold * threshold;
+    let mut out = Vec::new();
+    for c in 0..t.n_cells() {
+        let cell = t.topology.cell(c);
+        let m = cell.len();
+        for k in 0..m {
+            let (p, q) = (cell[k], cell[(k + 1) % m]);
+            if p.vertex > q.vertex {
+                continue;
+            }
+            let d = sub(t.corner_position(q), t.corner_position(p));
+            if d[0] * d[0] + d[1] * d[1] < th2 {
+                out.push((p.vertex, q.vertex));
+            }
+        }
+    }
+    out
+}
+
+/// Flip every junction shorter than `params.threshold`, one at a time (each
+/// candidate is re-checked against the current topology, since an earlier
+/// T1 may have changed it). Returns all candidates with their outcomes
+/// (performed and skipped). When no junction is short this is one pass over
+/// the corners and allocates nothing.
+pub fn t1_sweep(t: &mut Tissue, params: &T1Params) -> Vec<T1Event> {
+    let cands = short_edges(t, params.threshold);
+    if cands.is_empty() {
+        return Vec::new();
+    }
+    let mut events = Vec::new();
+    for (a, b) in cands {
+        // find the junction a-b in the current topology, if still short
+        let js = t.topology.junctions();
+        let Some(j) = js.into_iter().find(|j| {
+            ((j.a, j.b) == (a, b) || (j.a, j.b) == (b, a)) && {
+                let cell = t.topology.cell(j.cells[0] as usize);
+                let k = loop_index(cell, j.a).expect("junction vertex in its cell");
+                let p = t.corner_position(cell[k]);
+                let q = t.corner_position(cell[(k + 1) % cell.len()]);
+                let d = sub(q, p);
+                d[0] * d[0] + d[1] * d[1] < params.threshold * params.threshold
+            }
+        }) else {
+            continue;
+        };
+        events.push(t1_transition(t, &j, params.new_length()));
+    }
+    events
+}
