@@ -15,6 +15,7 @@ pub mod geometry;
 pub mod io;
 pub mod measure;
 pub mod model;
+pub mod render;
 pub mod solvers;
 pub mod t1;
 pub mod tiling;
