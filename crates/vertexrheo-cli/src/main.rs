@@ -31,6 +31,8 @@ enum Commands {
     Relax(cmd::relax::RelaxArgs),
     /// Print measurements of a tissue as JSON.
     Measure(cmd::measure::MeasureArgs),
+    /// Render a tissue as SVG, PNG or VTK PolyData (by output extension).
+    Render(cmd::render::RenderArgs),
 }
 
 fn main() -> ExitCode {
@@ -58,6 +60,7 @@ fn main() -> ExitCode {
         Commands::Tissue(c) => cmd::tissue::run(c),
         Commands::Relax(a) => cmd::relax::run(a),
         Commands::Measure(a) => cmd::measure::run(a),
+        Commands::Render(a) => cmd::render::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

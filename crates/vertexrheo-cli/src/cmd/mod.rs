@@ -2,5 +2,6 @@
 
 pub mod measure;
 pub mod relax;
+pub mod render;
 pub mod run;
 pub mod tissue;

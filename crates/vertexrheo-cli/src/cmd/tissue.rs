@@ -1,4 +1,4 @@
-//! `vertexrheo tissue hex ...`
+//! `vertexrheo tissue hex ...`, `vertexrheo tissue disordered ...`
 
 use crate::output::{command_line, emit};
 use anyhow::Context;
@@ -8,13 +8,93 @@ use vertexrheo::geometry::Predeformation;
 use vertexrheo::io::{tissue_to_json, Provenance};
 use vertexrheo::model::ModelParams;
 use vertexrheo::solvers::{fire, FireParams};
-use vertexrheo::tiling::{hexagonal, HexOptions};
+use vertexrheo::t1::T1Params;
+use vertexrheo::tiling::{disordered, hexagonal, DisorderedOptions, HexOptions};
 
 /// Tiling generators.
 #[derive(Debug, Subcommand)]
 pub enum TissueCommand {
     /// Regular hexagonal tiling (Nx cells per row, Nx+1 rows for odd Nx).
     Hex(HexArgs),
+    /// Disordered tiling as in the paper: random sequential addition of N
+    /// seeds in an L x L periodic box, periodic Voronoi, A0 = L^2/N; the
+    /// file is in units of sqrt(A0) (box side sqrt(N)).
+    Disordered(DisorderedArgs),
+}
+
+/// Options of `tissue disordered`.
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct DisorderedArgs {
+    /// Number of cells N (>= 3).
+    #[arg(long, default_value_t = 200)]
+    pub cells: usize,
+    /// Box side L in input units (A0 = L^2/N).
+    #[arg(long = "box", default_value_t = 15.0)]
+    pub side: f64,
+    /// Seed of the random sequential addition (ChaCha8).
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Target shape index p0 = P0/sqrt(A0).
+    #[arg(long, default_value_t = 3.6)]
+    pub p0: f64,
+    /// Perimeter modulus Gamma in K A0 (default 1/(2 sqrt 3)).
+    #[arg(long)]
+    pub gamma: Option<f64>,
+    /// RSA exclusion distance in input units (default 0.5 L/sqrt(N)).
+    #[arg(long)]
+    pub exclusion: Option<f64>,
+    /// Limit on rejected RSA candidates.
+    #[arg(long, default_value_t = 1_000_000)]
+    pub max_attempts: u64,
+    /// Relax with FIRE and T1 transitions (to max force 1e-12) after building.
+    #[arg(long)]
+    pub relax: bool,
+    /// T1 threshold in sqrt(A0) used with --relax.
+    #[arg(long, default_value_t = 0.01)]
+    pub t1_threshold: f64,
+    /// Output file (JSON to stdout if absent).
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+}
+
+fn run_disordered(a: &DisorderedArgs) -> anyhow::Result<()> {
+    let mut model = ModelParams::default().with_p0(a.p0);
+    if let Some(g) = a.gamma {
+        model.gamma = g;
+    }
+    let opts = DisorderedOptions {
+        cells: a.cells,
+        side: a.side,
+        exclusion: a.exclusion,
+        max_attempts: a.max_attempts,
+        seed: a.seed,
+        model,
+    };
+    let mut t = disordered(&opts).context("cannot build the disordered tiling")?;
+    let mut options = serde_json::to_value(&opts)?;
+    options["exclusion_distance"] = serde_json::json!(opts.exclusion_distance());
+    options["a0_input_units"] = serde_json::json!(a.side * a.side / a.cells as f64);
+    if a.relax {
+        let params = FireParams {
+            t1: Some(T1Params {
+                threshold: a.t1_threshold,
+                ..T1Params::default()
+            }),
+            ..FireParams::default()
+        };
+        let report = fire::minimize(&params, &mut t, &mut ()).context("relaxation failed")?;
+        options["relax"] = serde_json::to_value(&report)?;
+        options["t1"] = serde_json::to_value(params.t1)?;
+    }
+    let prov = Provenance {
+        generator: "disordered".into(),
+        command: command_line(),
+        seed: Some(a.seed),
+        version: env!("CARGO_PKG_VERSION").into(),
+        options,
+    };
+    emit(a.output.as_deref(), &tissue_to_json(&t, &prov))
 }
 
 /// Options of `tissue hex`.
@@ -53,6 +133,7 @@ pub struct HexArgs {
 /// Run a tissue generator.
 pub fn run(c: &TissueCommand) -> anyhow::Result<()> {
     match c {
+        TissueCommand::Disordered(a) => run_disordered(a),
         TissueCommand::Hex(a) => {
             let mut model = ModelParams::default().with_p0(a.p0);
             if let Some(g) = a.gamma {

@@ -1,0 +1,148 @@
+//! End-to-end tests of `tissue disordered` and `render`.
+
+use std::process::Command;
+
+fn run(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_vertexrheo"))
+        .args(args)
+        .output()
+        .expect("binary runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn assert_one_line_error(args: &[&str], expected: &str) {
+    let (code, stdout, stderr) = run(args);
+    assert!(
+        code != 0 && code != 101,
+        "exit {code} for {args:?}: {stderr}"
+    );
+    assert_eq!(
+        stderr.trim_end().lines().count(),
+        1,
+        "not one line: {stderr}"
+    );
+    assert!(
+        stderr.contains(expected),
+        "{args:?}: '{stderr}' lacks '{expected}'"
+    );
+    assert!(!stderr.contains("panicked"));
+    assert!(stdout.is_empty());
+}
+
+#[test]
+fn disordered_relax_render_pipeline() {
+    let dir = tempfile::tempdir().unwrap();
+    let t = dir.path().join("t.json");
+    let ts = t.to_str().unwrap();
+    let (code, _, err) = run(&[
+        "tissue",
+        "disordered",
+        "--cells",
+        "40",
+        "--box",
+        "6.7",
+        "--seed",
+        "4",
+        "--p0",
+        "3.8",
+        "--relax",
+        "-o",
+        ts,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&t).unwrap()).unwrap();
+    assert_eq!(v["provenance"]["generator"], "disordered");
+    let relax = &v["provenance"]["options"]["relax"];
+    assert_eq!(relax["termination"], "converged");
+    assert!(relax["max_force"].as_f64().unwrap() <= 1e-12);
+    assert!(relax["t1_transitions"].as_u64().is_some());
+    // measurement of the written file works
+    let (code, out, err) = run(&["measure", ts]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("cells") || out.contains("area"), "{out}");
+    for ext in ["svg", "png", "vtp"] {
+        let o = dir.path().join(format!("t.{ext}"));
+        let (code, _, err) = run(&["render", ts, "-o", o.to_str().unwrap()]);
+        assert_eq!(code, 0, "{err}");
+        assert!(std::fs::metadata(&o).unwrap().len() > 100);
+    }
+    let png = std::fs::read(dir.path().join("t.png")).unwrap();
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+}
+
+#[test]
+fn disordered_defaults_are_the_papers() {
+    let (code, out, err) = run(&["tissue", "disordered"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let o = &v["provenance"]["options"];
+    assert_eq!(o["cells"], 200);
+    assert_eq!(o["side"], 15.0);
+    assert_eq!(o["a0_input_units"], 1.125);
+    assert!((o["exclusion_distance"].as_f64().unwrap() - 0.5 * 15.0 / 200f64.sqrt()).abs() < 1e-12);
+}
+
+#[test]
+fn bad_options_are_one_line_errors() {
+    assert_one_line_error(
+        &["tissue", "disordered", "--cells", "2"],
+        "at least 3 cells",
+    );
+    assert_one_line_error(
+        &["tissue", "disordered", "--box", "0"],
+        "must be finite and > 0",
+    );
+    assert_one_line_error(
+        &["tissue", "disordered", "--box", "-3"],
+        "must be finite and > 0",
+    );
+    assert_one_line_error(
+        &[
+            "tissue",
+            "disordered",
+            "--exclusion",
+            "1.2",
+            "--max-attempts",
+            "5000",
+        ],
+        "random sequential addition placed only",
+    );
+    assert_one_line_error(
+        &["tissue", "disordered", "--exclusion", "-1"],
+        "exclusion distance",
+    );
+    assert_one_line_error(&["tissue", "disordered", "--p0", "-1"], "p0");
+    assert_one_line_error(&["tissue", "disordered", "--cells", "x"], "invalid value");
+    let dir = tempfile::tempdir().unwrap();
+    let t = dir.path().join("t.json");
+    let (code, _, _) = run(&[
+        "tissue",
+        "disordered",
+        "--cells",
+        "20",
+        "--box",
+        "5",
+        "-o",
+        t.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0);
+    let ts = t.to_str().unwrap();
+    let bmp = dir.path().join("t.bmp");
+    assert_one_line_error(
+        &["render", ts, "-o", bmp.to_str().unwrap()],
+        "unknown image format",
+    );
+    let svg = dir.path().join("t.svg");
+    assert_one_line_error(
+        &["render", ts, "-o", svg.to_str().unwrap(), "--scale", "0"],
+        "scale",
+    );
+    assert_one_line_error(
+        &["render", "/nonexistent/t.json", "-o", svg.to_str().unwrap()],
+        "nonexistent",
+    );
+}
