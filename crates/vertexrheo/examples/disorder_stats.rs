@@ -6,7 +6,29 @@
 use std::time::Instant;
 use vertexrheo::model::ModelParams;
 use vertexrheo::solvers::{fire, FireParams};
-use vertexrheo::t1::T1Params;
+use vertexrheo::t1::{T1Event, T1Outcome, T1Params};
+
+/// Counts T1 outcomes; skipped candidates are counted once per junction.
+#[derive(Default)]
+struct Count {
+    performed: usize,
+    skipped: std::collections::BTreeMap<String, std::collections::BTreeSet<[u32; 2]>>,
+}
+
+impl fire::FireObserver for Count {
+    fn t1_events(&mut self, _iteration: usize, events: &[T1Event]) {
+        for e in events {
+            if e.outcome == T1Outcome::Performed {
+                self.performed += 1;
+            } else {
+                self.skipped
+                    .entry(format!("{:?}", e.outcome))
+                    .or_default()
+                    .insert(e.vertices);
+            }
+        }
+    }
+}
 use vertexrheo::tiling::{disordered, DisorderedOptions};
 
 fn main() {
@@ -39,13 +61,19 @@ fn main() {
             ..FireParams::default()
         };
         let t1 = Instant::now();
-        let r = fire::minimize(&params, &mut t, &mut ());
+        let mut count = Count::default();
+        let r = fire::minimize(&params, &mut t, &mut count);
+        let skipped: Vec<String> = count
+            .skipped
+            .iter()
+            .map(|(k, v)| format!("{k}: {} junctions", v.len()))
+            .collect();
         let relax = t1.elapsed().as_secs_f64();
         let hs: Vec<String> = (3..=10).map(|k| format!("{k}:{}", hist[k])).collect();
         match r {
             Ok(r) => println!(
-                "seed {seed}: sides [{}] build {:.3}s | FIRE {} it, {} T1 ({} skipped), E = {:.6e}, fmax = {:.1e}, {:.2}s",
-                hs.join(" "), build, r.iterations, r.t1_transitions, r.t1_skipped, r.energy, r.max_force, relax
+                "seed {seed}: sides [{}] build {:.3}s | FIRE {} it, {} T1 ({} skipped candidates: {}), E = {:.6e}, fmax = {:.1e}, {:.3}s",
+                hs.join(" "), build, r.iterations, r.t1_transitions, r.t1_skipped, skipped.join(", "), r.energy, r.max_force, relax
             ),
             Err(e) => println!("seed {seed}: sides [{}] FIRE failed: {e} ({relax:.2}s)", hs.join(" ")),
         }

@@ -12,7 +12,11 @@
 //! the transition `C1` and `C2` are no longer neighbours and the other two
 //! cells at the junction's ends, `C3` (at `a`) and `C4` (at `b`), are.
 //! Vertex `a` keeps its index and moves to the `C1` side, `b` to the `C2`
-//! side.
+//! side. If the perpendicular placement would leave one of the four cells
+//! non-simple (this happens when the junction's neighbourhood is strongly
+//! asymmetric), the new junction is instead oriented along the line from the
+//! mean of the two outer vertices of `C2` to the mean of those of `C1`
+//! (same length, same midpoint); only if that fails too is the T1 skipped.
 //!
 //! Across periodic boundaries nothing special happens: both new vertex
 //! positions are computed in the frame of `a`'s stored image, and every
@@ -251,8 +255,6 @@ pub fn t1_transition(t: &mut Tissue, j: &Junction, new_length: f64) -> T1Event {
     };
     let nl = [-uy, ux]; // left normal: towards C1
     let h = 0.5 * new_length;
-    let rx = [mid[0] + h * nl[0], mid[1] + h * nl[1]];
-    let ry = [mid[0] - h * nl[0], mid[1] - h * nl[1]];
     let fa = |s: [i32; 2]| s; // frame shift of a cell holding a
     let fb = |s: [i32; 2]| [s[0] - delta[0], s[1] - delta[1]];
     // C1: ... p, a, b, q ... -> ... p, a, q ...
@@ -273,12 +275,40 @@ pub fn t1_transition(t: &mut Tissue, j: &Junction, new_length: f64) -> T1Event {
     let mut n4 = l4.clone();
     n4[ib4] = Corner::new(b, f4);
     n4.insert(ib4, Corner::new(a, f4));
+    // fallback orientation: from the outer vertices of C2 (p', q') towards
+    // those of C1 (p, q), all in a's frame
+    let in_a = |c: Corner, cell_shift: [i32; 2]| {
+        let p = t.corner_position(c);
+        let o = t.pbox.image(cell_shift);
+        [p[0] - o[0], p[1] - o[1]]
+    };
+    let m1 = l1.len();
+    let m2 = l2.len();
+    let p1 = in_a(l1[(ia1 + m1 - 1) % m1], l1[ia1].shift);
+    let q1 = in_a(l1[(ib1 + 1) % m1], l1[ia1].shift);
+    let p2 = in_a(l2[(ia2 + 1) % m2], l2[ia2].shift);
+    let q2 = in_a(l2[(ib2 + m2 - 1) % m2], l2[ia2].shift);
+    let alt = [
+        0.5 * (p1[0] + q1[0] - p2[0] - q2[0]),
+        0.5 * (p1[1] + q1[1] - p2[1] - q2[1]),
+    ];
+    let alt_len = alt[0].hypot(alt[1]);
+    let mut dirs = vec![nl];
+    if alt_len > 0.0 {
+        dirs.push([alt[0] / alt_len, alt[1] / alt_len]);
+    }
     let saved = (t.positions[a as usize], t.positions[b as usize]);
-    t.positions[a as usize] = rx;
-    t.positions[b as usize] = ry;
-    let ok = [&n1, &n2, &n3, &n4]
-        .iter()
-        .all(|l| is_simple_ccw(&cell_polygon(t, l)));
+    let mut ok = false;
+    for n in dirs {
+        t.positions[a as usize] = [mid[0] + h * n[0], mid[1] + h * n[1]];
+        t.positions[b as usize] = [mid[0] - h * n[0], mid[1] - h * n[1]];
+        ok = [&n1, &n2, &n3, &n4]
+            .iter()
+            .all(|l| is_simple_ccw(&cell_polygon(t, l)));
+        if ok {
+            break;
+        }
+    }
     let replaced = ok
         && t.topology
             .replace_cells(

@@ -125,7 +125,9 @@ pub struct FireReport {
     /// T1 transitions carried out (0 when T1s are off).
     #[serde(default)]
     pub t1_transitions: usize,
-    /// T1 candidates skipped (would-be 2-gons, inversions, non-three-fold).
+    /// T1 candidates skipped (would-be 2-gons, inversions, non-three-fold),
+    /// counted at every sweep in which they are found (a junction that stays
+    /// short and unflippable is counted once per sweep).
     #[serde(default)]
     pub t1_skipped: usize,
 }

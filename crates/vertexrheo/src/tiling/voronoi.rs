@@ -8,7 +8,7 @@
 //!   box of side `L` (Cartesian `x = L u`). A uniform scaling does not change
 //!   a Delaunay triangulation, so the triangulation is built in fractional
 //!   coordinates. Seed coordinates must be dyadic rationals `k / 2^32` (the
-//!   random sequential addition of [`super::disordered`] draws them so): then
+//!   random sequential addition of [`mod@super::disordered`] draws them so): then
 //!   every image `u + n` is an *exact* floating-point translate and spade's
 //!   exact (adaptive-precision) predicates decide every image of a
 //!   configuration in the same way. This is what makes the periodic
