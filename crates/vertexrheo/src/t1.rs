@@ -6,9 +6,17 @@
 //! `0.01 sqrt(A0)`) between cells `C1` (traversing `a -> b`) and `C2`
 //! (traversing `b -> a`) is replaced by a junction rotated by 90 degrees
 //! about its midpoint, of length `new_length_factor * threshold` (default
-//! factor 1.5, so the new junction starts 50 % above the threshold: a
+//! factor 3, so the new junction starts at three times the threshold: a
 //! freshly created junction is never itself a T1 candidate, and it flips
-//! back only if the mechanics drives it below the threshold again). After
+//! back only if the mechanics drives it below the threshold again; with the
+//! smaller margin 1.5, FIRE at p0 = 3.95 flip-flopped on 5 of 10 tilings of
+//! 200 cells, with 3 on 1 of 10).
+//!
+//! A junction whose four cells keep exchanging neighbours (a stable
+//! four-fold vertex, which three-fold topology cannot represent) would make
+//! a minimiser cycle for ever; FIRE therefore stops with
+//! [`crate::solvers::FireError::T1Cycling`] once the same four cells have
+//! undergone more than [`T1Params::max_repeats`] T1s. After
 //! the transition `C1` and `C2` are no longer neighbours and the other two
 //! cells at the junction's ends, `C3` (at `a`) and `C4` (at `b`), are.
 //! Vertex `a` keeps its index and moves to the `C1` side, `b` to the `C2`
@@ -53,14 +61,18 @@ pub struct T1Params {
     /// In FIRE: run a T1 sweep every this many iterations (default 10), and
     /// always before accepting convergence.
     pub every: usize,
+    /// In FIRE: largest number of T1s among the same four cells in one
+    /// minimisation before it fails as cycling (default 50).
+    pub max_repeats: usize,
 }
 
 impl Default for T1Params {
     fn default() -> Self {
         T1Params {
             threshold: 0.01,
-            new_length_factor: 1.5,
+            new_length_factor: 3.0,
             every: 10,
+            max_repeats: 50,
         }
     }
 }

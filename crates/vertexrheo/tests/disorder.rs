@@ -195,7 +195,7 @@ fn fire_counts_and_logs_t1s_and_is_unchanged_without_them() {
     assert_eq!(r.t1_skipped, log.0.len() - done);
     assert!(done > 0, "a fresh Voronoi tiling has short junctions");
     for e in log.0.iter().filter(|e| e.performed()) {
-        assert!(e.old_length < 0.01 && e.new_length == 0.015);
+        assert!(e.old_length < 0.01 && e.new_length == 0.03);
         assert!(e.cells.iter().all(|&c| (c as usize) < t.n_cells()));
     }
     // without T1s the topology never changes (a raw Voronoi tiling would
@@ -367,5 +367,32 @@ proptest! {
                 prop_assert_eq!(&t, &before);
             }
         }
+    }
+}
+
+/// A tiling whose FIRE relaxation at p0 = 3.95 keeps flipping the same
+/// junction (a stable four-fold vertex) fails with a clear error instead of
+/// running to the iteration limit.
+#[test]
+fn t1_cycling_is_reported() {
+    let mut t = disordered(&DisorderedOptions {
+        seed: 5,
+        model: ModelParams::default().with_p0(3.95),
+        ..Default::default()
+    })
+    .unwrap();
+    let params = FireParams {
+        t1: Some(T1Params {
+            max_repeats: 3,
+            ..T1Params::default()
+        }),
+        ..FireParams::default()
+    };
+    match fire::minimize(&params, &mut t, &mut ()) {
+        Err(fire::FireError::T1Cycling { count, cells, .. }) => {
+            assert_eq!(count, 4);
+            assert!(cells.windows(2).all(|w| w[0] < w[1]));
+        }
+        other => panic!("expected T1Cycling, got {other:?}"),
     }
 }

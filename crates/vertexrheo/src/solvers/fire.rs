@@ -151,6 +151,17 @@ pub enum FireError {
     /// Invalid parameters.
     #[error("invalid FIRE parameter: {0}")]
     BadParams(String),
+    /// The same four cells keep exchanging neighbours (a stable four-fold
+    /// vertex): the minimisation would never converge.
+    #[error("T1 cycling: cells {cells:?} exchanged neighbours {count} times by iteration {iteration} (a stable four-fold vertex?)")]
+    T1Cycling {
+        /// The four cells (sorted).
+        cells: [u32; 4],
+        /// T1s among them so far.
+        count: usize,
+        /// Iteration.
+        iteration: usize,
+    },
 }
 
 impl FireParams {
@@ -211,6 +222,7 @@ pub fn minimize(
     let mut n_pos = 0usize;
     let mut history = std::collections::VecDeque::with_capacity(101);
     let (mut n_t1, mut n_skip) = (0usize, 0usize);
+    let mut repeats: std::collections::HashMap<[u32; 4], usize> = Default::default();
     for it in 0..=params.max_iter {
         let mut e = energy_and_forces(tissue, &mut ws, &mut f);
         let mut fmax = max_norm(&f) / unit;
@@ -226,6 +238,19 @@ pub fn minimize(
                     let done = events.iter().filter(|ev| ev.performed()).count();
                     n_t1 += done;
                     n_skip += events.len() - done;
+                    for ev in events.iter().filter(|ev| ev.performed()) {
+                        let mut cells = ev.cells;
+                        cells.sort_unstable();
+                        let count = repeats.entry(cells).or_default();
+                        *count += 1;
+                        if *count > t1.max_repeats {
+                            return Err(FireError::T1Cycling {
+                                cells,
+                                count: *count,
+                                iteration: it,
+                            });
+                        }
+                    }
                     if done > 0 {
                         v.iter_mut().for_each(|vi| *vi = [0.0; 2]);
                         dt = params.dt_start;
