@@ -15,6 +15,7 @@ pub mod geometry;
 pub mod io;
 pub mod measure;
 pub mod model;
+pub mod rheology;
 pub mod solvers;
 pub mod tiling;
 pub mod tissue;

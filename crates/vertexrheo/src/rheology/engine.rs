@@ -1,0 +1,195 @@
+//! The time-stepping engine of the oscillatory protocol.
+//!
+//! # Protocol (paper, Model and Methods)
+//!
+//! Every time step first applies the affine increment
+//! `F(e_{n+1}) F(e_n)^{-1}` to box and vertices, then makes one explicit
+//! Euler step `r <- r + (dt/gamma) F(r)` of the overdamped dynamics.
+//!
+//! # Round-off
+//!
+//! At `e0 = 1e-7` the per-step strain increment (`~1e-9`) moves vertices by
+//! amounts close to the resolution of their coordinates (`~1e-15` for
+//! coordinates of order 10), and updating positions in place would
+//! accumulate that error over `1e4`-`1e6` steps. The engine therefore keeps
+//! the state as the exactly known strain `e` plus the small non-affine
+//! displacement `w` in the *reference* frame, `r = F(e) (R + w)`, and never
+//! forms absolute positions: the corner vectors of every cell are computed
+//! as `F(e) (Q_k + w_k - w_0)` from reference corner vectors `Q_k` (of order
+//! one, precomputed once). The Euler step becomes
+//! `w <- w + (dt/gamma) F(e_{n+1})^{-1} f(F(e_{n+1})(R + w))`, which is the
+//! paper's update written in reference coordinates (identical in exact
+//! arithmetic). The reference-state stress is subtracted by the block
+//! transform (a constant drops out over whole cycles), and the stress itself
+//! is evaluated from these well-conditioned corner vectors.
+
+use crate::geometry::{det, inverse, mat_vec, Mat2, StrainMode, Vec2};
+use crate::tissue::Tissue;
+
+/// Oscillatory-strain integrator state (see the module docs).
+#[derive(Debug, Clone)]
+pub struct OscillatoryEngine {
+    mode: StrainMode,
+    offsets: Vec<usize>,
+    vertex: Vec<u32>,
+    q_ref: Vec<Vec2>,
+    k: Vec<f64>,
+    a0: Vec<f64>,
+    gamma: Vec<f64>,
+    p0: Vec<f64>,
+    volume0: f64,
+    w: Vec<Vec2>,
+    strain: f64,
+    forces: Vec<Vec2>,
+    q: Vec<Vec2>,
+    u: Vec<Vec2>,
+}
+
+impl OscillatoryEngine {
+    /// Engine at strain 0 and zero non-affine displacement, with `t` as the
+    /// reference state.
+    pub fn new(t: &Tissue, mode: StrainMode) -> Self {
+        let mut offsets = vec![0usize];
+        let mut vertex = Vec::new();
+        let mut q_ref = Vec::new();
+        let mut max_m = 0;
+        for cs in t.topology.cells() {
+            let r0 = t.corner_position(cs[0]);
+            for &c in cs {
+                let r = t.corner_position(c);
+                vertex.push(c.vertex);
+                q_ref.push([r[0] - r0[0], r[1] - r0[1]]);
+            }
+            max_m = max_m.max(cs.len());
+            offsets.push(vertex.len());
+        }
+        let p = &t.params;
+        OscillatoryEngine {
+            mode,
+            offsets,
+            vertex,
+            q_ref,
+            k: p.k.clone(),
+            a0: p.a0.clone(),
+            gamma: p.gamma.clone(),
+            p0: p.p0.clone(),
+            volume0: t.pbox.area(),
+            w: vec![[0.0; 2]; t.n_vertices()],
+            strain: 0.0,
+            forces: vec![[0.0; 2]; t.n_vertices()],
+            q: vec![[0.0; 2]; max_m],
+            u: vec![[0.0; 2]; max_m],
+        }
+    }
+
+    /// Current strain.
+    pub fn strain(&self) -> f64 {
+        self.strain
+    }
+
+    /// Non-affine displacement of every vertex in the reference frame.
+    pub fn nonaffine(&self) -> &[Vec2] {
+        &self.w
+    }
+
+    /// Number of vertices.
+    pub fn n_vertices(&self) -> usize {
+        self.w.len()
+    }
+
+    /// Apply the affine increment to strain `e_new`, then make one Euler
+    /// step of length `dt` with friction `friction`.
+    pub fn step(&mut self, e_new: f64, dt: f64, friction: f64) {
+        self.strain = e_new;
+        let f = self.mode.gradient(e_new);
+        self.kernel::<false>(&f);
+        let finv = inverse(&f).expect("the strain keeps the box non-degenerate");
+        let c = dt / friction;
+        for (w, fv) in self.w.iter_mut().zip(&self.forces) {
+            let d = mat_vec(&finv, *fv);
+            w[0] += c * d[0];
+            w[1] += c * d[1];
+        }
+    }
+
+    /// Conjugate stress of the mode in the current state (units `K A0`,
+    /// tension positive, the virial `(1/V) dE/d(strain)`).
+    pub fn stress(&mut self) -> f64 {
+        let f = self.mode.gradient(self.strain);
+        let s = self.kernel::<true>(&f);
+        self.mode.conjugate_stress(&s)
+    }
+
+    /// Forces of the current state (after a [`OscillatoryEngine::stress`] or
+    /// at the strain of the last step, before the displacement update).
+    pub fn forces(&self) -> &[Vec2] {
+        &self.forces
+    }
+
+    /// Energy, forces (into `self.forces`) and stress tensor at deformation
+    /// gradient `f` of the state `F (R + w)`.
+    fn kernel<const STRESS: bool>(&mut self, f: &Mat2) -> Mat2 {
+        for fv in self.forces.iter_mut() {
+            *fv = [0.0; 2];
+        }
+        let (mut sxx, mut sxy, mut syy) = (0.0, 0.0, 0.0);
+        for c in 0..self.offsets.len() - 1 {
+            let (lo, hi) = (self.offsets[c], self.offsets[c + 1]);
+            let m = hi - lo;
+            let vs = &self.vertex[lo..hi];
+            let w0 = self.w[vs[0] as usize];
+            let q = &mut self.q[..m];
+            let u = &mut self.u[..m];
+            for k in 0..m {
+                let wk = self.w[vs[k] as usize];
+                let qr = self.q_ref[lo + k];
+                q[k] = mat_vec(f, [qr[0] + (wk[0] - w0[0]), qr[1] + (wk[1] - w0[1])]);
+            }
+            let mut area2 = 0.0;
+            let mut perim = 0.0;
+            let (mut txx, mut txy, mut tyy) = (0.0, 0.0, 0.0);
+            for k in 0..m {
+                let a = q[k];
+                let b = q[if k + 1 == m { 0 } else { k + 1 }];
+                area2 += a[0] * b[1] - a[1] * b[0];
+                let e = [b[0] - a[0], b[1] - a[1]];
+                let l = (e[0] * e[0] + e[1] * e[1]).sqrt();
+                perim += l;
+                let inv = 1.0 / l;
+                u[k] = [e[0] * inv, e[1] * inv];
+                if STRESS {
+                    txx += e[0] * e[0] * inv;
+                    txy += e[0] * e[1] * inv;
+                    tyy += e[1] * e[1] * inv;
+                }
+            }
+            let area = 0.5 * area2;
+            let da = area - self.a0[c];
+            let dp = perim - self.p0[c];
+            let ta = 0.5 * self.k[c] * da;
+            let tp = self.gamma[c] * dp;
+            if STRESS {
+                let pa = self.k[c] * da * area;
+                sxx += pa + tp * txx;
+                syy += pa + tp * tyy;
+                sxy += tp * txy;
+            }
+            let mut prev = m - 1;
+            for k in 0..m {
+                let next = if k + 1 == m { 0 } else { k + 1 };
+                let (qp, qn) = (q[prev], q[next]);
+                let (up, uk) = (u[prev], u[k]);
+                let fv = &mut self.forces[vs[k] as usize];
+                fv[0] -= ta * (qn[1] - qp[1]) + tp * (up[0] - uk[0]);
+                fv[1] -= ta * (qp[0] - qn[0]) + tp * (up[1] - uk[1]);
+                prev = k;
+            }
+        }
+        if STRESS {
+            let v = self.volume0 * det(f);
+            [[sxx / v, sxy / v], [sxy / v, syy / v]]
+        } else {
+            [[0.0; 2]; 2]
+        }
+    }
+}

@@ -1,0 +1,166 @@
+//! Exact linear response `G*(omega)` of a force-free tissue, and of the
+//! discrete Euler protocol `G*_dt(omega)`.
+//!
+//! # Continuous time
+//!
+//! `gamma du/dt = -H u + Xi e(t)` with `e = e0 e^{i omega t}` gives
+//! `u = (H + i omega gamma)^{-1} Xi e` and
+//! `G*(omega) = A + dsigma/dr . (H + i omega gamma)^{-1} Xi`.
+//!
+//! # Discrete Euler protocol
+//!
+//! Per step the affine increment to `e_{n+1}` is applied first, then
+//! `r += (dt/gamma) F`; linearised in reference coordinates,
+//! `u_{n+1} = u_n + (dt/gamma)(-H u_n + Xi e_{n+1})`, and the stress is
+//! sampled after the step, `sigma_{n+1} = A e_{n+1} + dsigma/dr . u_{n+1}`.
+//! With `e_n = e0 e^{i omega n dt}` and `u_n = U e^{i omega n dt}`:
+//! `(gamma/dt)(e^{i omega dt} - 1) U + H U = Xi e0 e^{i omega dt}`, so
+//! `G*_dt(omega) = A + e^{i omega dt} dsigma/dr . (H + z I)^{-1} Xi` with
+//! `z = (gamma/dt)(e^{i omega dt} - 1)`, which tends to `G*` as
+//! `dt -> 0` with an `O(omega dt)` error.
+
+use super::sparse::SparseResponse;
+use super::spectrum::{Spectrum, SpectrumOptions};
+use super::{RheologyError, C64};
+use crate::geometry::StrainMode;
+use crate::model::second_derivatives;
+use crate::tissue::Tissue;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// Largest number of degrees of freedom (`2 Nv`) for which
+/// [`LinearMethod::Auto`] uses the dense modal path.
+pub const DENSE_MAX_DOFS: usize = 1200;
+
+/// `(z, prefactor)` of the discrete Euler response:
+/// `z = (gamma/dt)(e^{i omega dt} - 1)`, prefactor `e^{i omega dt}`.
+pub fn discrete_euler_factors(omega: f64, dt: f64, friction: f64) -> (C64, C64) {
+    let (s, c) = (omega * dt).sin_cos();
+    // e^{i x} - 1 = (cos x - 1) + i sin x, with cos x - 1 = -2 sin^2(x/2)
+    let h = (0.5 * omega * dt).sin();
+    let z = C64::new(-2.0 * h * h, s) * (friction / dt);
+    (z, C64::new(c, s))
+}
+
+/// How to evaluate the linear response.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum LinearMethod {
+    /// Dense up to [`DENSE_MAX_DOFS`] degrees of freedom, sparse above.
+    Auto,
+    /// Eigendecomposition once, modal sum per frequency.
+    Dense,
+    /// Sparse complex LU per frequency (symbolic factorisation once).
+    Sparse,
+}
+
+/// Options of a linear sweep.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LinearOptions {
+    /// Evaluation path (default auto).
+    pub method: LinearMethod,
+    /// Friction `gamma` (default 1).
+    pub friction: f64,
+    /// `Some(dt)`: the discrete Euler response `G*_dt`; `None`: continuous.
+    pub dt: Option<f64>,
+    /// Mode-analysis options of the dense path.
+    pub spectrum: SpectrumOptions,
+}
+
+impl Default for LinearOptions {
+    fn default() -> Self {
+        LinearOptions {
+            method: LinearMethod::Auto,
+            friction: 1.0,
+            dt: None,
+            spectrum: SpectrumOptions::default(),
+        }
+    }
+}
+
+/// The modulus at one frequency.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LinearPoint {
+    /// Frequency (`K A0 / gamma`).
+    pub omega: f64,
+    /// `G'` (`K A0`).
+    pub storage: f64,
+    /// `G''` (`K A0`).
+    pub loss: f64,
+}
+
+/// Result of a linear sweep.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LinearSweep {
+    /// Path actually used (dense or sparse).
+    pub method: LinearMethod,
+    /// One point per frequency, in input order.
+    pub points: Vec<LinearPoint>,
+}
+
+/// The path [`LinearMethod::Auto`] picks for `dofs` degrees of freedom.
+pub fn resolve(method: LinearMethod, dofs: usize) -> LinearMethod {
+    match method {
+        LinearMethod::Auto if dofs <= DENSE_MAX_DOFS => LinearMethod::Dense,
+        LinearMethod::Auto => LinearMethod::Sparse,
+        m => m,
+    }
+}
+
+/// `G*(omega)` (or `G*_dt`) of `t` at every frequency. The tissue should be
+/// force-free (see [`super::require_force_free`]).
+pub fn sweep_linear(
+    t: &Tissue,
+    mode: StrainMode,
+    omegas: &[f64],
+    opts: &LinearOptions,
+) -> Result<LinearSweep, RheologyError> {
+    if let Some(dt) = opts.dt {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(RheologyError::BadParameter(format!(
+                "time step {dt} must be finite and > 0"
+            )));
+        }
+    }
+    let sd = second_derivatives(t, mode);
+    let method = resolve(opts.method, sd.hessian.n);
+    let point = |omega: f64, g: C64| LinearPoint {
+        omega,
+        storage: g.re,
+        loss: g.im,
+    };
+    let points = match method {
+        LinearMethod::Sparse => {
+            let solver = SparseResponse::new(&sd, opts.friction)?;
+            omegas
+                .par_iter()
+                .map(|&w| {
+                    let g = match opts.dt {
+                        Some(dt) => solver.modulus_dt(w, dt)?,
+                        None => solver.modulus(w)?,
+                    };
+                    Ok(point(w, g))
+                })
+                .collect::<Result<Vec<_>, RheologyError>>()?
+        }
+        _ => {
+            let so = SpectrumOptions {
+                friction: opts.friction,
+                ..opts.spectrum
+            };
+            let spec = Spectrum::from_second_derivatives(&sd, &so)?;
+            omegas
+                .iter()
+                .map(|&w| {
+                    let g = match opts.dt {
+                        Some(dt) => spec.modulus_dt(w, dt),
+                        None => spec.modulus(w),
+                    };
+                    point(w, g)
+                })
+                .collect()
+        }
+    };
+    Ok(LinearSweep { method, points })
+}

@@ -1,0 +1,157 @@
+//! Linear rheology: oscillatory strain in the time domain, and the exact
+//! linear response from the Hessian.
+//!
+//! # Conventions
+//!
+//! * Strain `e(t)` of a [`StrainMode`]: simple shear `F = [[1, e], [0, 1]]`
+//!   (conjugate stress `sigma_xy`) or biaxial `F = (1 + e) I` (conjugate
+//!   stress `(sigma_xx + sigma_yy)/2`). The substrate follows the affine
+//!   deformation; friction acts on the velocity relative to it.
+//! * Units: moduli in `K A0`, frequency `omega` in `K A0 / gamma`, time in
+//!   `gamma / (K A0)`, friction `gamma` (default 1).
+//! * Complex modulus `G* = G' + i G''` with the stress response to
+//!   `e = e0 sin(omega t)` equal to `e0 (G' sin(omega t) + G'' cos(omega t))`
+//!   = `tau0 sin(omega t + delta)`: `G' = (tau0/e0) cos delta`,
+//!   `G'' = (tau0/e0) sin delta`, and `G'' >= 0` for a dissipative system.
+//!   Equivalently `stress = Re[G* e0 e^{i omega t}]` for `e = Re[e0 e^{i omega t}]`.
+//!   Fourier transforms use `e^{-i omega t}` (see `docs/paper-notes/rheology.md`
+//!   for why the paper's printed `e^{+i omega t}` gives the complex conjugate).
+//!
+//! # Linear response
+//!
+//! With vertices at `r = F(e) (R + u)` (non-affine displacement `u` in the
+//! reference frame), the linearised dynamics is
+//! `gamma du/dt = -H u + Xi e(t)`, and the conjugate stress is
+//! `sigma = sigma_0 + A e + dsigma/dr . u`. Hence
+//! `G*(omega) = A + dsigma/dr . (H + i omega gamma)^{-1} Xi`, which at force
+//! balance (`dsigma/dr = -Xi/(c V)`) is
+//! `A - (1/(c V)) sum_n (Xi . v_n)^2 / (lambda_n + i omega gamma)`.
+
+pub mod blocks;
+pub mod engine;
+pub mod linear;
+pub mod sparse;
+pub mod spectrum;
+pub mod time_domain;
+
+pub use blocks::{BlockEstimate, BlockFourier};
+pub use engine::OscillatoryEngine;
+pub use linear::{
+    discrete_euler_factors, sweep_linear, LinearMethod, LinearOptions, LinearPoint, LinearSweep,
+};
+pub use sparse::SparseResponse;
+pub use spectrum::{Phase, Spectrum, SpectrumOptions};
+pub use time_domain::{oscillate, schedule, Schedule, TimeDomainParams, TimeDomainResult};
+
+use crate::model::{energy_and_forces, Workspace};
+use crate::tissue::Tissue;
+
+/// Complex number type of the frequency-domain results (`faer::c64`).
+pub type C64 = faer::c64;
+
+/// Default force-balance tolerance of the rheology commands: the largest
+/// vertex force must not exceed `1e-9 K A0^{3/2}` (mean `K_C A_C0^{3/2}`
+/// over cells). The linear response assumes `dsigma/dr = -Xi/(c V)`, which
+/// holds to this accuracy, and a residual force `f` drives a drift of
+/// `u ~ H^{-1} f` that must stay well below the strain amplitude `1e-7`.
+pub const FORCE_TOLERANCE: f64 = 1e-9;
+
+/// Errors of the rheology computations.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RheologyError {
+    /// The input is not at force balance.
+    #[error("the tissue is not force-free: max force {max_force:.3e} K A0^(3/2) > {tolerance:.1e}; relax it first with `vertexrheo relax`")]
+    NotForceFree {
+        /// Largest vertex force in units of `K A0^{3/2}`.
+        max_force: f64,
+        /// Tolerance used.
+        tolerance: f64,
+    },
+    /// A parameter is out of range.
+    #[error("{0}")]
+    BadParameter(String),
+    /// The sparse factorisation failed.
+    #[error("sparse LU factorisation failed: {0}")]
+    Factorisation(String),
+    /// The dense eigendecomposition failed.
+    #[error("eigendecomposition failed: {0}")]
+    Eigen(String),
+    /// The dynamics left the linear regime or produced non-finite values.
+    #[error("time-domain integration produced a non-finite stress at cycle {0}")]
+    NonFinite(usize),
+}
+
+/// Force unit `K A0^{3/2}`, averaged over cells.
+pub fn force_unit(t: &Tissue) -> f64 {
+    let p = &t.params;
+    let n = p.len().max(1) as f64;
+    p.k.iter()
+        .zip(&p.a0)
+        .map(|(k, a)| k * a.powf(1.5))
+        .sum::<f64>()
+        / n
+}
+
+/// Largest vertex force in units of `K A0^{3/2}`.
+pub fn max_force(t: &Tissue) -> f64 {
+    let mut f = vec![[0.0; 2]; t.n_vertices()];
+    energy_and_forces(t, &mut Workspace::new(), &mut f);
+    f.iter()
+        .map(|v| (v[0] * v[0] + v[1] * v[1]).sqrt())
+        .fold(0.0, f64::max)
+        / force_unit(t)
+}
+
+/// `Ok(max force)` when the largest vertex force is at most `tolerance`
+/// (units `K A0^{3/2}`), else [`RheologyError::NotForceFree`].
+pub fn require_force_free(t: &Tissue, tolerance: f64) -> Result<f64, RheologyError> {
+    let m = max_force(t);
+    if m <= tolerance {
+        Ok(m)
+    } else {
+        Err(RheologyError::NotForceFree {
+            max_force: m,
+            tolerance,
+        })
+    }
+}
+
+/// `n` log-spaced frequencies from `w_min` to `w_max` inclusive (one point
+/// gives `w_min`).
+pub fn log_frequencies(w_min: f64, w_max: f64, n: usize) -> Result<Vec<f64>, RheologyError> {
+    if !(w_min.is_finite() && w_max.is_finite() && w_min > 0.0 && w_max >= w_min) {
+        return Err(RheologyError::BadParameter(format!(
+            "frequencies need 0 < omega_min <= omega_max (got {w_min}, {w_max})"
+        )));
+    }
+    if n == 0 {
+        return Err(RheologyError::BadParameter(
+            "at least one frequency point is needed".into(),
+        ));
+    }
+    if n == 1 {
+        return Ok(vec![w_min]);
+    }
+    let (a, b) = (w_min.ln(), w_max.ln());
+    Ok((0..n)
+        .map(|k| {
+            if k == n - 1 {
+                w_max
+            } else {
+                (a + (b - a) * k as f64 / (n - 1) as f64).exp()
+            }
+        })
+        .collect())
+}
+
+/// Orthonormal projection removing uniform translations: subtract the mean
+/// x and mean y components of a vector of `2 n_vertices` degrees of freedom
+/// (ordered `x0, y0, x1, y1, ...`).
+pub fn remove_translations(v: &mut [f64]) {
+    let n = (v.len() / 2).max(1) as f64;
+    let mx = v.iter().step_by(2).sum::<f64>() / n;
+    let my = v.iter().skip(1).step_by(2).sum::<f64>() / n;
+    for (i, x) in v.iter_mut().enumerate() {
+        *x -= if i % 2 == 0 { mx } else { my };
+    }
+}

@@ -1,0 +1,355 @@
+//! Normal modes of the Hessian and the exact discrete relaxation spectrum
+//! (SI "Spectrum of the normal modes").
+//!
+//! # Translations
+//!
+//! The two uniform translations are exact null vectors of the Hessian (the
+//! forces of every cell sum to zero for any configuration). They are removed
+//! exactly: the Hessian is restricted to the orthogonal complement of the
+//! translations through an explicit orthonormal (Helmert) basis, applied in
+//! `O(n)` per vector, and only the reduced `(2 Nv - 2)`-dimensional matrix
+//! is diagonalised. `eigenvalues` lists the reduced spectrum plus two exact
+//! zeros for the translations.
+//!
+//! # Zero modes and phase
+//!
+//! A non-trivial eigenvalue is a zero mode when `|lambda| <= tol *
+//! lambda_max` with relative tolerance `tol` (default `1e-8`): eigen-solver
+//! round-off is `~1e-13 lambda_max`, and at a FIRE minimum relaxed to forces
+//! `1e-12` the residual tensions shift exact zero modes by `~1e-12`, while
+//! the softest genuine modes of the tilings studied here are above `1e-6`.
+//! Phase: `fluid` when there are non-trivial zero modes, `unstable` when an
+//! eigenvalue is below `-tol lambda_max` (a saddle, e.g. the regular
+//! hexagon above `p_c`), else `solid`.
+//!
+//! A zero mode with a non-zero coupling `(Xi . v)^2` would make the response
+//! diverge as `1/omega`. The zero-mode space's total coupling
+//! `|P_0 Xi|^2 / |Xi|^2` is reported; when it is below the coupling
+//! tolerance (default `1e-16`, round-off of the eigenvectors and of the
+//! residual forces) the zero modes are dropped from the modal sums,
+//! otherwise they are kept with their actual eigenvalues and
+//! `zero_modes_coupled` is set.
+//!
+//! # Relaxation spectrum
+//!
+//! `G*(omega) = A - sum_n g_n / (1 + i omega tau_n)` with `tau_n =
+//! gamma / lambda_n` (time `gamma/(K A0)`) and weights
+//! `g_n = -(dsigma/dr . v_n)(Xi . v_n) / lambda_n` (`K A0`), which at force
+//! balance is `(Xi . v_n)^2 / (c V lambda_n) >= 0`. The equilibrium
+//! modulus is `G(0) = A - sum_n g_n`.
+
+use super::{RheologyError, C64};
+use crate::geometry::StrainMode;
+use crate::model::{second_derivatives, Hessian, SecondDerivatives};
+use crate::tissue::Tissue;
+use serde::{Deserialize, Serialize};
+
+/// Options of the mode analysis.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SpectrumOptions {
+    /// Zero-mode tolerance relative to the largest eigenvalue (default 1e-8).
+    pub zero_tolerance: f64,
+    /// Largest `|P_0 Xi|^2 / |Xi|^2` for which zero modes count as
+    /// decoupled (default 1e-16).
+    pub coupling_tolerance: f64,
+    /// Friction `gamma` (default 1).
+    pub friction: f64,
+}
+
+impl Default for SpectrumOptions {
+    fn default() -> Self {
+        SpectrumOptions {
+            zero_tolerance: 1e-8,
+            coupling_tolerance: 1e-16,
+            friction: 1.0,
+        }
+    }
+}
+
+/// Mechanical phase read off the spectrum.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Phase {
+    /// No zero modes besides translations, no negative eigenvalues.
+    Solid,
+    /// Non-trivial zero modes.
+    Fluid,
+    /// A negative eigenvalue (saddle point).
+    Unstable,
+}
+
+/// One normal mode (translations excluded).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Mode {
+    /// Eigenvalue `lambda` (`K A0`).
+    pub lambda: f64,
+    /// `Xi . v` (`K A0^{3/2}`).
+    pub xi: f64,
+    /// `dsigma/dr . v` (`K A0 / sqrt(A0)`).
+    pub dsigma: f64,
+    /// Classified as a zero mode.
+    pub zero: bool,
+}
+
+/// Normal-mode analysis of a tissue for one strain mode.
+#[derive(Debug, Clone, Serialize)]
+pub struct Spectrum {
+    /// Strain mode of the couplings.
+    pub mode: StrainMode,
+    /// All `2 Nv` eigenvalues in ascending order (`K A0`), translations as
+    /// exact zeros.
+    pub eigenvalues: Vec<f64>,
+    /// Number of translation modes removed (2).
+    pub translation_modes: usize,
+    /// `max |H t| / max|H_ij|` over the unit translations `t` (round-off check).
+    pub translation_residual: f64,
+    /// Number of non-trivial zero modes.
+    pub zero_modes: usize,
+    /// Absolute zero-mode tolerance `tol * lambda_max` (`K A0`).
+    pub zero_mode_tolerance: f64,
+    /// Relative zero-mode tolerance used.
+    pub zero_mode_relative_tolerance: f64,
+    /// Smallest eigenvalue that is neither a translation nor a zero mode.
+    pub lambda_min_nontrivial: Option<f64>,
+    /// Phase.
+    pub phase: Phase,
+    /// `|P_0 Xi|^2 / |Xi|^2`: coupling of the zero-mode space to the strain
+    /// (0 without zero modes or when `Xi = 0`).
+    pub zero_mode_coupling: f64,
+    /// Whether that coupling exceeds the coupling tolerance (then the
+    /// response diverges as `1/omega`).
+    pub zero_modes_coupled: bool,
+    /// Affine modulus `A` (`K A0`).
+    pub affine_modulus: f64,
+    /// Friction `gamma`.
+    pub friction: f64,
+    /// The modes (translations excluded), ascending in `lambda`.
+    #[serde(skip)]
+    pub modes: Vec<Mode>,
+}
+
+/// Apply `Q^T` of the Helmert basis to a vector of `m` values: `m - 1`
+/// coefficients, orthonormal basis of the complement of `(1, ..., 1)`.
+pub(crate) fn helmert_t(x: &[f64], out: &mut [f64]) {
+    let mut s = 0.0;
+    for k in 1..x.len() {
+        s += x[k - 1];
+        let kf = k as f64;
+        out[k - 1] = (s - kf * x[k]) / (kf * (kf + 1.0)).sqrt();
+    }
+}
+
+/// `Q^T v` for a dof vector `[x0, y0, x1, y1, ...]`: x coefficients, then y.
+fn reduce(v: &[f64]) -> Vec<f64> {
+    let m = v.len() / 2;
+    let xs: Vec<f64> = v.iter().step_by(2).copied().collect();
+    let ys: Vec<f64> = v.iter().skip(1).step_by(2).copied().collect();
+    let mut out = vec![0.0; 2 * (m - 1)];
+    helmert_t(&xs, &mut out[..m - 1]);
+    helmert_t(&ys, &mut out[m - 1..]);
+    out
+}
+
+/// `Q^T H Q` (dense, size `2 Nv - 2`).
+fn reduced_hessian(h: &Hessian) -> faer::Mat<f64> {
+    let n = h.n;
+    let r = n - 2;
+    // M = Q^T H (rows of H Q^T...): column c of H reduced, stored as row c of m1
+    let mut m1 = faer::Mat::<f64>::zeros(n, r);
+    let mut col = vec![0.0; n];
+    for c in 0..n {
+        col.iter_mut().for_each(|x| *x = 0.0);
+        for k in h.col_ptr[c]..h.col_ptr[c + 1] {
+            col[h.row_idx[k]] = h.values[k];
+        }
+        let red = reduce(&col);
+        for (j, v) in red.iter().enumerate() {
+            m1[(c, j)] = *v; // (Q^T H)^T = H Q, row c
+        }
+    }
+    // m1 = H Q (n x r); now Q^T m1
+    let mut out = faer::Mat::<f64>::zeros(r, r);
+    for j in 0..r {
+        for (i, c) in col.iter_mut().enumerate() {
+            *c = m1[(i, j)];
+        }
+        let red = reduce(&col);
+        for (i, v) in red.iter().enumerate() {
+            out[(i, j)] = *v;
+        }
+    }
+    out
+}
+
+impl Spectrum {
+    /// Normal modes of `t` with couplings to strain `mode`.
+    pub fn compute(
+        t: &Tissue,
+        mode: StrainMode,
+        opts: &SpectrumOptions,
+    ) -> Result<Self, RheologyError> {
+        let sd = second_derivatives(t, mode);
+        Self::from_second_derivatives(&sd, opts)
+    }
+
+    /// Normal modes from precomputed second derivatives.
+    pub fn from_second_derivatives(
+        sd: &SecondDerivatives,
+        opts: &SpectrumOptions,
+    ) -> Result<Self, RheologyError> {
+        if !(opts.friction.is_finite() && opts.friction > 0.0) {
+            return Err(RheologyError::BadParameter(format!(
+                "friction {} must be finite and > 0",
+                opts.friction
+            )));
+        }
+        let h = &sd.hessian;
+        if h.n < 4 {
+            return Err(RheologyError::BadParameter(
+                "need at least two vertices".into(),
+            ));
+        }
+        let hmax = h.values.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let mut tres: f64 = 0.0;
+        for a in 0..2 {
+            let tv: Vec<f64> = (0..h.n).map(|i| if i % 2 == a { 1.0 } else { 0.0 }).collect();
+            let ht = h.mul_vec(&tv);
+            tres = tres.max(ht.iter().fold(0.0f64, |m, v| m.max(v.abs())));
+        }
+        let hr = reduced_hessian(h);
+        let evd = hr
+            .self_adjoint_eigen(faer::Side::Lower)
+            .map_err(|e| RheologyError::Eigen(format!("{e:?}")))?;
+        let s = evd.S().column_vector();
+        let u = evd.U();
+        let r = h.n - 2;
+        let xr = reduce(&sd.xi);
+        let dr = reduce(&sd.dsigma_dr);
+        let lambda_max = (0..r).map(|i| s[i].abs()).fold(0.0f64, f64::max);
+        let tol = opts.zero_tolerance * lambda_max;
+        let mut modes = Vec::with_capacity(r);
+        for i in 0..r {
+            let (mut xv, mut dv) = (0.0, 0.0);
+            for k in 0..r {
+                xv += u[(k, i)] * xr[k];
+                dv += u[(k, i)] * dr[k];
+            }
+            modes.push(Mode {
+                lambda: s[i],
+                xi: xv,
+                dsigma: dv,
+                zero: s[i].abs() <= tol,
+            });
+        }
+        modes.sort_by(|a, b| a.lambda.total_cmp(&b.lambda));
+        let zero_modes = modes.iter().filter(|m| m.zero).count();
+        let xi2: f64 = sd.xi.iter().map(|x| x * x).sum();
+        let p0xi: f64 = modes.iter().filter(|m| m.zero).map(|m| m.xi * m.xi).sum();
+        let zero_mode_coupling = if xi2 > 0.0 { p0xi / xi2 } else { 0.0 };
+        let zero_modes_coupled = zero_mode_coupling > opts.coupling_tolerance;
+        let lambda_min_nontrivial = modes.iter().find(|m| !m.zero).map(|m| m.lambda);
+        let phase = if modes.iter().any(|m| m.lambda < -tol) {
+            Phase::Unstable
+        } else if zero_modes > 0 {
+            Phase::Fluid
+        } else {
+            Phase::Solid
+        };
+        let mut eigenvalues: Vec<f64> = modes.iter().map(|m| m.lambda).collect();
+        eigenvalues.extend([0.0, 0.0]);
+        eigenvalues.sort_by(f64::total_cmp);
+        Ok(Spectrum {
+            mode: sd.mode,
+            eigenvalues,
+            translation_modes: 2,
+            translation_residual: if hmax > 0.0 { tres / hmax } else { 0.0 },
+            zero_modes,
+            zero_mode_tolerance: tol,
+            zero_mode_relative_tolerance: opts.zero_tolerance,
+            lambda_min_nontrivial,
+            phase,
+            zero_mode_coupling,
+            zero_modes_coupled,
+            affine_modulus: sd.affine_modulus,
+            friction: opts.friction,
+            modes,
+        })
+    }
+
+    /// Modes entering the response: all but zero modes that are decoupled.
+    fn active(&self) -> impl Iterator<Item = &Mode> + '_ {
+        let keep_zero = self.zero_modes_coupled;
+        self.modes.iter().filter(move |m| keep_zero || !m.zero)
+    }
+
+    /// `A + p sum_n (dsigma.v_n)(Xi.v_n) / (lambda_n + z)`.
+    pub fn response(&self, z: C64, prefactor: C64) -> C64 {
+        let mut sum = C64::new(0.0, 0.0);
+        for m in self.active() {
+            sum += C64::new(m.dsigma * m.xi, 0.0) / (C64::new(m.lambda, 0.0) + z);
+        }
+        C64::new(self.affine_modulus, 0.0) + prefactor * sum
+    }
+
+    /// Continuous-time complex modulus `G*(omega)` (`K A0`).
+    pub fn modulus(&self, omega: f64) -> C64 {
+        self.response(C64::new(0.0, omega * self.friction), C64::new(1.0, 0.0))
+    }
+
+    /// Exact steady-state modulus of the discrete protocol with time step
+    /// `dt` (see [`super::linear::discrete_euler_factors`]).
+    pub fn modulus_dt(&self, omega: f64, dt: f64) -> C64 {
+        let (z, p) = super::linear::discrete_euler_factors(omega, dt, self.friction);
+        self.response(z, p)
+    }
+
+    /// Discrete relaxation spectrum `(tau_n, g_n)` of the modes entering the
+    /// response (zero modes only when coupled; their `tau` is then huge or
+    /// of either sign).
+    pub fn relaxation_spectrum(&self) -> Vec<(f64, f64)> {
+        self.active()
+            .map(|m| (self.friction / m.lambda, -m.dsigma * m.xi / m.lambda))
+            .collect()
+    }
+
+    /// `G*(omega)` rebuilt from the relaxation spectrum,
+    /// `A - sum g_n / (1 + i omega tau_n)`.
+    pub fn modulus_from_relaxation(&self, omega: f64) -> C64 {
+        let mut g = C64::new(self.affine_modulus, 0.0);
+        for (tau, w) in self.relaxation_spectrum() {
+            g -= C64::new(w, 0.0) / C64::new(1.0, omega * tau);
+        }
+        g
+    }
+
+    /// Equilibrium (zero-frequency) modulus `A - sum g_n` (`K A0`);
+    /// meaningless when zero modes are coupled.
+    pub fn equilibrium_modulus(&self) -> f64 {
+        self.affine_modulus
+            - self
+                .relaxation_spectrum()
+                .iter()
+                .map(|(_, w)| w)
+                .sum::<f64>()
+    }
+
+    /// Cumulative density of states `N(omega)`, `omega = sqrt(lambda)`, as
+    /// the fraction of all `2 Nv` modes with eigenfrequency `<= omega`;
+    /// translations and zero modes form the step at `omega = 0` (the first
+    /// point); negative eigenvalues (unstable states) are not counted, so the
+    /// curve then ends below 1.
+    pub fn dos(&self) -> (Vec<f64>, Vec<f64>) {
+        let total = self.eigenvalues.len() as f64;
+        let n0 = self.translation_modes + self.zero_modes;
+        let mut omega = vec![0.0];
+        let mut cum = vec![n0 as f64 / total];
+        let mut count = n0;
+        for m in self.modes.iter().filter(|m| !m.zero && m.lambda > 0.0) {
+            count += 1;
+            omega.push(m.lambda.sqrt());
+            cum.push(count as f64 / total);
+        }
+        (omega, cum)
+    }
+}

@@ -1,0 +1,223 @@
+//! The time-domain oscillatory protocol of the paper: `e(t) = e0 sin(omega t)`,
+//! affine increment then one Euler step per time step, stress sampled 25
+//! times a cycle, block Fourier transform over blocks of 3 cycles until two
+//! successive blocks agree.
+//!
+//! Time step (paper): `dt = 0.00866` for `omega < 29.02`, `0.000866` above
+//! (units `gamma/(K A0)`); here it is lowered slightly so that a period is a
+//! whole number of steps, that number being a multiple of the samples per
+//! cycle (25) and at least 25. Step `n` (1-based) ends at `t_n = n dt` with
+//! strain `e_n = e0 sin(2 pi n / steps_per_cycle)` (phase computed from the
+//! integer step count, so every cycle is sampled at identical phases), and
+//! the stress is sampled after the Euler step.
+//!
+//! The discrete scheme's exact steady-state response is
+//! [`crate::rheology::linear`]'s `G*_dt`; it differs from the continuous
+//! `G*(omega)` by `O(omega dt)`.
+
+use super::blocks::{BlockEstimate, BlockFourier};
+use super::engine::OscillatoryEngine;
+use super::{RheologyError, C64};
+use crate::geometry::StrainMode;
+use crate::tissue::Tissue;
+use serde::{Deserialize, Serialize};
+
+/// Frequency above which the paper uses the smaller time step.
+pub const OMEGA_SMALL_STEP: f64 = 29.02;
+
+/// Parameters of the time-domain protocol.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TimeDomainParams {
+    /// Strain amplitude `e0` (default 1e-7).
+    pub amplitude: f64,
+    /// Largest time step in `gamma/(K A0)`; `None` for the paper's choice
+    /// (0.00866 below `omega = 29.02`, 0.000866 above).
+    pub dt: Option<f64>,
+    /// Friction coefficient `gamma` (default 1).
+    pub friction: f64,
+    /// Stress samples per cycle (default 25).
+    pub samples_per_cycle: usize,
+    /// Cycles per Fourier block (default 3).
+    pub cycles_per_block: usize,
+    /// Steady state: relative change of `G*` between successive blocks at
+    /// most this (default 1e-6).
+    pub rel_tol: f64,
+    /// Largest number of cycles (default 3000); reaching it is reported as
+    /// `converged = false`, never silently.
+    pub max_cycles: usize,
+}
+
+impl Default for TimeDomainParams {
+    fn default() -> Self {
+        TimeDomainParams {
+            amplitude: 1e-7,
+            dt: None,
+            friction: 1.0,
+            samples_per_cycle: 25,
+            cycles_per_block: 3,
+            rel_tol: 1e-6,
+            max_cycles: 3000,
+        }
+    }
+}
+
+/// The time grid of one frequency.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Schedule {
+    /// Time step used (`gamma/(K A0)`).
+    pub dt: f64,
+    /// Steps per cycle (a multiple of the samples per cycle).
+    pub steps_per_cycle: usize,
+    /// Steps between samples.
+    pub steps_per_sample: usize,
+}
+
+/// The time grid for frequency `omega`: the largest `dt <= dt_max` (paper's
+/// default when `dt_max` is `None`) with a whole number of steps per
+/// period that is a multiple of `samples_per_cycle`.
+pub fn schedule(
+    omega: f64,
+    dt_max: Option<f64>,
+    samples_per_cycle: usize,
+) -> Result<Schedule, RheologyError> {
+    if !(omega.is_finite() && omega > 0.0) {
+        return Err(RheologyError::BadParameter(format!(
+            "frequency {omega} must be finite and > 0"
+        )));
+    }
+    if samples_per_cycle == 0 {
+        return Err(RheologyError::BadParameter(
+            "samples per cycle must be >= 1".into(),
+        ));
+    }
+    let dt0 = dt_max.unwrap_or(if omega < OMEGA_SMALL_STEP {
+        0.00866
+    } else {
+        0.000866
+    });
+    if !(dt0.is_finite() && dt0 > 0.0) {
+        return Err(RheologyError::BadParameter(format!(
+            "time step {dt0} must be finite and > 0"
+        )));
+    }
+    let period = 2.0 * std::f64::consts::PI / omega;
+    let per = samples_per_cycle as f64;
+    // small slack so that an exact multiple is not pushed up by round-off
+    let blocks = ((period / dt0) / per * (1.0 - 1e-12)).ceil().max(1.0);
+    if blocks * per > 1e12 {
+        return Err(RheologyError::BadParameter(format!(
+            "omega = {omega} needs {:.1e} steps per cycle",
+            blocks * per
+        )));
+    }
+    let steps_per_sample = blocks as usize;
+    let steps_per_cycle = steps_per_sample * samples_per_cycle;
+    Ok(Schedule {
+        dt: period / steps_per_cycle as f64,
+        steps_per_cycle,
+        steps_per_sample,
+    })
+}
+
+/// Result of the time-domain protocol at one frequency.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TimeDomainResult {
+    /// Frequency `omega` (`K A0 / gamma`).
+    pub omega: f64,
+    /// Storage modulus `G'` of the last block (`K A0`).
+    pub storage: f64,
+    /// Loss modulus `G''` of the last block (`K A0`, `>= 0`).
+    pub loss: f64,
+    /// Time grid used.
+    pub schedule: Schedule,
+    /// Cycles simulated.
+    pub cycles: usize,
+    /// Whether two successive blocks agreed within `rel_tol`.
+    pub converged: bool,
+    /// Relative change between the last two blocks.
+    pub last_change: Option<f64>,
+    /// Every block's estimate.
+    pub blocks: Vec<BlockEstimate>,
+}
+
+impl TimeDomainResult {
+    /// `G' + i G''`.
+    pub fn modulus(&self) -> C64 {
+        C64::new(self.storage, self.loss)
+    }
+}
+
+/// Run the oscillatory protocol on `t` (taken as the reference state, which
+/// should be force-free) at frequency `omega`.
+pub fn oscillate(
+    t: &Tissue,
+    mode: StrainMode,
+    omega: f64,
+    params: &TimeDomainParams,
+) -> Result<TimeDomainResult, RheologyError> {
+    let p = params;
+    if !(p.amplitude.is_finite() && p.amplitude > 0.0) {
+        return Err(RheologyError::BadParameter(format!(
+            "strain amplitude {} must be finite and > 0",
+            p.amplitude
+        )));
+    }
+    if !(p.friction.is_finite() && p.friction > 0.0) {
+        return Err(RheologyError::BadParameter(format!(
+            "friction {} must be finite and > 0",
+            p.friction
+        )));
+    }
+    if p.cycles_per_block == 0 || p.max_cycles < 2 * p.cycles_per_block {
+        return Err(RheologyError::BadParameter(format!(
+            "need cycles_per_block >= 1 and max_cycles >= 2 blocks (got {} and {})",
+            p.cycles_per_block, p.max_cycles
+        )));
+    }
+    if !(p.rel_tol.is_finite() && p.rel_tol > 0.0) {
+        return Err(RheologyError::BadParameter(format!(
+            "relative tolerance {} must be finite and > 0",
+            p.rel_tol
+        )));
+    }
+    let sched = schedule(omega, p.dt, p.samples_per_cycle)?;
+    let mut engine = OscillatoryEngine::new(t, mode);
+    let mut fourier = BlockFourier::new(p.samples_per_cycle * p.cycles_per_block);
+    let two_pi = 2.0 * std::f64::consts::PI;
+    let nc = sched.steps_per_cycle;
+    let mut converged = false;
+    let mut cycles = 0;
+    'outer: while cycles < p.max_cycles {
+        for k in 1..=nc {
+            let phase = two_pi * k as f64 / nc as f64;
+            let e = p.amplitude * phase.sin();
+            engine.step(e, sched.dt, p.friction);
+            if k % sched.steps_per_sample == 0 {
+                let s = engine.stress();
+                if !s.is_finite() {
+                    return Err(RheologyError::NonFinite(cycles));
+                }
+                if let Some(b) = fourier.push(phase, e, s) {
+                    if b.rel_change.is_some_and(|c| c <= p.rel_tol) {
+                        converged = true;
+                        cycles += 1;
+                        break 'outer;
+                    }
+                }
+            }
+        }
+        cycles += 1;
+    }
+    let last = *fourier.last().expect("at least two blocks were closed");
+    Ok(TimeDomainResult {
+        omega,
+        storage: last.storage,
+        loss: last.loss,
+        schedule: sched,
+        cycles,
+        converged,
+        last_change: last.rel_change,
+        blocks: fourier.blocks().to_vec(),
+    })
+}
