@@ -135,7 +135,9 @@ pub fn log_frequencies(w_min: f64, w_max: f64, n: usize) -> Result<Vec<f64>, Rhe
     let (a, b) = (w_min.ln(), w_max.ln());
     Ok((0..n)
         .map(|k| {
-            if k == n - 1 {
+            if k == 0 {
+                w_min
+            } else if k == n - 1 {
                 w_max
             } else {
                 (a + (b - a) * k as f64 / (n - 1) as f64).exp()

@@ -36,3 +36,16 @@ pub fn energy_displaced(t: &Tissue, dof: usize, h: f64) -> f64 {
 pub fn rel_err(a: f64, b: f64, floor: f64) -> f64 {
     (a - b).abs() / b.abs().max(floor)
 }
+
+/// A fluid energy minimum: hexagonal tiling at `p0` (above `p_c`) with
+/// vertices perturbed by `sigma`, relaxed with FIRE to forces `1e-12`.
+pub fn fluid(nx: usize, p0: f64, sigma: f64, seed: u64) -> Tissue {
+    let mut t = hex(nx, p0, sigma, seed);
+    vertexrheo::solvers::fire::minimize(
+        &vertexrheo::solvers::FireParams::default(),
+        &mut t,
+        &mut (),
+    )
+    .expect("FIRE converges");
+    t
+}
