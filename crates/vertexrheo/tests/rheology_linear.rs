@@ -9,7 +9,6 @@ use vertexrheo::model::{average_stress, DEFAULT_GAMMA};
 use vertexrheo::rheology::*;
 use vertexrheo::solvers::{fire, FireParams};
 
-
 fn spectrum(t: &vertexrheo::tissue::Tissue, mode: StrainMode) -> Spectrum {
     Spectrum::compute(t, mode, &SpectrumOptions::default()).unwrap()
 }
@@ -95,7 +94,10 @@ fn fluid_moduli_scale_as_omega_squared_and_omega() {
         let d = (ws[k + 1] / ws[k]).ln();
         let slope_storage = (g[k + 1].re / g[k].re).ln() / d;
         let slope_loss = (g[k + 1].im / g[k].im).ln() / d;
-        assert!((slope_storage - 2.0).abs() < 1e-3, "G' slope {slope_storage}");
+        assert!(
+            (slope_storage - 2.0).abs() < 1e-3,
+            "G' slope {slope_storage}"
+        );
         assert!((slope_loss - 1.0).abs() < 1e-3, "G'' slope {slope_loss}");
     }
 }
@@ -143,7 +145,11 @@ fn relaxation_spectrum_reconstructs_the_modulus() {
 #[test]
 fn loss_modulus_is_non_negative() {
     let ws = log_frequencies(1e-5, 1e3, 41).unwrap();
-    for t in [hex(4, 3.6, 0.0, 0), hex(4, 3.7, 0.0, 0), fluid(4, 3.8, 1e-2, 3)] {
+    for t in [
+        hex(4, 3.6, 0.0, 0),
+        hex(4, 3.7, 0.0, 0),
+        fluid(4, 3.8, 1e-2, 3),
+    ] {
         for mode in [StrainMode::Shear, StrainMode::Bulk] {
             let s = spectrum(&t, mode);
             for &w in &ws {
@@ -166,7 +172,11 @@ fn bulk_modulus_of_the_hexagonal_solid() {
         let expected = 2.0 + 12f64.powf(0.25) * DEFAULT_GAMMA * p0;
         for w in [1e-5, 0.1, 1.0, 100.0] {
             let g = s.modulus(w);
-            assert!((g.re - expected).abs() < 1e-12 * expected, "{} vs {expected}", g.re);
+            assert!(
+                (g.re - expected).abs() < 1e-12 * expected,
+                "{} vs {expected}",
+                g.re
+            );
             assert!(g.im.abs() < 1e-12 * expected, "B'' = {}", g.im);
         }
     }
@@ -181,7 +191,11 @@ fn shear_modulus_limits_of_the_hexagonal_solid() {
     let p_c = (8.0 * 3f64.sqrt()).sqrt();
     let affine = 3.0 * 3f64.sqrt() * DEFAULT_GAMMA * (1.0 - p0 / p_c);
     let g_inf = s.modulus(1e7);
-    assert!((g_inf.re - affine).abs() < 1e-10 * affine, "{} vs {affine}", g_inf.re);
+    assert!(
+        (g_inf.re - affine).abs() < 1e-10 * affine,
+        "{} vs {affine}",
+        g_inf.re
+    );
     // low frequency: quasi-static relaxation with FIRE at strains +-h,
     // central difference of the relaxed stresses (independent method)
     let h = 1e-4;

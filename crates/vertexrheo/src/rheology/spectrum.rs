@@ -213,7 +213,9 @@ impl Spectrum {
         let hmax = h.values.iter().fold(0.0f64, |a, v| a.max(v.abs()));
         let mut tres: f64 = 0.0;
         for a in 0..2 {
-            let tv: Vec<f64> = (0..h.n).map(|i| if i % 2 == a { 1.0 } else { 0.0 }).collect();
+            let tv: Vec<f64> = (0..h.n)
+                .map(|i| if i % 2 == a { 1.0 } else { 0.0 })
+                .collect();
             let ht = h.mul_vec(&tv);
             tres = tres.max(ht.iter().fold(0.0f64, |m, v| m.max(v.abs())));
         }

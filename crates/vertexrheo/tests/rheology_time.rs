@@ -1,0 +1,148 @@
+//! The time-domain oscillatory protocol against the exact responses: the
+//! discrete-Euler `G*_dt` (same scheme, to 1e-6) and the continuous
+//! `G*(omega)` (within 1%).
+
+mod common;
+use common::*;
+use vertexrheo::geometry::StrainMode;
+use vertexrheo::model::average_stress;
+use vertexrheo::rheology::*;
+use vertexrheo::tissue::Tissue;
+
+fn rel(a: C64, b: C64) -> f64 {
+    (a - b).norm() / b.norm()
+}
+
+fn params() -> TimeDomainParams {
+    TimeDomainParams {
+        rel_tol: 1e-9,
+        ..TimeDomainParams::default()
+    }
+}
+
+/// Time domain at each `(omega, dt_max)`; `dt_max = None` is the paper's
+/// step. The paper's step has an `O(omega dt)` error with respect to the
+/// continuous `G*`; it is below 1% at `omega <= 1` in these systems, and a
+/// smaller step is passed at higher frequencies.
+fn check(t: &Tissue, mode: StrainMode, cases: &[(f64, Option<f64>)]) {
+    let s = Spectrum::compute(t, mode, &SpectrumOptions::default()).unwrap();
+    for &(w, dt) in cases {
+        let p = TimeDomainParams { dt, ..params() };
+        let r = oscillate(t, mode, w, &p).unwrap();
+        assert!(
+            r.converged,
+            "w={w}: not converged after {} cycles",
+            r.cycles
+        );
+        let g = r.modulus();
+        let g_dt = s.modulus_dt(w, r.schedule.dt);
+        let g_c = s.modulus(w);
+        assert!(rel(g, g_dt) < 1e-6, "{mode:?} w={w}: {g} vs G*_dt {g_dt}");
+        assert!(rel(g, g_c) < 1e-2, "{mode:?} w={w}: {g} vs G* {g_c}");
+        assert!(g.im >= 0.0);
+    }
+}
+
+#[test]
+fn solid_shear_matches_exact_responses() {
+    check(
+        &hex(3, 3.6, 0.0, 0),
+        StrainMode::Shear,
+        &[
+            (0.3, None),
+            (1.0, None),
+            (3.0, None),
+            (10.0, None),
+            (30.0, None),
+        ],
+    );
+}
+
+#[test]
+fn fluid_shear_matches_exact_responses() {
+    check(
+        &fluid(4, 3.8, 1e-2, 3),
+        StrainMode::Shear,
+        &[
+            (0.3, None),
+            (1.0, None),
+            (3.0, Some(1e-3)),
+            (10.0, Some(2e-4)),
+        ],
+    );
+}
+
+#[test]
+fn fluid_bulk_matches_exact_responses() {
+    check(&fluid(4, 3.8, 1e-2, 3), StrainMode::Bulk, &[(2.0, None)]);
+}
+
+#[test]
+fn solid_bulk_is_affine_and_lossless() {
+    let p0 = 3.6;
+    let t = hex(3, p0, 0.0, 0);
+    let expected = 2.0 + 12f64.powf(0.25) * vertexrheo::model::DEFAULT_GAMMA * p0;
+    let r = oscillate(&t, StrainMode::Bulk, 1.0, &params()).unwrap();
+    assert!(r.converged);
+    assert!(
+        (r.storage - expected).abs() < 1e-6 * expected,
+        "{}",
+        r.storage
+    );
+    assert!(r.loss.abs() < 1e-6 * expected, "B'' = {}", r.loss);
+}
+
+#[test]
+fn schedule_follows_the_paper() {
+    let s = schedule(1.0, None, 25).unwrap();
+    assert_eq!(s.steps_per_cycle % 25, 0);
+    assert!(s.dt <= 0.00866 && s.dt > 0.00866 * (1.0 - 25.0 / s.steps_per_cycle as f64));
+    let period = 2.0 * std::f64::consts::PI;
+    assert!((s.dt * s.steps_per_cycle as f64 - period).abs() < 1e-12);
+    assert_eq!(s.steps_per_sample * 25, s.steps_per_cycle);
+    // just below the threshold a period is slightly longer than 25 steps of
+    // 0.00866, so it is rounded up to 50 steps
+    let below = schedule(29.0, None, 25).unwrap();
+    assert_eq!(below.steps_per_cycle, 50);
+    assert!((below.dt - 2.0 * std::f64::consts::PI / 29.0 / 50.0).abs() < 1e-15);
+    let hi = schedule(100.0, None, 25).unwrap();
+    assert!(hi.dt <= 0.000866 && hi.steps_per_cycle % 25 == 0 && hi.steps_per_cycle >= 25);
+    // very high frequencies keep at least 25 steps a cycle
+    assert_eq!(schedule(1e4, None, 25).unwrap().steps_per_cycle, 25);
+    assert!(schedule(0.0, None, 25).is_err());
+}
+
+/// The engine's reference-frame kernel reproduces the model's stress of the
+/// affinely strained tissue.
+#[test]
+fn engine_stress_matches_the_model() {
+    let t = fluid(4, 3.8, 1e-2, 3);
+    for mode in [StrainMode::Shear, StrainMode::Bulk] {
+        let mut eng = OscillatoryEngine::new(&t, mode);
+        let s0 = mode.conjugate_stress(&average_stress(&t));
+        assert!((eng.stress() - s0).abs() < 1e-14);
+        let e = 1e-3;
+        eng.step(e, 0.0, 1.0);
+        let s1 = mode.conjugate_stress(&average_stress(&strained(&t, mode, e)));
+        assert!(
+            (eng.stress() - s1).abs() < 1e-13,
+            "{} vs {s1}",
+            eng.stress()
+        );
+    }
+}
+
+#[test]
+fn reports_non_convergence() {
+    let t = hex(3, 3.6, 0.0, 0);
+    let p = TimeDomainParams {
+        rel_tol: 1e-15,
+        max_cycles: 6,
+        ..TimeDomainParams::default()
+    };
+    let r = oscillate(&t, StrainMode::Shear, 3.0, &p).unwrap();
+    assert!(!r.converged);
+    assert_eq!(r.cycles, 6);
+    assert_eq!(r.blocks.len(), 2);
+    assert!(r.last_change.is_some());
+}
