@@ -31,6 +31,12 @@ enum Commands {
     Relax(cmd::relax::RelaxArgs),
     /// Print measurements of a tissue as JSON.
     Measure(cmd::measure::MeasureArgs),
+    /// Frequency sweep of the storage and loss moduli (CSV).
+    Sweep(cmd::sweep::SweepArgs),
+    /// Normal modes, density of states and relaxation spectrum (JSON).
+    Spectrum(cmd::spectrum::SpectrumArgs),
+    /// Benchmark the time-domain engine and a linear sweep (JSON).
+    Bench(cmd::bench::BenchArgs),
 }
 
 fn main() -> ExitCode {
@@ -58,6 +64,9 @@ fn main() -> ExitCode {
         Commands::Tissue(c) => cmd::tissue::run(c),
         Commands::Relax(a) => cmd::relax::run(a),
         Commands::Measure(a) => cmd::measure::run(a),
+        Commands::Sweep(a) => cmd::sweep::run(a),
+        Commands::Spectrum(a) => cmd::spectrum::run(a),
+        Commands::Bench(a) => cmd::bench::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

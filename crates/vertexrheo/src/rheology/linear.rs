@@ -123,6 +123,35 @@ pub fn sweep_linear(
             )));
         }
     }
+    sweep_impl(t, mode, omegas, &|_| opts.dt, opts)
+}
+
+/// `G*_dt(omega)` of the discrete protocol with, at every frequency, the
+/// time step the time-domain protocol uses ([`super::schedule`] with
+/// `dt_max`, `None` for the paper's steps, and 25 samples a cycle): the
+/// exact steady state of [`super::oscillate`]. `opts.dt` is ignored.
+pub fn sweep_linear_discrete(
+    t: &Tissue,
+    mode: StrainMode,
+    omegas: &[f64],
+    dt_max: Option<f64>,
+    opts: &LinearOptions,
+) -> Result<LinearSweep, RheologyError> {
+    let mut dts = Vec::with_capacity(omegas.len());
+    for &w in omegas {
+        dts.push(super::schedule(w, dt_max, 25)?.dt);
+    }
+    let lookup = |w: f64| omegas.iter().position(|&x| x == w).map(|i| dts[i]);
+    sweep_impl(t, mode, omegas, &lookup, opts)
+}
+
+fn sweep_impl(
+    t: &Tissue,
+    mode: StrainMode,
+    omegas: &[f64],
+    dt_of: &(dyn Fn(f64) -> Option<f64> + Sync),
+    opts: &LinearOptions,
+) -> Result<LinearSweep, RheologyError> {
     let sd = second_derivatives(t, mode);
     let method = resolve(opts.method, sd.hessian.n);
     let point = |omega: f64, g: C64| LinearPoint {
@@ -136,7 +165,7 @@ pub fn sweep_linear(
             omegas
                 .par_iter()
                 .map(|&w| {
-                    let g = match opts.dt {
+                    let g = match dt_of(w) {
                         Some(dt) => solver.modulus_dt(w, dt)?,
                         None => solver.modulus(w)?,
                     };
@@ -153,7 +182,7 @@ pub fn sweep_linear(
             omegas
                 .iter()
                 .map(|&w| {
-                    let g = match opts.dt {
+                    let g = match dt_of(w) {
                         Some(dt) => spec.modulus_dt(w, dt),
                         None => spec.modulus(w),
                     };

@@ -37,7 +37,8 @@ pub mod time_domain;
 pub use blocks::{BlockEstimate, BlockFourier};
 pub use engine::OscillatoryEngine;
 pub use linear::{
-    discrete_euler_factors, sweep_linear, LinearMethod, LinearOptions, LinearPoint, LinearSweep,
+    discrete_euler_factors, resolve, sweep_linear, sweep_linear_discrete, LinearMethod,
+    LinearOptions, LinearPoint, LinearSweep,
 };
 pub use sparse::SparseResponse;
 pub use spectrum::{Phase, Spectrum, SpectrumOptions};

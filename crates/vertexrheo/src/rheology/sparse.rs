@@ -14,15 +14,18 @@
 
 use super::{remove_translations, RheologyError, C64};
 use crate::model::SecondDerivatives;
-use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::sparse::linalg::lu::{factorize_symbolic_lu, NumericLu, SymbolicLu};
 use faer::sparse::{SparseColMat, SymbolicSparseColMat};
+use faer::{Conj, Par};
+use std::sync::Arc;
 
-/// Reusable sparse linear-response solver.
+/// Reusable sparse linear-response solver. Each factorisation runs on one
+/// thread (`Par::Seq`); callers parallelise over frequencies.
 #[derive(Debug, Clone)]
 pub struct SparseResponse {
     n: usize,
-    symbolic: SymbolicLu<usize>,
+    symbolic: Arc<SymbolicLu<usize>>,
     pattern: SymbolicSparseColMat<usize>,
     values: Vec<f64>,
     diag: Vec<usize>,
@@ -52,8 +55,10 @@ impl SparseResponse {
         }
         let pattern =
             SymbolicSparseColMat::new_checked(n, n, h.col_ptr.clone(), None, h.row_idx.clone());
-        let symbolic = SymbolicLu::try_new(pattern.as_ref())
-            .map_err(|e| RheologyError::Factorisation(format!("{e:?}")))?;
+        let symbolic = Arc::new(
+            factorize_symbolic_lu(pattern.as_ref(), Default::default())
+                .map_err(|e| RheologyError::Factorisation(format!("{e:?}")))?,
+        );
         let mut xi = sd.xi.clone();
         let mut dsigma = sd.dsigma_dr.clone();
         remove_translations(&mut xi);
@@ -83,13 +88,28 @@ impl SparseResponse {
             vals[d] += z;
         }
         let a = SparseColMat::new(self.pattern.clone(), vals);
-        let lu = Lu::try_new_with_symbolic(self.symbolic.clone(), a.as_ref())
+        let par = Par::Seq;
+        let sym = &*self.symbolic;
+        let mut numeric = NumericLu::<usize, C64>::new();
+        let mut buf = MemBuffer::try_new(
+            sym.factorize_numeric_lu_scratch::<C64>(par, Default::default())
+                .or(sym.solve_in_place_scratch::<C64>(1, par)),
+        )
+        .map_err(|e| RheologyError::Factorisation(format!("{e:?}")))?;
+        let lu = sym
+            .factorize_numeric_lu(
+                &mut numeric,
+                a.as_ref(),
+                par,
+                MemStack::new(&mut buf),
+                Default::default(),
+            )
             .map_err(|e| RheologyError::Factorisation(format!("{e:?}")))?;
         let mut rhs = faer::Mat::<C64>::zeros(self.n, 1);
         for (i, x) in self.xi.iter().enumerate() {
             rhs[(i, 0)] = C64::new(*x, 0.0);
         }
-        lu.solve_in_place(rhs.as_mut());
+        lu.solve_in_place_with_conj(Conj::No, rhs.as_mut(), par, MemStack::new(&mut buf));
         let mut s = C64::new(0.0, 0.0);
         for (i, d) in self.dsigma.iter().enumerate() {
             s += rhs[(i, 0)] * *d;
