@@ -1,0 +1,129 @@
+//! End-to-end tests of `sweep`, `spectrum` and `bench`.
+
+use std::process::Command;
+
+fn run(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_vertexrheo"))
+        .args(args)
+        .output()
+        .expect("binary runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn hex(dir: &std::path::Path, name: &str, extra: &[&str]) -> String {
+    let p = dir.join(name).display().to_string();
+    let mut args = vec!["tissue", "hex", "--nx", "3", "--p0", "3.6", "-o", &p];
+    args.extend_from_slice(extra);
+    let (code, _, err) = run(&args);
+    assert_eq!(code, 0, "{err}");
+    p
+}
+
+fn rows(csv: &str) -> Vec<Vec<String>> {
+    csv.lines()
+        .skip(1)
+        .map(|l| l.split(',').map(str::to_owned).collect())
+        .collect()
+}
+
+#[test]
+fn linear_and_time_sweeps_agree() {
+    let dir = tempfile::tempdir().unwrap();
+    let t = hex(dir.path(), "t.json", &[]);
+    let lin = dir.path().join("lin.csv").display().to_string();
+    let tim = dir.path().join("time.csv").display().to_string();
+    let blocks = dir.path().join("blocks.csv").display().to_string();
+    let common = ["--omega-min", "1", "--omega-max", "3", "--points", "2"];
+    let mut a = vec!["sweep", &t, "--method", "linear", "--discrete", "-o", &lin];
+    a.extend_from_slice(&common);
+    let (code, _, err) = run(&a);
+    assert_eq!(code, 0, "{err}");
+    let mut a = vec![
+        "sweep", &t, "--method", "time", "--tol", "1e-9", "--blocks", &blocks, "-o", &tim,
+    ];
+    a.extend_from_slice(&common);
+    let (code, _, err) = run(&a);
+    assert_eq!(code, 0, "{err}");
+    let lin = std::fs::read_to_string(&lin).unwrap();
+    let tim = std::fs::read_to_string(&tim).unwrap();
+    assert!(lin.starts_with("omega,storage,loss,method,dt,cycles,converged,last_change\n"));
+    assert!(tim.starts_with("omega,storage,loss,"));
+    let (l, t) = (rows(&lin), rows(&tim));
+    assert_eq!((l.len(), t.len()), (2, 2));
+    for (a, b) in l.iter().zip(&t) {
+        assert_eq!(a[0], b[0]);
+        assert_eq!(a[3], "linear-dense");
+        assert_eq!(b[3], "time");
+        assert_eq!(a[4], b[4], "same time step");
+        assert_eq!(b[6], "true");
+        for k in [1, 2] {
+            let (x, y): (f64, f64) = (a[k].parse().unwrap(), b[k].parse().unwrap());
+            assert!((x - y).abs() < 1e-6 * x.abs().max(1e-3), "{x} vs {y}");
+        }
+    }
+    let blocks = std::fs::read_to_string(&blocks).unwrap();
+    assert!(blocks.starts_with("omega,block,storage,loss,rel_change\n"));
+    assert!(blocks.lines().count() > 3);
+}
+
+#[test]
+fn spectrum_json_has_the_documented_fields() {
+    let dir = tempfile::tempdir().unwrap();
+    let t = hex(dir.path(), "t.json", &[]);
+    let (code, out, err) = run(&["spectrum", &t, "--mode", "bulk"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    for key in [
+        "eigenvalues",
+        "translation_modes",
+        "zero_modes",
+        "zero_mode_tolerance",
+        "lambda_min_nontrivial",
+        "phase",
+        "dos",
+        "relaxation_spectrum",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    assert_eq!(v["phase"], "solid");
+    assert_eq!(v["translation_modes"], 2);
+    assert_eq!(v["zero_modes"], 0);
+    assert!(v["dos"]["omega"].is_array() && v["dos"]["cumulative"].is_array());
+    assert!(v["relaxation_spectrum"]["tau"].is_array());
+    assert!(v["relaxation_spectrum"]["weight"].is_array());
+}
+
+#[test]
+fn sweep_refuses_a_tissue_that_is_not_force_free() {
+    let dir = tempfile::tempdir().unwrap();
+    let t = hex(dir.path(), "p.json", &["--perturb", "0.001", "--seed", "2"]);
+    let args = [
+        "sweep",
+        &t,
+        "--omega-min",
+        "1",
+        "--omega-max",
+        "2",
+        "--points",
+        "2",
+    ];
+    let (code, out, err) = run(&args);
+    assert!(code != 0 && code != 101, "{err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(err.contains("not force-free") && err.contains("vertexrheo relax"));
+    assert!(out.is_empty());
+}
+
+#[test]
+fn bench_reports_its_figures() {
+    let (code, out, err) = run(&["bench", "--nx", "3"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["cells"], 12);
+    assert!(v["vertex_steps_per_second"].as_f64().unwrap() > 0.0);
+    assert!(v["linear_sweep_seconds"].as_f64().unwrap() >= 0.0);
+}
