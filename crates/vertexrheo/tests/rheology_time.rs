@@ -90,7 +90,7 @@ fn solid_bulk_is_affine_and_lossless() {
 #[test]
 fn schedule_follows_the_paper() {
     let s = schedule(1.0, None, 25).unwrap();
-    assert_eq!(s.steps_per_cycle % 25, 0);
+    assert_eq!(s.steps_per_cycle / 25 * 25, s.steps_per_cycle);
     assert!(s.dt <= 0.00866 && s.dt > 0.00866 * (1.0 - 25.0 / s.steps_per_cycle as f64));
     let period = 2.0 * std::f64::consts::PI;
     assert!((s.dt * s.steps_per_cycle as f64 - period).abs() < 1e-12);
@@ -101,7 +101,8 @@ fn schedule_follows_the_paper() {
     assert_eq!(below.steps_per_cycle, 50);
     assert!((below.dt - 2.0 * std::f64::consts::PI / 29.0 / 50.0).abs() < 1e-15);
     let hi = schedule(100.0, None, 25).unwrap();
-    assert!(hi.dt <= 0.000866 && hi.steps_per_cycle % 25 == 0 && hi.steps_per_cycle >= 25);
+    assert!(hi.dt <= 0.000866 && hi.steps_per_cycle >= 25);
+    assert_eq!(hi.steps_per_cycle / 25 * 25, hi.steps_per_cycle);
     // very high frequencies keep at least 25 steps a cycle
     assert_eq!(schedule(1e4, None, 25).unwrap().steps_per_cycle, 25);
     assert!(schedule(0.0, None, 25).is_err());

@@ -155,6 +155,6 @@ pub fn remove_translations(v: &mut [f64]) {
     let mx = v.iter().step_by(2).sum::<f64>() / n;
     let my = v.iter().skip(1).step_by(2).sum::<f64>() / n;
     for (i, x) in v.iter_mut().enumerate() {
-        *x -= if i % 2 == 0 { mx } else { my };
+        *x -= [mx, my][i & 1];
     }
 }

@@ -189,11 +189,14 @@ pub fn oscillate(
     let mut converged = false;
     let mut cycles = 0;
     'outer: while cycles < p.max_cycles {
+        let mut until_sample = sched.steps_per_sample;
         for k in 1..=nc {
             let phase = two_pi * k as f64 / nc as f64;
             let e = p.amplitude * phase.sin();
             engine.step(e, sched.dt, p.friction);
-            if k % sched.steps_per_sample == 0 {
+            until_sample -= 1;
+            if until_sample == 0 {
+                until_sample = sched.steps_per_sample;
                 let s = engine.stress();
                 if !s.is_finite() {
                     return Err(RheologyError::NonFinite(cycles));

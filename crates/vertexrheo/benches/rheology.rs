@@ -1,0 +1,68 @@
+//! Benchmarks of the rheology: a 60-point linear sweep `1e-5..1e3` and one
+//! step of the time-domain engine, on regular hexagonal solids (`p0 = 3.6`).
+//!
+//! `cargo bench -p vertexrheo --bench rheology`. Targets: sweep < 0.3 s for
+//! 240 cells (Nx = 15), < 5 s for 2652 cells (Nx = 51). The ~23 000-cell
+//! case (Nx = 151) takes minutes and is run once with
+//! `vertexrheo bench --nx 151 --no-time` instead.
+
+use vertexrheo::geometry::StrainMode;
+use vertexrheo::model::ModelParams;
+use vertexrheo::rheology::{
+    log_frequencies, sweep_linear, LinearMethod, LinearOptions, OscillatoryEngine,
+};
+use vertexrheo::tiling::{hexagonal, HexOptions};
+use vertexrheo::tissue::Tissue;
+
+fn main() {
+    divan::main();
+}
+
+fn tissue(nx: usize) -> Tissue {
+    hexagonal(&HexOptions {
+        nx,
+        model: ModelParams::default().with_p0(3.6),
+        ..HexOptions::default()
+    })
+    .unwrap()
+}
+
+fn sweep(t: &Tissue, method: LinearMethod) {
+    let omegas = log_frequencies(1e-5, 1e3, 60).unwrap();
+    let opts = LinearOptions {
+        method,
+        ..LinearOptions::default()
+    };
+    divan::black_box(sweep_linear(t, StrainMode::Shear, &omegas, &opts).unwrap());
+}
+
+#[divan::bench(sample_count = 10, sample_size = 1)]
+fn linear_sweep_240_cells_dense(bencher: divan::Bencher) {
+    let t = tissue(15);
+    bencher.bench_local(|| sweep(&t, LinearMethod::Dense));
+}
+
+#[divan::bench(sample_count = 10, sample_size = 1)]
+fn linear_sweep_240_cells_sparse(bencher: divan::Bencher) {
+    let t = tissue(15);
+    bencher.bench_local(|| sweep(&t, LinearMethod::Sparse));
+}
+
+#[divan::bench(sample_count = 1, sample_size = 1)]
+fn linear_sweep_2652_cells_sparse(bencher: divan::Bencher) {
+    let t = tissue(51);
+    bencher.bench_local(|| sweep(&t, LinearMethod::Sparse));
+}
+
+#[divan::bench(args = [15, 51])]
+fn time_domain_step(bencher: divan::Bencher, nx: usize) {
+    let t = tissue(nx);
+    let mut eng = OscillatoryEngine::new(&t, StrainMode::Shear);
+    let mut k = 0u64;
+    bencher
+        .counter(divan::counter::ItemsCount::new(t.n_vertices()))
+        .bench_local(|| {
+            k += 1;
+            eng.step(1e-7 * (0.01 * k as f64).sin(), 0.00866, 1.0);
+        });
+}
