@@ -41,6 +41,12 @@ enum Commands {
     Slopes(cmd::slopes::SlopesArgs),
     /// Render a tissue as SVG, PNG or VTK PolyData (by output extension).
     Render(cmd::render::RenderArgs),
+    /// Frequency sweep of the storage and loss moduli (CSV).
+    Sweep(cmd::sweep::SweepArgs),
+    /// Normal modes, density of states and relaxation spectrum (JSON).
+    Spectrum(cmd::spectrum::SpectrumArgs),
+    /// Benchmark the time-domain engine and a linear sweep (JSON).
+    Bench(cmd::bench::BenchArgs),
 }
 
 fn main() -> ExitCode {
@@ -72,6 +78,9 @@ fn main() -> ExitCode {
         Commands::Fit(a) => cmd::fit::run(a),
         Commands::Slopes(a) => cmd::slopes::run(a),
         Commands::Render(a) => cmd::render::run(a),
+        Commands::Sweep(a) => cmd::sweep::run(a),
+        Commands::Spectrum(a) => cmd::spectrum::run(a),
+        Commands::Bench(a) => cmd::bench::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -17,6 +17,7 @@ pub mod io;
 pub mod measure;
 pub mod model;
 pub mod render;
+pub mod rheology;
 pub mod solvers;
 pub mod study;
 pub mod t1;

@@ -51,3 +51,16 @@ pub fn lowest_nontrivial_eigenvalue(t: &Tissue) -> f64 {
     rest.sort_by(|a, b| a.partial_cmp(b).unwrap());
     rest[0]
 }
+
+/// A fluid energy minimum: hexagonal tiling at `p0` (above `p_c`) with
+/// vertices perturbed by `sigma`, relaxed with FIRE to forces `1e-12`.
+pub fn fluid(nx: usize, p0: f64, sigma: f64, seed: u64) -> Tissue {
+    let mut t = hex(nx, p0, sigma, seed);
+    vertexrheo::solvers::fire::minimize(
+        &vertexrheo::solvers::FireParams::default(),
+        &mut t,
+        &mut (),
+    )
+    .expect("FIRE converges");
+    t
+}
