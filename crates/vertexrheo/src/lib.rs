@@ -16,6 +16,7 @@ pub mod geometry;
 pub mod io;
 pub mod measure;
 pub mod model;
+pub mod plot;
 pub mod solvers;
 pub mod theory;
 pub mod tiling;

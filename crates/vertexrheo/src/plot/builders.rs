@@ -1,0 +1,110 @@
+//! Builders for the paper's kinds of panels.
+
+use super::style::{Colour, Line, Marker, SeriesStyle};
+use super::{Panel, Scale, Series};
+
+/// Storage and loss moduli of one curve (one `p0`, one tiling …) for
+/// [`moduli_panel`].
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ModuliCurve {
+    /// Legend label of the curve, e.g. `"p0 = 3.80"`.
+    pub label: String,
+    /// Angular frequencies.
+    pub omega: Vec<f64>,
+    /// Storage modulus `G'(omega)` (or `B'`).
+    pub storage: Vec<f64>,
+    /// Loss modulus `G''(omega)` (or `B''`).
+    pub loss: Vec<f64>,
+    /// Error bars of the storage modulus.
+    pub storage_err: Option<Vec<f64>>,
+    /// Error bars of the loss modulus.
+    pub loss_err: Option<Vec<f64>>,
+    /// A fitted model evaluated on its own frequency grid:
+    /// `(omega, storage, loss)`, drawn as dashed lines.
+    pub fit: Option<(Vec<f64>, Vec<f64>, Vec<f64>)>,
+}
+
+/// A log–log panel of storage and loss moduli against frequency.
+///
+/// Curve `i` uses palette colour `i`: storage as filled circles, loss as
+/// open circles of the same colour, error bars when given, and the fit (if
+/// any) as dashed lines of the same colour. The legend is compact: one
+/// entry per curve label in its colour, then black key entries `G′`
+/// (filled), `G″` (open) and `fit` (dashed, if any curve has a fit). Moduli
+/// that are zero or negative (e.g. `G'' = 0` of a purely elastic solid)
+/// cannot appear on a log axis and are skipped. Axis labels are
+/// `"ω [K A0/γ]"` and `"G′, G″ [K A0]"`; for bulk moduli change `x_label`
+/// and `y_label` of the result and the key labels (the last series).
+pub fn moduli_panel(title: &str, curves: &[ModuliCurve]) -> Panel {
+    let mut panel =
+        Panel::new(title, "ω [K A0/γ]", "G′, G″ [K A0]").with_scales(Scale::Log, Scale::Log);
+    let style = |colour, marker| SeriesStyle {
+        colour,
+        line: Line::None,
+        marker,
+    };
+    for (i, c) in curves.iter().enumerate() {
+        let colour = Colour::palette(i);
+        if let Some((w, gs, gl)) = &c.fit {
+            let dashed = SeriesStyle::dashed(i).with_colour(colour);
+            panel
+                .series
+                .push(Series::new("", w.clone(), gs.clone(), dashed));
+            panel
+                .series
+                .push(Series::new("", w.clone(), gl.clone(), dashed));
+        }
+        panel.series.push(Series {
+            label: c.label.clone(),
+            x: c.omega.clone(),
+            y: c.storage.clone(),
+            y_err: c.storage_err.clone(),
+            style: style(colour, Marker::Circle),
+        });
+        panel.series.push(Series {
+            label: String::new(),
+            x: c.omega.clone(),
+            y: c.loss.clone(),
+            y_err: c.loss_err.clone(),
+            style: style(colour, Marker::OpenCircle),
+        });
+    }
+    // legend key: data-free series that only add legend entries
+    let key = |label: &str, style| Series::new(label, Vec::new(), Vec::new(), style);
+    panel
+        .series
+        .push(key("G′", style(Colour::BLACK, Marker::Circle)));
+    panel
+        .series
+        .push(key("G″", style(Colour::BLACK, Marker::OpenCircle)));
+    if curves.iter().any(|c| c.fit.is_some()) {
+        panel.series.push(key(
+            "fit",
+            SeriesStyle::dashed(0).with_colour(Colour::BLACK),
+        ));
+    }
+    panel
+}
+
+/// A generic panel of the given series, with a legend if any series has a
+/// label and no shaded ranges.
+pub fn xy_panel(
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    x_scale: Scale,
+    y_scale: Scale,
+    series: Vec<Series>,
+) -> Panel {
+    let legend = series.iter().any(|s| !s.label.is_empty());
+    Panel {
+        title: title.to_string(),
+        x_label: x_label.to_string(),
+        y_label: y_label.to_string(),
+        x_scale,
+        y_scale,
+        series,
+        shaded_x_ranges: Vec::new(),
+        legend,
+    }
+}

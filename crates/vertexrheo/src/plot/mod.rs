@@ -1,0 +1,310 @@
+//! Publication-style figures of plain data: SVG and PNG files.
+//!
+//! A [`Figure`] is a grid of [`Panel`]s; a panel holds [`Series`] of `(x, y)`
+//! points with optional error bars, drawn with a [`SeriesStyle`] (colour,
+//! solid/dashed/no line, marker). [`write_figure`] renders it to `stem.svg`
+//! and `stem.png`, atomically. Convenience builders make the paper's kinds
+//! of panels: [`moduli_panel`] (storage and loss moduli against frequency on
+//! log–log axes, with dashed fits) and [`xy_panel`].
+//!
+//! Conventions:
+//!
+//! * **Log axes.** Points with a non-positive (or non-finite) coordinate on
+//!   a log axis cannot be shown: they are skipped, and a line through them is
+//!   broken there. Non-finite values are skipped on linear axes too. Error
+//!   bars reaching below zero on a log axis are cut at the bottom of the axis.
+//! * **Ranges** come from the data (including error bars and shaded ranges)
+//!   with a 5% margin; log axes are labelled at decades (`1e-3`, `0.1`, `1`,
+//!   `10`, `1e3`), linear axes at 1–2–5 steps.
+//! * **Empty data.** A series without points is allowed and draws nothing;
+//!   a panel with nothing drawable is rendered as an empty frame with a
+//!   "no data" note (a study with a failed point still gets its figure).
+//!   Malformed input — `x` and `y` (or `y_err`) of different lengths, a
+//!   figure without panels, zero columns — is a [`PlotError`].
+//! * **Text** uses the embedded DejaVu Sans font (no system font library is
+//!   needed); the PNG rasterises it, the SVG names the family `sans-serif`
+//!   and lays text out with the same metrics.
+//! * **Legends** list the series with a non-empty label, on a light
+//!   background, in the panel corner with the fewest data points.
+
+mod axis;
+mod builders;
+mod draw;
+mod style;
+
+use std::path::{Path, PathBuf};
+
+pub use axis::Scale;
+pub use builders::{moduli_panel, xy_panel, ModuliCurve};
+pub use style::{Colour, Line, Marker, SeriesStyle, PALETTE};
+
+/// Default size of one panel in pixels (width, height).
+pub const PANEL_SIZE: (u32, u32) = (900, 650);
+
+/// One data series of a panel.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Series {
+    /// Legend label; an empty label keeps the series out of the legend.
+    pub label: String,
+    /// Abscissae.
+    pub x: Vec<f64>,
+    /// Ordinates, as many as `x`.
+    pub y: Vec<f64>,
+    /// Symmetric error bars (half-widths), as many as `y`; non-finite or
+    /// negative entries draw no bar.
+    pub y_err: Option<Vec<f64>>,
+    /// Colour, line and marker.
+    pub style: SeriesStyle,
+}
+
+impl Series {
+    /// A series without error bars.
+    pub fn new(label: impl Into<String>, x: Vec<f64>, y: Vec<f64>, style: SeriesStyle) -> Self {
+        Self {
+            label: label.into(),
+            x,
+            y,
+            y_err: None,
+            style,
+        }
+    }
+
+    /// The same series with error bars.
+    pub fn with_err(mut self, y_err: Vec<f64>) -> Self {
+        self.y_err = Some(y_err);
+        self
+    }
+}
+
+/// One set of axes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Panel {
+    /// Title above the axes (empty: none).
+    pub title: String,
+    /// Abscissa label, with units, e.g. `"ω [K A0/γ]"`.
+    pub x_label: String,
+    /// Ordinate label, with units.
+    pub y_label: String,
+    /// Abscissa scale.
+    pub x_scale: Scale,
+    /// Ordinate scale.
+    pub y_scale: Scale,
+    /// The data, drawn in order (later on top).
+    pub series: Vec<Series>,
+    /// Abscissa intervals `(from, to)` shaded in light grey behind the data,
+    /// e.g. the paper's intermediate regime between solid and fluid.
+    pub shaded_x_ranges: Vec<(f64, f64)>,
+    /// Whether to draw a legend (series with non-empty labels only).
+    pub legend: bool,
+}
+
+impl Panel {
+    /// An empty panel with linear axes and a legend.
+    pub fn new(
+        title: impl Into<String>,
+        x_label: impl Into<String>,
+        y_label: impl Into<String>,
+    ) -> Self {
+        Self {
+            title: title.into(),
+            x_label: x_label.into(),
+            y_label: y_label.into(),
+            x_scale: Scale::Linear,
+            y_scale: Scale::Linear,
+            series: Vec::new(),
+            shaded_x_ranges: Vec::new(),
+            legend: true,
+        }
+    }
+
+    /// The same panel with the given axis scales.
+    pub fn with_scales(mut self, x_scale: Scale, y_scale: Scale) -> Self {
+        self.x_scale = x_scale;
+        self.y_scale = y_scale;
+        self
+    }
+
+    /// The same panel with one more series.
+    pub fn with_series(mut self, series: Series) -> Self {
+        self.series.push(series);
+        self
+    }
+
+    /// The same panel with one more shaded abscissa interval.
+    pub fn with_shaded(mut self, from: f64, to: f64) -> Self {
+        self.shaded_x_ranges.push((from, to));
+        self
+    }
+}
+
+/// A grid of panels with an optional overall title.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Figure {
+    /// Title above all panels (empty: none).
+    pub title: String,
+    /// Panels, filled row by row.
+    pub panels: Vec<Panel>,
+    /// Number of panel columns (≥ 1; more than the number of panels is
+    /// reduced to it).
+    pub columns: usize,
+}
+
+impl Figure {
+    /// A figure of a single panel.
+    pub fn single(panel: Panel) -> Self {
+        Self {
+            title: String::new(),
+            panels: vec![panel],
+            columns: 1,
+        }
+    }
+
+    /// Grid shape `(rows, columns)`.
+    fn grid(&self) -> (usize, usize) {
+        let cols = self.columns.min(self.panels.len()).max(1);
+        (self.panels.len().div_ceil(cols), cols)
+    }
+}
+
+/// Errors of building or writing a figure.
+#[derive(Debug, thiserror::Error)]
+pub enum PlotError {
+    /// The figure has no panels.
+    #[error("figure has no panels")]
+    NoPanels,
+    /// `columns` is zero.
+    #[error("figure has zero columns")]
+    ZeroColumns,
+    /// A series has coordinate vectors of different lengths.
+    #[error("panel {panel:?}, series {series:?}: {what}")]
+    LengthMismatch {
+        /// Title of the panel.
+        panel: String,
+        /// Label of the series.
+        series: String,
+        /// Which lengths differ.
+        what: String,
+    },
+    /// The embedded font could not be loaded.
+    #[error("embedded font could not be registered")]
+    Font,
+    /// Drawing failed.
+    #[error("rendering {path}: {message}")]
+    Render {
+        /// Output file.
+        path: String,
+        /// The backend's message.
+        message: String,
+    },
+    /// Writing a file failed.
+    #[error(transparent)]
+    Io(#[from] crate::io::IoError),
+}
+
+/// The embedded DejaVu Sans font (Bitstream Vera licence, see
+/// `assets/fonts/LICENSE-DejaVu.txt`).
+static FONT_BYTES: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+
+/// Font family name every text element is drawn with.
+pub(crate) const FONT: &str = "sans-serif";
+
+/// Register the embedded font with plotters (once per process).
+fn ensure_font() -> Result<(), PlotError> {
+    static REGISTERED: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    let ok = *REGISTERED.get_or_init(|| {
+        plotters::style::register_font(FONT, plotters::style::FontStyle::Normal, FONT_BYTES).is_ok()
+    });
+    if ok {
+        Ok(())
+    } else {
+        Err(PlotError::Font)
+    }
+}
+
+/// Check the figure's shape and every series' lengths.
+fn validate(fig: &Figure) -> Result<(), PlotError> {
+    if fig.panels.is_empty() {
+        return Err(PlotError::NoPanels);
+    }
+    if fig.columns == 0 {
+        return Err(PlotError::ZeroColumns);
+    }
+    for p in &fig.panels {
+        for s in &p.series {
+            let mismatch = |what: String| PlotError::LengthMismatch {
+                panel: p.title.clone(),
+                series: s.label.clone(),
+                what,
+            };
+            if s.x.len() != s.y.len() {
+                return Err(mismatch(format!(
+                    "x has {} values, y has {}",
+                    s.x.len(),
+                    s.y.len()
+                )));
+            }
+            if let Some(e) = &s.y_err {
+                if e.len() != s.y.len() {
+                    return Err(mismatch(format!(
+                        "y has {} values, y_err has {}",
+                        s.y.len(),
+                        e.len()
+                    )));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// `stem` with `.ext` appended (not replacing any dot already in the name).
+fn with_suffix(stem: &Path, ext: &str) -> PathBuf {
+    let mut s = stem.as_os_str().to_owned();
+    s.push(".");
+    s.push(ext);
+    PathBuf::from(s)
+}
+
+/// Write `fig` to `stem.svg` and `stem.png` with [`PANEL_SIZE`] per panel;
+/// see [`write_figure_sized`].
+pub fn write_figure(fig: &Figure, stem: &Path) -> Result<Vec<PathBuf>, PlotError> {
+    write_figure_sized(fig, stem, PANEL_SIZE)
+}
+
+/// Write `fig` to `stem.svg` and `stem.png` (the suffixes are appended to
+/// `stem`), each panel `panel_size` pixels, and return the two paths.
+///
+/// The parent directory is created if missing. Each file is rendered in
+/// memory and written atomically (temporary file in the same directory, then
+/// rename), so a reader never sees a partial figure.
+pub fn write_figure_sized(
+    fig: &Figure,
+    stem: &Path,
+    panel_size: (u32, u32),
+) -> Result<Vec<PathBuf>, PlotError> {
+    validate(fig)?;
+    ensure_font()?;
+    let size = draw::figure_size(fig, panel_size);
+    if let Some(dir) = stem.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|source| crate::io::IoError::Io {
+            path: dir.display().to_string(),
+            source,
+        })?;
+    }
+
+    let svg_path = with_suffix(stem, "svg");
+    let svg = draw::render_svg(fig, size).map_err(|message| PlotError::Render {
+        path: svg_path.display().to_string(),
+        message,
+    })?;
+    crate::io::write_atomic(&svg_path, svg.as_bytes())?;
+
+    let png_path = with_suffix(stem, "png");
+    let png = draw::render_png(fig, size).map_err(|message| PlotError::Render {
+        path: png_path.display().to_string(),
+        message,
+    })?;
+    crate::io::write_atomic(&png_path, &png)?;
+
+    Ok(vec![svg_path, png_path])
+}

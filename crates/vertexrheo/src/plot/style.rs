@@ -1,0 +1,127 @@
+//! Colours, line and marker styles of a plotted series.
+
+/// An opaque sRGB colour.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct Colour {
+    /// Red, 0–255.
+    pub r: u8,
+    /// Green, 0–255.
+    pub g: u8,
+    /// Blue, 0–255.
+    pub b: u8,
+}
+
+/// The default palette: the Okabe–Ito colour-blind-safe colours, ordered so
+/// that the first few are the most distinct on white (yellow comes last).
+pub const PALETTE: [Colour; 8] = [
+    Colour::rgb(0x00, 0x72, 0xB2), // blue
+    Colour::rgb(0xD5, 0x5E, 0x00), // vermillion
+    Colour::rgb(0x00, 0x9E, 0x73), // bluish green
+    Colour::rgb(0xE6, 0x9F, 0x00), // orange
+    Colour::rgb(0xCC, 0x79, 0xA7), // reddish purple
+    Colour::rgb(0x56, 0xB4, 0xE9), // sky blue
+    Colour::rgb(0x00, 0x00, 0x00), // black
+    Colour::rgb(0xC8, 0xB4, 0x00), // darkened yellow (pure F0E442 is unreadable on white)
+];
+
+impl Colour {
+    /// Black.
+    pub const BLACK: Colour = Colour::rgb(0, 0, 0);
+    /// Mid grey, e.g. for reference curves.
+    pub const GREY: Colour = Colour::rgb(0x80, 0x80, 0x80);
+
+    /// A colour from its red, green and blue components.
+    pub const fn rgb(r: u8, g: u8, b: u8) -> Self {
+        Self { r, g, b }
+    }
+
+    /// Entry `index` of the default [`PALETTE`], cycling past its end.
+    pub fn palette(index: usize) -> Self {
+        PALETTE[index % PALETTE.len()]
+    }
+
+    pub(crate) fn rgb_color(self) -> plotters::style::RGBColor {
+        plotters::style::RGBColor(self.r, self.g, self.b)
+    }
+}
+
+/// How the points of a series are joined.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Line {
+    /// A solid line.
+    Solid,
+    /// A dashed line (the convention for fits and theory curves).
+    Dashed,
+    /// No line: markers only.
+    None,
+}
+
+/// The symbol drawn at every data point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Marker {
+    /// No marker: line only.
+    None,
+    /// A filled circle.
+    Circle,
+    /// An open (hollow) circle.
+    OpenCircle,
+    /// A filled square.
+    Square,
+    /// A filled upward triangle.
+    Triangle,
+}
+
+/// Colour, line and marker of a series.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct SeriesStyle {
+    /// Colour of line, markers and error bars.
+    pub colour: Colour,
+    /// How points are joined.
+    pub line: Line,
+    /// Symbol at each point.
+    pub marker: Marker,
+}
+
+impl SeriesStyle {
+    /// Solid line, no markers, in palette colour `index`.
+    pub fn line(index: usize) -> Self {
+        Self {
+            colour: Colour::palette(index),
+            line: Line::Solid,
+            marker: Marker::None,
+        }
+    }
+
+    /// Markers only, in palette colour `index`.
+    pub fn markers(index: usize, marker: Marker) -> Self {
+        Self {
+            colour: Colour::palette(index),
+            line: Line::None,
+            marker,
+        }
+    }
+
+    /// Solid line with markers, in palette colour `index`.
+    pub fn line_markers(index: usize, marker: Marker) -> Self {
+        Self {
+            colour: Colour::palette(index),
+            line: Line::Solid,
+            marker,
+        }
+    }
+
+    /// Dashed line without markers (fits, theory), in palette colour `index`.
+    pub fn dashed(index: usize) -> Self {
+        Self {
+            colour: Colour::palette(index),
+            line: Line::Dashed,
+            marker: Marker::None,
+        }
+    }
+
+    /// The same style in another colour.
+    pub fn with_colour(mut self, colour: Colour) -> Self {
+        self.colour = colour;
+        self
+    }
+}
