@@ -42,6 +42,10 @@ pub(crate) struct Axis {
     pub major: Vec<f64>,
     /// Unlabelled minor ticks (light grid lines), plot space.
     pub minor: Vec<f64>,
+    /// On a log axis spanning less than a factor of about two: the linear
+    /// tick step in data space the ticks were placed at (labels then use
+    /// linear formatting).
+    linear_step: Option<f64>,
 }
 
 /// Relative margin added on each side of the data range.
@@ -68,9 +72,23 @@ impl Axis {
                 }
             }
         };
-        let (major, minor) = match scale {
-            Scale::Linear => linear_ticks(lo, hi),
-            Scale::Log => log_ticks(lo, hi),
+        let (major, minor, linear_step) = match scale {
+            Scale::Linear => {
+                let (major, minor) = linear_ticks(lo, hi);
+                (major, minor, None)
+            }
+            Scale::Log => match log_ticks(lo, hi) {
+                Some((major, minor)) => (major, minor, None),
+                None => {
+                    // too narrow for k × 10^n ticks: linear ticks in data space
+                    let (a, b) = (10f64.powf(lo), 10f64.powf(hi));
+                    let (major, minor) = linear_ticks(a, b);
+                    let step = nice_step(b - a, 6.0).0;
+                    let log =
+                        |v: Vec<f64>| v.into_iter().filter(|&x| x > 0.0).map(f64::log10).collect();
+                    (log(major), log(minor), Some(step))
+                }
+            },
         };
         Self {
             scale,
@@ -78,6 +96,7 @@ impl Axis {
             hi,
             major,
             minor,
+            linear_step,
         }
     }
 
@@ -95,7 +114,10 @@ impl Axis {
     pub fn label(&self, v: f64) -> String {
         match self.scale {
             Scale::Linear => format_linear(v, self.step()),
-            Scale::Log => format_log(v),
+            Scale::Log => match self.linear_step {
+                Some(step) => format_linear(10f64.powf(v), step),
+                None => format_log(v),
+            },
         }
     }
 
@@ -165,8 +187,9 @@ fn linear_ticks(lo: f64, hi: f64) -> (Vec<f64>, Vec<f64>) {
 ///
 /// Majors are whole decades, thinned to at most about eight labels; when the
 /// range holds fewer than two decades, 2× and 5× (then all k×) ticks are
-/// labelled too so that every axis carries at least two labels.
-fn log_ticks(lo: f64, hi: f64) -> (Vec<f64>, Vec<f64>) {
+/// labelled too so that every axis carries at least two labels; `None` when
+/// even that gives fewer than two.
+fn log_ticks(lo: f64, hi: f64) -> Option<(Vec<f64>, Vec<f64>)> {
     let tol = 1e-9;
     let d0 = (lo - tol).floor() as i64;
     let d1 = (hi + tol).ceil() as i64;
@@ -192,7 +215,7 @@ fn log_ticks(lo: f64, hi: f64) -> (Vec<f64>, Vec<f64>) {
                 .map(|&d| d as f64)
                 .collect()
         };
-        return (major, minor);
+        return Some((major, minor));
     }
     for ks in [&[1u32, 2, 5][..], &[1, 2, 3, 4, 5, 6, 7, 8, 9][..]] {
         let major: Vec<f64> = (d0..=d1)
@@ -204,11 +227,10 @@ fn log_ticks(lo: f64, hi: f64) -> (Vec<f64>, Vec<f64>) {
                 .flat_map(|d| (2..=9).map(move |k| at(d, k)))
                 .filter(|&v| inside(v) && !major.iter().any(|m| (m - v).abs() < tol))
                 .collect();
-            return (major, minor);
+            return Some((major, minor));
         }
     }
-    // Less than a factor of ~1.1 across the axis: label the ends.
-    (vec![lo, hi], Vec::new())
+    None
 }
 
 /// Label of a log-axis tick at plot-space `v`: `0.1`, `1`, `10`, `100` for
@@ -296,6 +318,15 @@ mod tests {
         assert!(a.major.len() >= 2, "{:?}", a.major);
         let labels: Vec<String> = a.major.iter().map(|&v| a.label(v)).collect();
         assert!(labels.iter().all(|l| !l.is_empty()), "{labels:?}");
+        // 1.1 .. 1.3: no k x 10^n inside, linear ticks in data space
+        let b = Axis::from_extent(Scale::Log, Some((1.1f64.log10(), 1.3f64.log10())));
+        let labels: Vec<String> = b.major.iter().map(|&v| b.label(v)).collect();
+        assert!(labels.len() >= 3, "{labels:?}");
+        assert!(
+            labels.contains(&"1.20".to_string()) || labels.contains(&"1.2".to_string()),
+            "{labels:?}"
+        );
+        assert!(b.major.iter().all(|&v| v >= b.lo && v <= b.hi));
     }
 
     #[test]
