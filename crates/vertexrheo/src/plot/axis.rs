@@ -159,6 +159,11 @@ fn nice_step(span: f64, target: f64) -> (f64, usize) {
 /// Major and minor ticks of a linear axis over `lo..=hi`.
 fn linear_ticks(lo: f64, hi: f64) -> (Vec<f64>, Vec<f64>) {
     let (step, sub) = nice_step(hi - lo, 6.0);
+    let count = (hi - lo) / step;
+    if !(count.is_finite() && step > 0.0 && count < 100.0) {
+        // absurd range (overflowing span): label the ends only
+        return (vec![lo, hi], Vec::new());
+    }
     let tol = 1e-9 * step;
     let first = ((lo - tol) / step).ceil() as i64;
     let last = ((hi + tol) / step).floor() as i64;
@@ -349,6 +354,16 @@ mod tests {
         assert!(b.lo < 1.0 && b.hi > 1.0 && b.major.len() >= 2);
         let c = Axis::from_extent(Scale::Linear, None);
         assert!(c.major.len() >= 2);
+    }
+
+    #[test]
+    fn extreme_ranges_do_not_hang() {
+        let a = Axis::from_extent(Scale::Linear, Some((-1e308, 1e308)));
+        assert!(a.major.len() <= 100);
+        let b = Axis::from_extent(Scale::Linear, Some((1.0, 1.0 + 1e-15)));
+        assert!(b.major.len() <= 100);
+        let c = Axis::from_extent(Scale::Log, Some((-320.0, 308.0)));
+        assert!(c.major.len() <= 9);
     }
 
     #[test]

@@ -364,10 +364,7 @@ where
                 let gap = (6.0 * k).round().max(2.0) as i32;
                 chart
                     .draw_series(std::iter::once(DashedPathElement::new(
-                        run.into_iter(),
-                        dash,
-                        gap,
-                        line_style,
+                        run, dash, gap, line_style,
                     )))
                     .map_err(msg)?;
             }

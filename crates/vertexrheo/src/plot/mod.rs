@@ -205,11 +205,17 @@ pub enum PlotError {
 /// `assets/fonts/LICENSE-DejaVu.txt`).
 static FONT_BYTES: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
 
-/// Font family name every text element is drawn with.
-pub(crate) const FONT: &str = "sans-serif";
+/// Font family every text element is drawn with. The embedded DejaVu Sans
+/// is registered under this name, which is also plotters' own default
+/// family, so any text plotters draws resolves to the embedded font.
+pub const FONT_FAMILY: &str = "sans-serif";
+pub(crate) use FONT_FAMILY as FONT;
 
-/// Register the embedded font with plotters (once per process).
-fn ensure_font() -> Result<(), PlotError> {
+/// Register the embedded DejaVu Sans with plotters' `ab_glyph` font table as
+/// [`FONT_FAMILY`] (idempotent; done once per process). [`write_figure`]
+/// calls it; other plotters users in the crate can call it before drawing
+/// text.
+pub fn ensure_font() -> Result<(), PlotError> {
     static REGISTERED: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
     let ok = *REGISTERED.get_or_init(|| {
         plotters::style::register_font(FONT, plotters::style::FontStyle::Normal, FONT_BYTES).is_ok()
