@@ -283,3 +283,30 @@ fn malformed_figures_are_errors() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn bulk_moduli_panel_with_vanishing_loss() {
+    // solid phase under bulk deformation: B'' = 0 everywhere (off the log axis)
+    let omega = logspace(-3.0, 2.0, 6);
+    let curve = ModuliCurve {
+        label: "p0 = 3.60".into(),
+        storage: vec![1.5; 6],
+        loss: vec![0.0; 6],
+        omega,
+        ..ModuliCurve::default()
+    };
+    let panel = vertexrheo::plot::moduli_panel_for("bulk", &[curve], "B");
+    assert_eq!(panel.y_label, "B′, B″ [K A0]");
+    let labels: Vec<&str> = panel.series.iter().map(|s| s.label.as_str()).collect();
+    assert_eq!(
+        labels,
+        vec!["p0 = 3.60", "", "B′", "B″"],
+        "no fit key without fits"
+    );
+    let dir = scratch("bulk");
+    let paths = write_figure(&Figure::single(panel), &dir.join("bulk")).unwrap();
+    let texts = svg_texts(&paths[0]);
+    assert!(texts.iter().any(|t| t == "B″"));
+    assert!(!texts.iter().any(|t| t == "no data"));
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -28,16 +28,28 @@ pub struct ModuliCurve {
 ///
 /// Curve `i` uses palette colour `i`: storage as filled circles, loss as
 /// open circles of the same colour, error bars when given, and the fit (if
-/// any) as dashed lines of the same colour. The legend is compact: one
-/// entry per curve label in its colour, then black key entries `G′`
-/// (filled), `G″` (open) and `fit` (dashed, if any curve has a fit). Moduli
+/// any) as dashed lines of the same colour, drawn under the markers. The
+/// legend is compact: one entry per non-empty curve label in its colour
+/// (a filled circle), then black key entries `G′` (filled), `G″` (open)
+/// and `fit` (dashed, if any curve has a fit). Moduli
 /// that are zero or negative (e.g. `G'' = 0` of a purely elastic solid)
 /// cannot appear on a log axis and are skipped. Axis labels are
-/// `"ω [K A0/γ]"` and `"G′, G″ [K A0]"`; for bulk moduli change `x_label`
-/// and `y_label` of the result and the key labels (the last series).
+/// `"ω [K A0/γ]"` and `"G′, G″ [K A0]"`; [`moduli_panel_for`] makes the same
+/// panel for another modulus symbol (bulk moduli `B′`, `B″`).
 pub fn moduli_panel(title: &str, curves: &[ModuliCurve]) -> Panel {
-    let mut panel =
-        Panel::new(title, "ω [K A0/γ]", "G′, G″ [K A0]").with_scales(Scale::Log, Scale::Log);
+    moduli_panel_for(title, curves, "G")
+}
+
+/// [`moduli_panel`] for the modulus called `symbol` (e.g. `"B"` for the
+/// bulk moduli `B′`, `B″`): the ordinate label and legend key use it.
+pub fn moduli_panel_for(title: &str, curves: &[ModuliCurve], symbol: &str) -> Panel {
+    let (storage_name, loss_name) = (format!("{symbol}′"), format!("{symbol}″"));
+    let mut panel = Panel::new(
+        title,
+        "ω [K A0/γ]",
+        format!("{storage_name}, {loss_name} [K A0]"),
+    )
+    .with_scales(Scale::Log, Scale::Log);
     let style = |colour, marker| SeriesStyle {
         colour,
         line: Line::None,
@@ -73,10 +85,10 @@ pub fn moduli_panel(title: &str, curves: &[ModuliCurve]) -> Panel {
     let key = |label: &str, style| Series::new(label, Vec::new(), Vec::new(), style);
     panel
         .series
-        .push(key("G′", style(Colour::BLACK, Marker::Circle)));
+        .push(key(&storage_name, style(Colour::BLACK, Marker::Circle)));
     panel
         .series
-        .push(key("G″", style(Colour::BLACK, Marker::OpenCircle)));
+        .push(key(&loss_name, style(Colour::BLACK, Marker::OpenCircle)));
     if curves.iter().any(|c| c.fit.is_some()) {
         panel.series.push(key(
             "fit",

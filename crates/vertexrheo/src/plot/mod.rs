@@ -4,8 +4,9 @@
 //! points with optional error bars, drawn with a [`SeriesStyle`] (colour,
 //! solid/dashed/no line, marker). [`write_figure`] renders it to `stem.svg`
 //! and `stem.png`, atomically. Convenience builders make the paper's kinds
-//! of panels: [`moduli_panel`] (storage and loss moduli against frequency on
-//! log–log axes, with dashed fits) and [`xy_panel`].
+//! of panels: [`moduli_panel`] / [`moduli_panel_for`] (storage and loss
+//! moduli against frequency on log–log axes, with dashed fits) and
+//! [`xy_panel`].
 //!
 //! Conventions:
 //!
@@ -35,7 +36,7 @@ mod style;
 use std::path::{Path, PathBuf};
 
 pub use axis::Scale;
-pub use builders::{moduli_panel, xy_panel, ModuliCurve};
+pub use builders::{moduli_panel, moduli_panel_for, xy_panel, ModuliCurve};
 pub use style::{Colour, Line, Marker, SeriesStyle, PALETTE};
 
 /// Default size of one panel in pixels (width, height).
