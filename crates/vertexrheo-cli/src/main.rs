@@ -39,6 +39,8 @@ enum Commands {
     Fit(cmd::fit::FitArgs),
     /// Local exponents d ln G'/d ln w and d ln G''/d ln w of a moduli CSV.
     Slopes(cmd::slopes::SlopesArgs),
+    /// Render a tissue as SVG, PNG or VTK PolyData (by output extension).
+    Render(cmd::render::RenderArgs),
 }
 
 fn main() -> ExitCode {
@@ -69,6 +71,7 @@ fn main() -> ExitCode {
         Commands::Theory(a) => cmd::theory::run(a),
         Commands::Fit(a) => cmd::fit::run(a),
         Commands::Slopes(a) => cmd::slopes::run(a),
+        Commands::Render(a) => cmd::render::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
