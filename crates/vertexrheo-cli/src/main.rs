@@ -21,9 +21,11 @@ struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Commands {
-    /// Run the built-in quick-start job: build the default hexagonal
-    /// tissue, relax it, and print its measurements.
+    /// Run a study file (TOML), or the built-in quick-start study, into
+    /// results/<study>/ (data, figures, report.md); resumable, shardable.
     Run(cmd::run::RunArgs),
+    /// Merge the shards of a study into data, figures and report.md.
+    Merge(cmd::run::MergeArgs),
     /// Build a tiling and write it as a tissue file.
     #[command(subcommand)]
     Tissue(cmd::tissue::TissueCommand),
@@ -71,6 +73,7 @@ fn main() -> ExitCode {
     };
     let result = match &cli.command {
         Commands::Run(a) => cmd::run::run(a),
+        Commands::Merge(a) => cmd::run::merge(a),
         Commands::Tissue(c) => cmd::tissue::run(c),
         Commands::Relax(a) => cmd::relax::run(a),
         Commands::Measure(a) => cmd::measure::run(a),

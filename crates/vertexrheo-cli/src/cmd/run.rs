@@ -1,32 +1,126 @@
-//! `vertexrheo run`: the built-in quick-start job.
+//! `vertexrheo run [study.toml] [--shard K/N]`: run a study; without a file,
+//! the built-in quick-start study. `vertexrheo merge results/<study>`.
 
-use crate::output::{emit, json};
 use anyhow::Context;
 use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+use std::io::IsTerminal;
 use std::path::PathBuf;
-use vertexrheo::measure::Measurements;
-use vertexrheo::solvers::{fire, FireParams};
-use vertexrheo::tiling::{hexagonal, HexOptions};
+use vertexrheo::study::{
+    merge_study, run_study, PointKey, Shard, Store, Study, StudyObserver, TissueKey,
+};
 
 /// Options of `run`.
 #[derive(Debug, Args)]
 pub struct RunArgs {
-    /// Output file (JSON to stdout if absent).
-    #[arg(short, long)]
-    pub output: Option<PathBuf>,
+    /// Study file (TOML); the built-in quick-start study if absent.
+    pub study: Option<PathBuf>,
+    /// Run only shard K of N (1-based); merge afterwards with `vertexrheo merge`.
+    #[arg(long, value_parser = Shard::parse)]
+    pub shard: Option<Shard>,
+    /// Folder that receives `<study name>/`.
+    #[arg(long, default_value = "results")]
+    pub results: PathBuf,
+    /// No progress bar.
+    #[arg(long, short)]
+    pub quiet: bool,
+    /// Log every finished tissue and point to stderr.
+    #[arg(long, short)]
+    pub verbose: bool,
 }
 
-/// Build the default hexagonal tissue (Nx = 15, p0 = 3.6), relax it and
-/// report its measurements.
+/// Options of `merge`.
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// A study's results folder (`results/<study>`), holding `study.toml`
+    /// and the points of all shards.
+    pub dir: PathBuf,
+}
+
+struct Progress {
+    bar: ProgressBar,
+    verbose: bool,
+}
+
+impl StudyObserver for Progress {
+    fn start(&self, total: usize) {
+        self.bar.set_length(total as u64);
+    }
+    fn point_done(&self, key: &PointKey, computed: bool) {
+        self.bar.inc(1);
+        if self.verbose {
+            let what = if computed { "computed" } else { "already done" };
+            self.bar.println(format!("point {}: {what}", key.id()));
+        }
+    }
+    fn tissue_built(&self, key: &TissueKey) {
+        if self.verbose {
+            self.bar.println(format!("tissue {}: built", key.id()));
+        }
+    }
+}
+
+/// Run a study.
 pub fn run(a: &RunArgs) -> anyhow::Result<()> {
-    let opts = HexOptions::default();
-    let mut t = hexagonal(&opts).context("cannot build the default tiling")?;
-    let relax =
-        fire::minimize(&FireParams::default(), &mut t, &mut ()).context("relaxation failed")?;
-    let out = serde_json::json!({
-        "tiling": opts,
-        "relax": relax,
-        "measurements": Measurements::of(&t),
-    });
-    emit(a.output.as_deref(), &json(&out)?)
+    let (text, origin) = match &a.study {
+        Some(p) => (
+            std::fs::read_to_string(p).with_context(|| format!("cannot read {}", p.display()))?,
+            p.display().to_string(),
+        ),
+        None => (
+            vertexrheo::study::QUICKSTART.to_string(),
+            "built-in quickstart".to_string(),
+        ),
+    };
+    let study = Study::from_toml(&text, &origin)?;
+    let shard = a.shard.unwrap_or(Shard::ALL);
+    let bar = if a.quiet || !std::io::stderr().is_terminal() {
+        ProgressBar::hidden()
+    } else {
+        let pb = ProgressBar::new(0);
+        pb.set_style(
+            ProgressStyle::with_template(
+                "{msg} [{bar:40}] {pos}/{len} points ({elapsed}, eta {eta})",
+            )
+            .expect("valid template"),
+        );
+        pb.set_message(study.name.clone());
+        pb
+    };
+    let obs = Progress {
+        bar,
+        verbose: a.verbose,
+    };
+    let start = std::time::Instant::now();
+    let summary = run_study(&study, &text, &a.results, shard, &obs)?;
+    obs.bar.finish_and_clear();
+    if !a.quiet {
+        let dir = a.results.join(&study.name);
+        eprintln!(
+            "{}: {} points ({} computed, {} already done) in {:.1} s -> {}{}",
+            study.name,
+            summary.points,
+            summary.computed,
+            summary.skipped,
+            start.elapsed().as_secs_f64(),
+            dir.display(),
+            if summary.merged {
+                "/report.md"
+            } else {
+                " (shard; merge when all shards are done)"
+            }
+        );
+    }
+    Ok(())
+}
+
+/// Merge the shards of a study.
+pub fn merge(a: &MergeArgs) -> anyhow::Result<()> {
+    let path = a.dir.join("study.toml");
+    let text = std::fs::read_to_string(&path)
+        .with_context(|| format!("cannot read {}", path.display()))?;
+    let study = Study::from_toml(&text, &path.display().to_string())?;
+    let store = Store::open(&a.dir)?;
+    merge_study(&study, &store)?;
+    Ok(())
 }

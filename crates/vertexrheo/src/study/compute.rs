@@ -1,0 +1,289 @@
+//! Computing the tissues and points of a study.
+
+use super::points::{PointKey, TissueKey};
+use super::schema::{Analysis, Method, Study, TilingKind, TissueFamily};
+use crate::fit::{fit, FitResult, ModelSpec, ModuliData};
+use crate::geometry::{Predeformation, StrainMode};
+use crate::io::{tissue_from_json, tissue_to_json, Provenance};
+use crate::model::ModelParams;
+use crate::rheology::{
+    log_frequencies, oscillate, require_force_free, resolve, sweep_linear, LinearMethod,
+    LinearOptions, Phase, Spectrum, SpectrumOptions, TimeDomainParams,
+};
+use crate::solvers::{fire, FireParams};
+use crate::t1::T1Params;
+use crate::tiling::{disordered, hexagonal, DisorderedOptions, HexOptions};
+use crate::tissue::Tissue;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// Largest force (relative to `K A0^{3/2}`) accepted for probing.
+pub const FORCE_FREE_TOLERANCE: f64 = 1e-9;
+
+/// A fit, in a form that round-trips through the point files.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FitSummary {
+    /// Model name (`sls`, `burgers`, ..., or `spring`).
+    pub model: String,
+    /// Parameters (paper names: `E1`, `E2`, `eta1`, ...; `E` for `spring`).
+    pub parameters: BTreeMap<String, f64>,
+    /// Standard errors.
+    pub stderr: BTreeMap<String, Option<f64>>,
+    /// `tau_k = eta_k / E_k`.
+    pub timescales: BTreeMap<String, f64>,
+    /// RMS of the log residuals.
+    pub rms_log_residual: f64,
+}
+
+impl FitSummary {
+    fn from_result(r: &FitResult) -> Self {
+        FitSummary {
+            model: r.model.clone(),
+            parameters: r.parameters.0.iter().cloned().collect(),
+            stderr: r.stderr.0.iter().cloned().collect(),
+            timescales: r.timescales.0.iter().cloned().collect(),
+            rms_log_residual: r.rms_log_residual,
+        }
+    }
+}
+
+/// Fit `model` (`spring`, `none`, or any `fit --model` name) to moduli.
+pub fn fit_moduli(
+    model: &str,
+    omega: &[f64],
+    storage: &[f64],
+    loss: &[f64],
+) -> Result<Option<FitSummary>, String> {
+    match model {
+        "none" => Ok(None),
+        "spring" => {
+            let n = storage.len().max(1) as f64;
+            let mean = storage.iter().sum::<f64>() / n;
+            let sd = (storage.iter().map(|s| (s - mean).powi(2)).sum::<f64>() / n).sqrt();
+            Ok(Some(FitSummary {
+                model: "spring".into(),
+                parameters: BTreeMap::from([("E".to_string(), mean)]),
+                stderr: BTreeMap::from([("E".to_string(), Some(sd / n.sqrt()))]),
+                timescales: BTreeMap::new(),
+                rms_log_residual: (loss.iter().cloned().fold(0.0, f64::max)
+                    / mean.abs().max(f64::MIN_POSITIVE)),
+            }))
+        }
+        name => {
+            let spec: ModelSpec = name.parse().map_err(|e| format!("{e}"))?;
+            let data = ModuliData {
+                omega: omega.to_vec(),
+                storage: storage.to_vec(),
+                loss: loss.to_vec(),
+            };
+            let r = fit(&data, spec).map_err(|e| e.to_string())?;
+            Ok(Some(FitSummary::from_result(&r)))
+        }
+    }
+}
+
+/// The result of one point.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PointResult {
+    /// Which point.
+    pub key: PointKey,
+    /// Phase from the Hessian spectrum (`None` when the system is too
+    /// large for the dense eigendecomposition).
+    pub phase: Option<Phase>,
+    /// Non-trivial zero modes.
+    pub zero_modes: Option<usize>,
+    /// Smallest non-trivial eigenvalue (`K A0`).
+    pub lambda_min_nontrivial: Option<f64>,
+    /// Method used.
+    pub method: Method,
+    /// Frequencies (`K A0/gamma`).
+    pub omega: Vec<f64>,
+    /// Storage modulus (`K A0`).
+    pub storage: Vec<f64>,
+    /// Loss modulus (`K A0`, `>= 0` dissipative).
+    pub loss: Vec<f64>,
+    /// Time method: whether every frequency reached the steady state.
+    pub converged: bool,
+    /// Fit of the phase's model.
+    pub fit: Option<FitSummary>,
+    /// Why the fit failed, if it did.
+    pub fit_error: Option<String>,
+    /// Cumulative density of states `(omega, N)` (shear points only).
+    pub dos: Option<(Vec<f64>, Vec<f64>)>,
+}
+
+fn model_params(fam: &TissueFamily, p0: f64) -> ModelParams {
+    let mut m = ModelParams::default().with_p0(p0);
+    if let Some(g) = fam.gamma {
+        m.gamma = g;
+    }
+    m
+}
+
+/// Build (and relax, if asked) one tissue.
+pub fn build_tissue(key: &TissueKey, fam: &TissueFamily) -> Result<(Tissue, Provenance), String> {
+    let predeform = key
+        .predeform
+        .as_deref()
+        .map(Predeformation::parse)
+        .transpose()?;
+    let model = model_params(fam, key.p0);
+    let (mut t, relax_default, t1, options) = match fam.kind {
+        TilingKind::Hex => {
+            let opts = HexOptions {
+                nx: fam.nx.unwrap_or(15),
+                model,
+                perturb: fam.perturb.unwrap_or(0.0),
+                seed: key.seed,
+                predeform,
+                stress_free: fam.stress_free,
+            };
+            let t = hexagonal(&opts).map_err(|e| e.to_string())?;
+            let v = serde_json::to_value(&opts).expect("options serialise");
+            (t, opts.perturb > 0.0, None, v)
+        }
+        TilingKind::Disordered => {
+            let mut opts = DisorderedOptions {
+                seed: key.seed,
+                model,
+                ..DisorderedOptions::default()
+            };
+            if let Some(n) = fam.cells {
+                opts.cells = n;
+            }
+            if let Some(l) = fam.side {
+                opts.side = l;
+            }
+            opts.exclusion = fam.exclusion;
+            let mut t = disordered(&opts).map_err(|e| e.to_string())?;
+            if let Some(pd) = predeform {
+                t.deform(&pd.gradient()).map_err(|e| e.to_string())?;
+            }
+            let v = serde_json::to_value(&opts).expect("options serialise");
+            (t, true, Some(T1Params::default()), v)
+        }
+    };
+    let mut options = serde_json::json!({ "tiling": options });
+    if fam.relax.unwrap_or(relax_default) {
+        let params = FireParams {
+            t1,
+            ..FireParams::default()
+        };
+        let report =
+            fire::minimize(&params, &mut t, &mut ()).map_err(|e| format!("relaxation: {e}"))?;
+        options["relax"] = serde_json::to_value(&report).expect("report serialises");
+    }
+    let prov = Provenance {
+        generator: format!("study:{}", key.family),
+        command: String::new(),
+        seed: Some(key.seed),
+        version: env!("CARGO_PKG_VERSION").into(),
+        options,
+    };
+    Ok((t, prov))
+}
+
+/// Serialise a tissue for the store.
+pub fn tissue_record(t: &Tissue, prov: &Provenance) -> serde_json::Value {
+    serde_json::from_str(&tissue_to_json(t, prov)).expect("tissue JSON parses")
+}
+
+/// Restore a stored tissue.
+pub fn tissue_from_record(v: &serde_json::Value, id: &str) -> Result<Tissue, String> {
+    tissue_from_json(&v.to_string(), id)
+        .map(|(t, _)| t)
+        .map_err(|e| e.to_string())
+}
+
+/// Compute one point on a (force-free) tissue.
+pub fn compute_point(study: &Study, key: &PointKey, t: &Tissue) -> Result<PointResult, String> {
+    let a: &Analysis = &study.analysis;
+    let f = &study.frequencies;
+    let omegas = log_frequencies(f.min, f.max, f.points).map_err(|e| e.to_string())?;
+    require_force_free(t, FORCE_FREE_TOLERANCE).map_err(|e| e.to_string())?;
+    let dense = resolve(LinearMethod::Auto, 2 * t.n_vertices()) == LinearMethod::Dense;
+    let spectrum = if dense {
+        Some(
+            Spectrum::compute(t, key.mode, &SpectrumOptions::default())
+                .map_err(|e| e.to_string())?,
+        )
+    } else {
+        None
+    };
+    let (storage, loss, converged) = match a.method {
+        Method::Linear => {
+            let (s, l): (Vec<f64>, Vec<f64>) = match &spectrum {
+                Some(sp) => omegas
+                    .iter()
+                    .map(|&w| {
+                        let g = sp.modulus(w);
+                        (g.re, g.im)
+                    })
+                    .unzip(),
+                None => {
+                    let sw = sweep_linear(t, key.mode, &omegas, &LinearOptions::default())
+                        .map_err(|e| e.to_string())?;
+                    sw.points.iter().map(|p| (p.storage, p.loss)).unzip()
+                }
+            };
+            (s, l, true)
+        }
+        Method::Time => {
+            let params = TimeDomainParams::default();
+            let mut s = Vec::new();
+            let mut l = Vec::new();
+            let mut ok = true;
+            for &w in &omegas {
+                let r = oscillate(t, key.mode, w, &params).map_err(|e| e.to_string())?;
+                s.push(r.storage);
+                l.push(r.loss);
+                ok &= r.converged;
+            }
+            (s, l, ok)
+        }
+    };
+    let phase = spectrum.as_ref().map(|s| s.phase);
+    let model = match phase {
+        Some(Phase::Fluid) => a.fit_fluid.get(key.mode),
+        Some(Phase::Unstable) => "none",
+        _ => a.fit_solid.get(key.mode),
+    };
+    let (fit, fit_error) = match fit_moduli(model, &omegas, &storage, &loss) {
+        Ok(f) => (f, None),
+        Err(e) => (None, Some(e)),
+    };
+    let dos = match (&spectrum, key.mode) {
+        (Some(sp), StrainMode::Shear) => Some(sp.dos()),
+        _ => None,
+    };
+    Ok(PointResult {
+        key: key.clone(),
+        phase,
+        zero_modes: spectrum.as_ref().map(|s| s.zero_modes),
+        lambda_min_nontrivial: spectrum.as_ref().and_then(|s| s.lambda_min_nontrivial),
+        method: a.method,
+        omega: omegas,
+        storage,
+        loss,
+        converged,
+        fit,
+        fit_error,
+        dos,
+    })
+}
+
+impl FitSummary {
+    /// `(G', G'')` of the fitted model at `omega`.
+    pub fn modulus(&self, omega: f64) -> Option<(f64, f64)> {
+        if self.model == "spring" {
+            return self.parameters.get("E").map(|e| (*e, 0.0));
+        }
+        let model: crate::fit::Model = self.model.parse().ok()?;
+        let values: Option<Vec<f64>> = model
+            .param_names()
+            .iter()
+            .map(|n| self.parameters.get(n).copied())
+            .collect();
+        Some(model.modulus(&values?, omega))
+    }
+}

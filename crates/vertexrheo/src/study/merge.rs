@@ -1,0 +1,289 @@
+//! Merging the points of a study into data tables, fits, figures and the
+//! report. Everything here is a pure function of the point files, so a
+//! merge of shards equals a single run byte for byte.
+
+use super::compute::{fit_moduli, FitSummary, PointResult};
+use super::ensemble::{ensembles, phase_name, Ensemble};
+use super::points::points;
+use super::schema::Study;
+use super::store::Store;
+use super::StudyRunError;
+use crate::rheology::Phase;
+use std::collections::BTreeSet;
+use std::fmt::Write;
+
+/// A fitted ensemble mean.
+#[derive(Debug, Clone)]
+pub struct EnsembleFit<'a> {
+    /// The ensemble.
+    pub ensemble: Ensemble<'a>,
+    /// Mean storage modulus.
+    pub storage: Vec<f64>,
+    /// Its SEM.
+    pub storage_sem: Vec<f64>,
+    /// Mean loss modulus.
+    pub loss: Vec<f64>,
+    /// Its SEM.
+    pub loss_sem: Vec<f64>,
+    /// Fit of the mean (phase's model).
+    pub fit: Option<FitSummary>,
+    /// Why the fit failed.
+    pub fit_error: Option<String>,
+}
+
+/// Load every point of the study; error if any is missing.
+pub fn load_points(study: &Study, store: &Store) -> Result<Vec<PointResult>, StudyRunError> {
+    let keys = points(study);
+    let mut out = Vec::with_capacity(keys.len());
+    let mut missing = Vec::new();
+    for k in &keys {
+        match store.load::<PointResult>("points", &k.id())? {
+            Some(p) => out.push(p),
+            None => missing.push(k.id()),
+        }
+    }
+    if !missing.is_empty() {
+        return Err(StudyRunError::Incomplete {
+            missing: missing.len(),
+            total: keys.len(),
+            first: missing[0].clone(),
+        });
+    }
+    Ok(out)
+}
+
+/// Fit every ensemble mean with the model of its phase.
+pub fn fit_ensembles<'a>(study: &Study, pts: &'a [PointResult]) -> Vec<EnsembleFit<'a>> {
+    ensembles(pts)
+        .into_iter()
+        .map(|e| {
+            let s = e.storage();
+            let l = e.loss();
+            let model = match e.phase {
+                Some(Phase::Fluid) => study.analysis.fit_fluid.get(e.mode),
+                Some(Phase::Unstable) => "none",
+                _ => study.analysis.fit_solid.get(e.mode),
+            };
+            let (fit, fit_error) = match fit_moduli(model, e.omega(), &s.mean, &l.mean) {
+                Ok(f) => (f, None),
+                Err(err) => (None, Some(err)),
+            };
+            EnsembleFit {
+                storage: s.mean,
+                storage_sem: s.sem,
+                loss: l.mean,
+                loss_sem: l.sem,
+                fit,
+                fit_error,
+                ensemble: e,
+            }
+        })
+        .collect()
+}
+
+fn pd(p: &Option<String>) -> &str {
+    p.as_deref().unwrap_or("none")
+}
+
+fn phase_str(p: Option<Phase>) -> &'static str {
+    p.map(phase_name).unwrap_or("unknown")
+}
+
+/// Raw per-member moduli of one family and mode.
+pub fn raw_csv(pts: &[PointResult], family: &str, mode: crate::geometry::StrainMode) -> String {
+    let mut s = String::from("omega,storage,loss,p0,predeform,seed,phase\n");
+    for p in pts
+        .iter()
+        .filter(|p| p.key.tissue.family == family && p.key.mode == mode)
+    {
+        for i in 0..p.omega.len() {
+            let _ = writeln!(
+                s,
+                "{},{},{},{},{},{},{}",
+                p.omega[i],
+                p.storage[i],
+                p.loss[i],
+                p.key.tissue.p0,
+                pd(&p.key.tissue.predeform),
+                p.key.tissue.seed,
+                phase_str(p.phase)
+            );
+        }
+    }
+    s
+}
+
+/// Ensemble means with standard errors.
+pub fn mean_csv(fits: &[EnsembleFit], family: &str, mode: crate::geometry::StrainMode) -> String {
+    let mut s =
+        String::from("omega,storage,loss,storage_sem,loss_sem,p0,predeform,phase,members\n");
+    for f in fits
+        .iter()
+        .filter(|f| f.ensemble.family == family && f.ensemble.mode == mode)
+    {
+        let e = &f.ensemble;
+        for i in 0..e.omega().len() {
+            let _ = writeln!(
+                s,
+                "{},{},{},{},{},{},{},{},{}",
+                e.omega()[i],
+                f.storage[i],
+                f.loss[i],
+                f.storage_sem[i],
+                f.loss_sem[i],
+                e.p0,
+                pd(&e.predeform),
+                phase_str(e.phase),
+                e.members.len()
+            );
+        }
+    }
+    s
+}
+
+/// Fitted constants of every ensemble of one family and mode.
+pub fn fits_csv(fits: &[EnsembleFit], family: &str, mode: crate::geometry::StrainMode) -> String {
+    let sel: Vec<&EnsembleFit> = fits
+        .iter()
+        .filter(|f| f.ensemble.family == family && f.ensemble.mode == mode)
+        .collect();
+    let names: BTreeSet<String> = sel
+        .iter()
+        .filter_map(|f| f.fit.as_ref())
+        .flat_map(|f| f.parameters.keys().chain(f.timescales.keys()).cloned())
+        .collect();
+    let mut s = String::from("p0,predeform,phase,members,model,rms_log_residual");
+    for n in &names {
+        let _ = write!(s, ",{n},{n}_stderr");
+    }
+    s.push('\n');
+    for f in sel {
+        let e = &f.ensemble;
+        let (model, rms) = match &f.fit {
+            Some(ft) => (ft.model.clone(), ft.rms_log_residual.to_string()),
+            None => ("none".into(), String::new()),
+        };
+        let _ = write!(
+            s,
+            "{},{},{},{},{},{}",
+            e.p0,
+            pd(&e.predeform),
+            phase_str(e.phase),
+            e.members.len(),
+            model,
+            rms
+        );
+        for n in &names {
+            let v = f
+                .fit
+                .as_ref()
+                .and_then(|ft| ft.parameters.get(n).or(ft.timescales.get(n)).copied());
+            let se = f
+                .fit
+                .as_ref()
+                .and_then(|ft| ft.stderr.get(n).copied().flatten());
+            let fmt = |x: Option<f64>| x.map(|x| x.to_string()).unwrap_or_default();
+            let _ = write!(s, ",{},{}", fmt(v), fmt(se));
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// One row of the phase table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PhaseRow {
+    /// Family.
+    pub family: String,
+    /// `p0`.
+    pub p0: f64,
+    /// Pre-deformation.
+    pub predeform: Option<String>,
+    /// Members with a known phase.
+    pub members: usize,
+    /// Of which fluid.
+    pub fluid: usize,
+    /// Of which unstable (saddles).
+    pub unstable: usize,
+}
+
+impl PhaseRow {
+    /// Fraction of fluid members.
+    pub fn fluid_fraction(&self) -> f64 {
+        self.fluid as f64 / self.members.max(1) as f64
+    }
+}
+
+/// Fluid fraction per family, `p0` and pre-deformation (from the first
+/// strain mode's points; the phase does not depend on the mode).
+pub fn phase_table(study: &Study, pts: &[PointResult]) -> Vec<PhaseRow> {
+    let mode = study.analysis.modes[0];
+    let mut rows: Vec<PhaseRow> = Vec::new();
+    for p in pts.iter().filter(|p| p.key.mode == mode) {
+        let Some(ph) = p.phase else { continue };
+        let t = &p.key.tissue;
+        let idx = rows
+            .iter()
+            .position(|r| r.family == t.family && r.p0 == t.p0 && r.predeform == t.predeform);
+        let r = match idx {
+            Some(i) => &mut rows[i],
+            None => {
+                rows.push(PhaseRow {
+                    family: t.family.clone(),
+                    p0: t.p0,
+                    predeform: t.predeform.clone(),
+                    members: 0,
+                    fluid: 0,
+                    unstable: 0,
+                });
+                rows.last_mut().expect("just pushed")
+            }
+        };
+        r.members += 1;
+        r.fluid += usize::from(ph == Phase::Fluid);
+        r.unstable += usize::from(ph == Phase::Unstable);
+    }
+    rows
+}
+
+/// CSV of [`phase_table`].
+pub fn phases_csv(rows: &[PhaseRow]) -> String {
+    let mut s = String::from("family,p0,predeform,members,fluid,unstable,fluid_fraction\n");
+    for r in rows {
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{},{}",
+            r.family,
+            r.p0,
+            pd(&r.predeform),
+            r.members,
+            r.fluid,
+            r.unstable,
+            r.fluid_fraction()
+        );
+    }
+    s
+}
+
+/// The first `p0` at which the fluid fraction reaches 1/2, linearly
+/// interpolated between listed values (`None` if it never does).
+pub fn transition_estimate(
+    rows: &[PhaseRow],
+    family: &str,
+    predeform: &Option<String>,
+) -> Option<f64> {
+    let mut sel: Vec<&PhaseRow> = rows
+        .iter()
+        .filter(|r| r.family == family && &r.predeform == predeform)
+        .collect();
+    sel.sort_by(|a, b| a.p0.total_cmp(&b.p0));
+    for w in sel.windows(2) {
+        let (a, b) = (w[0].fluid_fraction(), w[1].fluid_fraction());
+        if a < 0.5 && b >= 0.5 {
+            return Some(w[0].p0 + (0.5 - a) / (b - a) * (w[1].p0 - w[0].p0));
+        }
+    }
+    sel.first()
+        .filter(|r| r.fluid_fraction() >= 0.5)
+        .map(|r| r.p0)
+}

@@ -1,0 +1,133 @@
+//! `report.md`: each figure with its key numbers.
+
+use super::ensemble::phase_name;
+use super::merge::{transition_estimate, EnsembleFit, PhaseRow};
+use super::schema::{PlotKind, Study};
+use std::fmt::Write;
+
+fn fmt(x: f64) -> String {
+    if x == 0.0 {
+        "0".into()
+    } else if x.abs() >= 1e-3 && x.abs() < 1e4 {
+        format!("{x:.5}")
+    } else {
+        format!("{x:.4e}")
+    }
+}
+
+/// The report text.
+pub fn report(
+    study: &Study,
+    fits: &[EnsembleFit],
+    phases: &[PhaseRow],
+    drawn: &[(usize, String)],
+    n_points: usize,
+) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "# Study `{}`\n", study.name);
+    if !study.description.is_empty() {
+        let _ = writeln!(s, "{}\n", study.description);
+    }
+    let f = &study.frequencies;
+    let _ = writeln!(
+        s,
+        "{} points; {} frequencies from {} to {} K A0/gamma; method {:?}. Units: moduli and springs K A0, dashpots gamma, times gamma/(K A0). G'' >= 0 is dissipation.\n",
+        n_points, f.points, f.min, f.max, study.analysis.method
+    );
+    for (i, name) in drawn {
+        let spec = &study.plots[*i];
+        let _ = writeln!(
+            s,
+            "## Figure {}: {}\n",
+            i + 1,
+            if spec.caption.is_empty() {
+                name.as_str()
+            } else {
+                spec.caption.as_str()
+            }
+        );
+        let _ = writeln!(
+            s,
+            "![{name}](figures/{name}.png)\n\n[SVG](figures/{name}.svg)\n"
+        );
+        match spec.kind {
+            PlotKind::FluidFraction => {
+                let _ = writeln!(s, "| family | p0 | pre-deformation | members | fluid | fraction |\n|---|---|---|---|---|---|");
+                for r in phases
+                    .iter()
+                    .filter(|r| spec.tissues.is_empty() || spec.tissues.contains(&r.family))
+                {
+                    let _ = writeln!(
+                        s,
+                        "| {} | {} | {} | {} | {} | {} |",
+                        r.family,
+                        r.p0,
+                        r.predeform.as_deref().unwrap_or("none"),
+                        r.members,
+                        r.fluid,
+                        fmt(r.fluid_fraction())
+                    );
+                }
+                let mut fams: Vec<(&str, &Option<String>)> = phases
+                    .iter()
+                    .map(|r| (r.family.as_str(), &r.predeform))
+                    .collect();
+                fams.dedup();
+                for (fam, pd) in fams {
+                    match transition_estimate(phases, fam, pd) {
+                        Some(p) => {
+                            let _ = writeln!(
+                                s,
+                                "\nTransition (fluid fraction 1/2) of `{fam}`: p0 ≈ {p:.3}."
+                            );
+                        }
+                        None => {
+                            let _ = writeln!(s, "\nNo transition of `{fam}` in the p0 range.");
+                        }
+                    }
+                }
+                s.push('\n');
+            }
+            PlotKind::Dos => {}
+            _ => {
+                let mode = spec.mode.unwrap_or(crate::geometry::StrainMode::Shear);
+                let _ = writeln!(s, "| family | p0 | pre-deformation | phase | members | model | parameters |\n|---|---|---|---|---|---|---|");
+                for e in fits.iter().filter(|e| {
+                    e.ensemble.mode == mode
+                        && (spec.tissues.is_empty() || spec.tissues.contains(&e.ensemble.family))
+                }) {
+                    let en = &e.ensemble;
+                    let (model, params) = match &e.fit {
+                        Some(ft) => (
+                            ft.model.clone(),
+                            ft.parameters
+                                .iter()
+                                .chain(ft.timescales.iter())
+                                .map(|(k, v)| format!("{k} = {}", fmt(*v)))
+                                .collect::<Vec<_>>()
+                                .join(", "),
+                        ),
+                        None => ("none".into(), e.fit_error.clone().unwrap_or_default()),
+                    };
+                    let _ = writeln!(
+                        s,
+                        "| {} | {} | {} | {} | {} | {} | {} |",
+                        en.family,
+                        en.p0,
+                        en.predeform.as_deref().unwrap_or("none"),
+                        en.phase.map(phase_name).unwrap_or("unknown"),
+                        en.members.len(),
+                        model,
+                        params
+                    );
+                }
+                s.push('\n');
+            }
+        }
+    }
+    let _ = writeln!(
+        s,
+        "Data: `data/*.csv` (raw members, ensemble means with standard errors, fitted constants, phases); points: `points/*.json`; tissues: `tissues/*.json`."
+    );
+    s
+}

@@ -1,0 +1,131 @@
+//! Running a study: compute the points of a shard (skipping finished ones),
+//! then, for a whole run, merge.
+
+use super::compute::{build_tissue, compute_point, tissue_from_record, tissue_record, PointResult};
+use super::points::{points, tissues, PointKey, Shard, TissueKey};
+use super::schema::Study;
+use super::store::Store;
+use super::StudyRunError;
+use rayon::prelude::*;
+use std::path::Path;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// Progress reports from a run (implemented by the CLI for its progress
+/// bar and logging; the library never prints).
+pub trait StudyObserver: Sync {
+    /// Total points this run will look at.
+    fn start(&self, _total: usize) {}
+    /// A point was finished now (`computed`) or found done (`!computed`).
+    fn point_done(&self, _key: &PointKey, _computed: bool) {}
+    /// A tissue was built (and relaxed).
+    fn tissue_built(&self, _key: &TissueKey) {}
+}
+
+/// The observer that does nothing.
+impl StudyObserver for () {}
+
+/// What a run did.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct RunSummary {
+    /// Points of this shard.
+    pub points: usize,
+    /// Of which computed now.
+    pub computed: usize,
+    /// Of which found finished.
+    pub skipped: usize,
+    /// Whether the merged outputs were written.
+    pub merged: bool,
+}
+
+/// Run (the shard of) a study into `results_root/<name>/`. The study text
+/// is stored as `study.toml`. Points are computed in parallel (rayon over
+/// tissues); faer runs single-threaded inside each point, so results do
+/// not depend on the thread count.
+pub fn run_study(
+    study: &Study,
+    study_text: &str,
+    results_root: &Path,
+    shard: Shard,
+    observer: &dyn StudyObserver,
+) -> Result<RunSummary, StudyRunError> {
+    faer::set_global_parallelism(faer::Par::Seq);
+    let store = Store::open(&results_root.join(&study.name))?;
+    store.write_text("study.toml", study_text)?;
+    let all = tissues(study);
+    let mine: Vec<&(TissueKey, &super::schema::TissueFamily)> = all
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| shard.owns(*i))
+        .map(|(_, t)| t)
+        .collect();
+    let n_modes = study.analysis.modes.len();
+    observer.start(mine.len() * n_modes);
+    let computed = AtomicUsize::new(0);
+    let skipped = AtomicUsize::new(0);
+    mine.par_iter()
+        .map(|(tkey, fam)| -> Result<(), StudyRunError> {
+            let keys: Vec<PointKey> = study
+                .analysis
+                .modes
+                .iter()
+                .map(|&mode| PointKey {
+                    tissue: tkey.clone(),
+                    mode,
+                })
+                .collect();
+            let mut todo = Vec::new();
+            for k in keys {
+                if store.load::<PointResult>("points", &k.id())?.is_some() {
+                    skipped.fetch_add(1, Ordering::Relaxed);
+                    observer.point_done(&k, false);
+                } else {
+                    todo.push(k);
+                }
+            }
+            if todo.is_empty() {
+                return Ok(());
+            }
+            let tid = tkey.id();
+            let tissue = match store.load::<serde_json::Value>("tissues", &tid)? {
+                Some(v) => tissue_from_record(&v, &tid).map_err(|m| StudyRunError::Point {
+                    id: tid.clone(),
+                    message: m,
+                })?,
+                None => {
+                    let (t, prov) = build_tissue(tkey, fam).map_err(|m| StudyRunError::Point {
+                        id: tid.clone(),
+                        message: m,
+                    })?;
+                    store.save("tissues", &tid, &tissue_record(&t, &prov))?;
+                    observer.tissue_built(tkey);
+                    t
+                }
+            };
+            for k in todo {
+                let r = compute_point(study, &k, &tissue).map_err(|m| StudyRunError::Point {
+                    id: k.id(),
+                    message: m,
+                })?;
+                store.save("points", &k.id(), &r)?;
+                computed.fetch_add(1, Ordering::Relaxed);
+                observer.point_done(&k, true);
+            }
+            Ok(())
+        })
+        .collect::<Result<Vec<()>, _>>()?;
+    let merged = shard == Shard::ALL;
+    if merged {
+        super::merge_study(study, &store)?;
+    }
+    Ok(RunSummary {
+        points: mine.len() * n_modes,
+        computed: computed.into_inner(),
+        skipped: skipped.into_inner(),
+        merged,
+    })
+}
+
+/// Number of points of a study.
+pub fn count_points(study: &Study) -> usize {
+    points(study).len()
+}
