@@ -62,8 +62,10 @@ pub struct Study {
 #[serde(deny_unknown_fields, default)]
 pub struct FrequencyGrid {
     /// Lowest frequency (`K A0/gamma`, default 1e-5).
+    #[serde(deserialize_with = "positive")]
     pub min: f64,
     /// Highest frequency (default 1e3).
+    #[serde(deserialize_with = "positive")]
     pub max: f64,
     /// Number of points (default 40).
     pub points: usize,
@@ -93,6 +95,50 @@ fn default_seeds() -> Vec<u64> {
     vec![0]
 }
 
+/// Deserialize a list of finite, strictly positive numbers (so a bad value
+/// is reported by the TOML parser with its line and column).
+fn positive_list<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Vec<f64>, D::Error> {
+    let v: Vec<f64> = Vec::deserialize(d)?;
+    if let Some(x) = v.iter().find(|x| !(x.is_finite() && **x > 0.0)) {
+        return Err(serde::de::Error::custom(format!(
+            "{x} must be finite and > 0"
+        )));
+    }
+    Ok(v)
+}
+
+/// Deserialize a finite, strictly positive number.
+fn positive<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    let x = f64::deserialize(d)?;
+    if x.is_finite() && x > 0.0 {
+        Ok(x)
+    } else {
+        Err(serde::de::Error::custom(format!(
+            "{x} must be finite and > 0"
+        )))
+    }
+}
+
+/// Deserialize an optional finite, strictly positive number.
+fn positive_opt<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+    let v: Option<f64> = Option::deserialize(d)?;
+    match v {
+        Some(x) if !(x.is_finite() && x > 0.0) => Err(serde::de::Error::custom(format!(
+            "{x} must be finite and > 0"
+        ))),
+        _ => Ok(v),
+    }
+}
+
+/// Deserialize pre-deformation labels, checking each one.
+fn predeform_list<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Vec<String>, D::Error> {
+    let v: Vec<String> = Vec::deserialize(d)?;
+    for s in &v {
+        Predeformation::parse(s).map_err(serde::de::Error::custom)?;
+    }
+    Ok(v)
+}
+
 /// A family of tissues: the product of its `p0`, `seeds` and `predeform`
 /// lists.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -103,12 +149,13 @@ pub struct TissueFamily {
     /// Tiling kind.
     pub kind: TilingKind,
     /// Target shape indices.
+    #[serde(deserialize_with = "positive_list")]
     pub p0: Vec<f64>,
     /// Seeds (hex perturbation or disordered seed points).
     #[serde(default = "default_seeds")]
     pub seeds: Vec<u64>,
     /// Pre-deformations (`uniaxial:A`, `biaxial:A`, `pure-shear:A`); none if empty.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "predeform_list")]
     pub predeform: Vec<String>,
     /// Hex: cells per row (default 15).
     #[serde(default)]
@@ -123,7 +170,7 @@ pub struct TissueFamily {
     #[serde(default)]
     pub cells: Option<usize>,
     /// Disordered: box side in input units (default 15).
-    #[serde(default, rename = "box")]
+    #[serde(default, rename = "box", deserialize_with = "positive_opt")]
     pub side: Option<f64>,
     /// Disordered: RSA exclusion distance (default 0.5 L/sqrt(N)).
     #[serde(default)]
@@ -133,7 +180,7 @@ pub struct TissueFamily {
     #[serde(default)]
     pub relax: Option<bool>,
     /// Perimeter modulus `Gamma` (default 1/(2 sqrt 3)).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "positive_opt")]
     pub gamma: Option<f64>,
 }
 

@@ -4,7 +4,10 @@
 //!
 //! Layout of `results/<study>/`: `study.toml` (the study file itself),
 //! `tissues/<tissue>.json`, `points/<point>.json`, then the merged outputs
-//! `data/`, `figures/` and `report.md`.
+//! `data/`, `figures/` and `report.md`. A write cut short by a kill can leave
+//! a hidden `.<name>.tmp<pid>` file, never a partial result file; such
+//! files are ignored (not removed automatically: another shard sharing the
+//! folder may be writing one).
 
 use crate::io::{write_atomic, IoError};
 use serde::{de::DeserializeOwned, Serialize};

@@ -1,0 +1,354 @@
+//! Studies: run, resume after SIGKILL, shards + merge, thread-count
+//! independence, and bad study files.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_vertexrheo"))
+}
+
+/// A small study: hexagonal solids and perturbed fluid minima, both modes.
+fn small_study(name: &str, fluid_seeds: &str) -> String {
+    format!(
+        r#"
+name = "{name}"
+description = "test study"
+[frequencies]
+min = 1e-3
+max = 1e2
+points = 10
+[[tissues]]
+name = "solid"
+kind = "hex"
+nx = 3
+p0 = [3.5, 3.6]
+[[tissues]]
+name = "fluid"
+kind = "hex"
+nx = 4
+p0 = [3.85, 3.95]
+perturb = 0.02
+seeds = {fluid_seeds}
+[analysis]
+modes = ["shear", "bulk"]
+[[plots]]
+kind = "moduli"
+tissues = ["solid"]
+[[plots]]
+kind = "springs"
+[[plots]]
+kind = "fluid-fraction"
+[[plots]]
+kind = "dos"
+"#
+    )
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+fn run_ok(args: &[&str], threads: Option<&str>) {
+    let mut c = bin();
+    c.args(args);
+    if let Some(t) = threads {
+        c.env("RAYON_NUM_THREADS", t);
+    }
+    let out = c.output().unwrap();
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// Every non-hidden file below `root`, by relative path.
+fn files(root: &Path) -> BTreeMap<String, Vec<u8>> {
+    let mut out = BTreeMap::new();
+    let mut stack = vec![root.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap().flatten() {
+            let p = e.path();
+            let name = e.file_name().to_string_lossy().into_owned();
+            if name.starts_with('.') {
+                continue;
+            }
+            if p.is_dir() {
+                stack.push(p);
+            } else {
+                let rel = p.strip_prefix(root).unwrap().display().to_string();
+                out.insert(rel, std::fs::read(&p).unwrap());
+            }
+        }
+    }
+    out
+}
+
+fn assert_same(a: &Path, b: &Path) {
+    let (fa, fb) = (files(a), files(b));
+    assert_eq!(fa.keys().collect::<Vec<_>>(), fb.keys().collect::<Vec<_>>());
+    for (k, v) in &fa {
+        assert!(v == &fb[k], "{k} differs");
+    }
+}
+
+#[test]
+fn study_writes_data_figures_and_report() {
+    let dir = tempfile::tempdir().unwrap();
+    let s = write(dir.path(), "s.toml", &small_study("small", "[1]"));
+    let res = dir.path().join("results");
+    run_ok(
+        &[
+            "run",
+            s.to_str().unwrap(),
+            "--results",
+            res.to_str().unwrap(),
+            "-q",
+        ],
+        None,
+    );
+    let root = res.join("small");
+    for f in [
+        "study.toml",
+        "report.md",
+        "data/solid-shear.csv",
+        "data/solid-shear-mean.csv",
+        "data/solid-shear-fits.csv",
+        "data/fluid-bulk-fits.csv",
+        "data/phases.csv",
+        "figures/01-moduli-solid-shear.png",
+        "figures/01-moduli-solid-shear.svg",
+    ] {
+        assert!(root.join(f).exists(), "missing {f}");
+    }
+    let report = std::fs::read_to_string(root.join("report.md")).unwrap();
+    assert!(
+        report.contains("| solid | 3.6 | none | solid | 1 | sls |"),
+        "{report}"
+    );
+    // the hexagonal solid is an exact SLS with E2 = 2/3 G_affine
+    let fits = std::fs::read_to_string(root.join("data/solid-shear-fits.csv")).unwrap();
+    assert!(
+        fits.starts_with("p0,predeform,phase,members,model,rms_log_residual,E1,E1_stderr,E2,"),
+        "{fits}"
+    );
+    let phases = std::fs::read_to_string(root.join("data/phases.csv")).unwrap();
+    assert!(phases.contains("solid,3.5,none,1,0,0,0"), "{phases}");
+    assert!(phases.contains("fluid,3.95,none,1,1,0,1"), "{phases}");
+    // rerunning skips everything and leaves the files as they were
+    let before = files(&root);
+    run_ok(
+        &[
+            "run",
+            s.to_str().unwrap(),
+            "--results",
+            res.to_str().unwrap(),
+            "-q",
+        ],
+        None,
+    );
+    assert_eq!(before, files(&root));
+}
+
+#[test]
+fn three_shards_merged_equal_one_run_and_threads_do_not_matter() {
+    let dir = tempfile::tempdir().unwrap();
+    let s = write(dir.path(), "s.toml", &small_study("sharded", "[1, 2]"));
+    let one = dir.path().join("one");
+    let many = dir.path().join("many");
+    let single_thread = dir.path().join("single");
+    run_ok(
+        &[
+            "run",
+            s.to_str().unwrap(),
+            "--results",
+            one.to_str().unwrap(),
+            "-q",
+        ],
+        Some("2"),
+    );
+    for k in 1..=3 {
+        let shard = format!("{k}/3");
+        run_ok(
+            &[
+                "run",
+                s.to_str().unwrap(),
+                "--results",
+                many.to_str().unwrap(),
+                "--shard",
+                &shard,
+                "-q",
+            ],
+            Some("2"),
+        );
+    }
+    assert!(
+        !many.join("sharded/report.md").exists(),
+        "a shard must not merge"
+    );
+    run_ok(&["merge", many.join("sharded").to_str().unwrap()], None);
+    assert_same(&one.join("sharded"), &many.join("sharded"));
+    run_ok(
+        &[
+            "run",
+            s.to_str().unwrap(),
+            "--results",
+            single_thread.to_str().unwrap(),
+            "-q",
+        ],
+        Some("1"),
+    );
+    assert_same(&one.join("sharded"), &single_thread.join("sharded"));
+}
+
+#[test]
+fn sigkill_halfway_then_resume_equals_uninterrupted_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let s = write(
+        dir.path(),
+        "s.toml",
+        &small_study("killed", "[1, 2, 3, 4, 5, 6, 7, 8]"),
+    );
+    let reference = dir.path().join("reference");
+    let killed = dir.path().join("killed");
+    run_ok(
+        &[
+            "run",
+            s.to_str().unwrap(),
+            "--results",
+            reference.to_str().unwrap(),
+            "-q",
+        ],
+        Some("1"),
+    );
+    let total = std::fs::read_dir(reference.join("killed/points"))
+        .unwrap()
+        .count();
+    let mut child = bin()
+        .args([
+            "run",
+            s.to_str().unwrap(),
+            "--results",
+            killed.to_str().unwrap(),
+            "-q",
+        ])
+        .env("RAYON_NUM_THREADS", "1")
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let points = killed.join("killed/points");
+    let done = |p: &Path| {
+        std::fs::read_dir(p)
+            .map(|d| {
+                d.flatten()
+                    .filter(|e| !e.file_name().to_string_lossy().starts_with('.'))
+                    .count()
+            })
+            .unwrap_or(0)
+    };
+    let start = std::time::Instant::now();
+    while done(&points) < 2 && start.elapsed().as_secs() < 60 {
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    child.kill().unwrap(); // SIGKILL
+    child.wait().unwrap();
+    let finished = done(&points);
+    assert!(
+        finished >= 2 && finished < total,
+        "killed after {finished} of {total} points"
+    );
+    assert!(!killed.join("killed/report.md").exists());
+    // every point file present is complete JSON
+    for e in std::fs::read_dir(&points).unwrap().flatten() {
+        if !e.file_name().to_string_lossy().starts_with('.') {
+            let text = std::fs::read_to_string(e.path()).unwrap();
+            serde_json::from_str::<serde_json::Value>(&text).unwrap();
+        }
+    }
+    run_ok(
+        &[
+            "run",
+            s.to_str().unwrap(),
+            "--results",
+            killed.to_str().unwrap(),
+            "-q",
+        ],
+        Some("1"),
+    );
+    assert_same(&reference.join("killed"), &killed.join("killed"));
+}
+
+fn run_err(args: &[&str]) -> String {
+    let out = bin().args(args).output().unwrap();
+    assert!(!out.status.success());
+    assert_ne!(out.status.code(), Some(101), "panicked");
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    err
+}
+
+#[test]
+fn bad_study_files_name_line_and_column() {
+    let dir = tempfile::tempdir().unwrap();
+    let good = small_study("bad", "[1]");
+    let cases = [
+        (
+            good.replace("nx = 3", "nx = 3\ncolour = 1"),
+            "unknown field `colour`",
+        ),
+        (
+            good.replace("p0 = [3.5, 3.6]", "p0 = [3.5, -3.6]"),
+            "must be finite and > 0",
+        ),
+        (
+            good.replace("min = 1e-3", "min = 0.0"),
+            "must be finite and > 0",
+        ),
+        (
+            good.replace(
+                "perturb = 0.02",
+                "perturb = 0.02\npredeform = [\"twist:1\"]",
+            ),
+            "unknown pre-deformation",
+        ),
+        (
+            good.replace("modes = [\"shear\", \"bulk\"]", "modes = [\"twist\"]"),
+            "unknown variant",
+        ),
+    ];
+    for (i, (text, expected)) in cases.iter().enumerate() {
+        let p = write(dir.path(), &format!("bad{i}.toml"), text);
+        let err = run_err(&[
+            "run",
+            p.to_str().unwrap(),
+            "--results",
+            dir.path().to_str().unwrap(),
+        ]);
+        assert!(err.contains(expected), "{err}");
+        assert!(
+            err.contains("line") && err.contains("column"),
+            "no position: {err}"
+        );
+    }
+    let p = write(
+        dir.path(),
+        "unknown.toml",
+        &good.replace("tissues = [\"solid\"]", "tissues = [\"nope\"]"),
+    );
+    let err = run_err(&[
+        "run",
+        p.to_str().unwrap(),
+        "--results",
+        dir.path().to_str().unwrap(),
+    ]);
+    assert!(err.contains("unknown tissue family 'nope'"), "{err}");
+    let err = run_err(&["run", "/nonexistent.toml"]);
+    assert!(err.contains("cannot read"), "{err}");
+    let err = run_err(&["merge", dir.path().join("nothing").to_str().unwrap()]);
+    assert!(err.contains("cannot read"), "{err}");
+}
