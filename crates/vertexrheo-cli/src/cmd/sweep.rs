@@ -6,6 +6,14 @@
 //! Hessian (continuous time, or with `--discrete` the exact steady state of
 //! the time-stepping scheme); `time`: the paper's oscillatory protocol.
 //! The input must be force-free (max force <= 1e-9 K A0^{3/2}).
+//!
+//! CSV columns: `omega,storage,loss` then diagnostics: `method`
+//! (`linear-dense`, `linear-sparse` or `time`), `dt` (time step used; empty
+//! for continuous-time linear response), `cycles` (time domain only),
+//! `converged` (time domain: two successive 3-cycle blocks agreed within
+//! `--tol`; always `true` for linear), `last_change` (relative change of
+//! `G*` between the last two blocks). `--blocks` writes every block's
+//! estimate: `omega,block,storage,loss,rel_change`.
 
 use crate::output::emit;
 use anyhow::Context;
