@@ -16,8 +16,11 @@
 //! A non-trivial eigenvalue is a zero mode when `|lambda| <= tol *
 //! lambda_max` with relative tolerance `tol` (default `1e-8`): eigen-solver
 //! round-off is `~1e-13 lambda_max`, and at a FIRE minimum relaxed to forces
-//! `1e-12` the residual tensions shift exact zero modes by `~1e-12`, while
-//! the softest genuine modes of the tilings studied here are above `1e-6`.
+//! `1e-12` the residual tensions shift exact zero modes by `~1e-12`. Genuine
+//! soft modes of the hexagonal solid vanish linearly at `p_c`
+//! (`lambda_min ~ 0.1 (p_c - p0)`: `4e-5` at `p0 = 3.722`), so the
+//! classification is unambiguous except within `~1e-6` of `p_c`; the
+//! tolerance is an option (`--zero-tolerance` of `vertexrheo spectrum`).
 //! Phase: `fluid` when there are non-trivial zero modes, `unstable` when an
 //! eigenvalue is below `-tol lambda_max` (a saddle, e.g. the regular
 //! hexagon above `p_c`), else `solid`.
