@@ -19,9 +19,10 @@
 //! one, precomputed once). The Euler step becomes
 //! `w <- w + (dt/gamma) F(e_{n+1})^{-1} f(F(e_{n+1})(R + w))`, which is the
 //! paper's update written in reference coordinates (identical in exact
-//! arithmetic). The reference-state stress is subtracted by the block
-//! transform (a constant drops out over whole cycles), and the stress itself
-//! is evaluated from these well-conditioned corner vectors.
+//! arithmetic). The stress is evaluated from these well-conditioned corner
+//! vectors; the protocol subtracts the reference-state stress from every
+//! sample (and a residual constant offset drops out of the block transform
+//! over whole cycles).
 
 use crate::geometry::{det, inverse, mat_vec, Mat2, StrainMode, Vec2};
 use crate::tissue::Tissue;

@@ -137,6 +137,9 @@ pub struct TimeDomainResult {
     pub converged: bool,
     /// Relative change between the last two blocks.
     pub last_change: Option<f64>,
+    /// Conjugate stress of the reference state, subtracted from the
+    /// samples (`K A0`).
+    pub reference_stress: f64,
     /// Every block's estimate.
     pub blocks: Vec<BlockEstimate>,
 }
@@ -183,6 +186,10 @@ pub fn oscillate(
     }
     let sched = schedule(omega, p.dt, p.samples_per_cycle)?;
     let mut engine = OscillatoryEngine::new(t, mode);
+    // reference-state stress, subtracted from every sample (the transform
+    // over whole cycles would also remove it; subtracting keeps the summed
+    // signal at the size of the response, ~A e0)
+    let reference_stress = engine.stress();
     let mut fourier = BlockFourier::new(p.samples_per_cycle * p.cycles_per_block);
     let two_pi = 2.0 * std::f64::consts::PI;
     let nc = sched.steps_per_cycle;
@@ -197,7 +204,7 @@ pub fn oscillate(
             until_sample -= 1;
             if until_sample == 0 {
                 until_sample = sched.steps_per_sample;
-                let s = engine.stress();
+                let s = engine.stress() - reference_stress;
                 if !s.is_finite() {
                     return Err(RheologyError::NonFinite(cycles));
                 }
@@ -221,6 +228,7 @@ pub fn oscillate(
         cycles,
         converged,
         last_change: last.rel_change,
+        reference_stress,
         blocks: fourier.blocks().to_vec(),
     })
 }
