@@ -5,6 +5,13 @@
 //! 240 cells (Nx = 15), < 5 s for 2652 cells (Nx = 51). The ~23 000-cell
 //! case (Nx = 151) takes minutes and is run once with
 //! `vertexrheo bench --nx 151 --no-time` instead.
+//!
+//! Measured (release, shared 2-core machine, load 3-5, 2026-12-12):
+//! 240 cells dense 0.19-0.21 s (sparse 0.6 s); 2652 cells sparse 19-26 s;
+//! 22 952 cells (Nx = 151) sparse 2148 s; time-domain engine 43-61 million
+//! vertex-steps per second (single thread). The sparse targets (< 5 s,
+//! < 60 s) are not met: one complex LU of `H + i omega gamma I` with faer's
+//! column ordering takes ~0.4 s at 10 608 degrees of freedom.
 
 use vertexrheo::geometry::StrainMode;
 use vertexrheo::model::ModelParams;
