@@ -163,11 +163,25 @@ fn failed_relaxation_leaves_no_output_file() {
 }
 
 #[test]
-fn run_without_arguments_prints_measurements() {
-    let (code, out, err) = run(&["run"]);
+fn run_without_arguments_runs_the_quickstart_study() {
+    let dir = tempfile::tempdir().unwrap();
+    let (code, _, err) = run(&["run", "--results", dir.path().to_str().unwrap(), "-q"]);
     assert_eq!(code, 0, "{err}");
-    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
-    assert_eq!(v["measurements"]["cells"], 240);
+    let root = dir.path().join("quickstart");
+    let report = std::fs::read_to_string(root.join("report.md")).unwrap();
+    // the hexagonal solid at p0 = 3.6 is an exact SLS: E1 = G_aff/3, E2 = 2 G_aff/3
+    assert!(report.contains("| hex-solid | 3.6 | none | solid | 1 | sls | E1 = 0.01644, E2 = 0.03289, eta1 = 0.04811"), "{report}");
+    assert!(
+        report.contains("| hex-fluid | 3.8 | none | fluid | 3 | burgers |"),
+        "{report}"
+    );
+    for f in [
+        "figures/01-moduli-hex-solid-shear.png",
+        "data/hex-fluid-shear-mean.csv",
+        "study.toml",
+    ] {
+        assert!(root.join(f).exists(), "missing {f}");
+    }
 }
 
 #[test]
