@@ -111,6 +111,14 @@ pub fn run(a: &RunArgs) -> anyhow::Result<()> {
             }
         );
     }
+    if summary.failed > 0 {
+        anyhow::bail!(
+            "{} of {} points failed (recorded; listed in {}/report.md after the merge)",
+            summary.failed,
+            summary.points,
+            a.results.join(&study.name).display()
+        );
+    }
     Ok(())
 }
 

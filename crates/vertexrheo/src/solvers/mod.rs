@@ -7,8 +7,12 @@
 
 pub mod euler;
 pub mod fire;
+pub mod newton;
+pub mod relax;
 
 pub use euler::{EulerParams, EulerState};
 pub use fire::{
     minimize, FireError, FireObserver, FireParams, FireReport, FireStatus, Termination,
 };
+pub use newton::{polish, NewtonError, NewtonParams, NewtonReport};
+pub use relax::{relax, RelaxError, RelaxParams, RelaxReport};

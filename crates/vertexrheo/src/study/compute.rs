@@ -10,7 +10,7 @@ use crate::rheology::{
     log_frequencies, oscillate, require_force_free, resolve, sweep_linear, LinearMethod,
     LinearOptions, Phase, Spectrum, SpectrumOptions, TimeDomainParams,
 };
-use crate::solvers::{fire, FireParams};
+use crate::solvers::{relax, RelaxParams};
 use crate::t1::T1Params;
 use crate::tiling::{disordered, hexagonal, DisorderedOptions, HexOptions};
 use crate::tissue::Tissue;
@@ -110,6 +110,32 @@ pub struct PointResult {
     pub fit_error: Option<String>,
     /// Cumulative density of states `(omega, N)` (shear points only).
     pub dos: Option<(Vec<f64>, Vec<f64>)>,
+    /// Why the point could not be computed (then the data are empty). A
+    /// failed point is a finished point: reruns do not retry it, the merge
+    /// leaves it out of the ensembles and lists it in the report.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub failure: Option<String>,
+}
+
+impl PointResult {
+    /// The record of a point that failed.
+    pub fn failed(key: &PointKey, message: String, method: Method) -> Self {
+        PointResult {
+            key: key.clone(),
+            phase: None,
+            zero_modes: None,
+            lambda_min_nontrivial: None,
+            method,
+            omega: Vec::new(),
+            storage: Vec::new(),
+            loss: Vec::new(),
+            converged: false,
+            fit: None,
+            fit_error: None,
+            dos: None,
+            failure: Some(message),
+        }
+    }
 }
 
 fn model_params(fam: &TissueFamily, p0: f64) -> ModelParams {
@@ -165,12 +191,9 @@ pub fn build_tissue(key: &TissueKey, fam: &TissueFamily) -> Result<(Tissue, Prov
     };
     let mut options = serde_json::json!({ "tiling": options });
     if fam.relax.unwrap_or(relax_default) {
-        let params = FireParams {
-            t1,
-            ..FireParams::default()
-        };
-        let report =
-            fire::minimize(&params, &mut t, &mut ()).map_err(|e| format!("relaxation: {e}"))?;
+        let mut params = RelaxParams::default();
+        params.fire.t1 = t1;
+        let report = relax(&params, &mut t).map_err(|e| format!("relaxation: {e}"))?;
         options["relax"] = serde_json::to_value(&report).expect("report serialises");
     }
     let prov = Provenance {
@@ -269,6 +292,7 @@ pub fn compute_point(study: &Study, key: &PointKey, t: &Tissue) -> Result<PointR
         fit,
         fit_error,
         dos,
+        failure: None,
     })
 }
 

@@ -108,7 +108,7 @@ pub fn phase_name(p: Phase) -> &'static str {
 /// Group points (given in study order) into ensembles, in study order.
 pub fn ensembles(points: &[PointResult]) -> Vec<Ensemble<'_>> {
     let mut out: Vec<Ensemble> = Vec::new();
-    for p in points {
+    for p in points.iter().filter(|p| p.failure.is_none()) {
         let k = &p.key;
         let same_group = |e: &Ensemble| {
             e.family == k.tissue.family

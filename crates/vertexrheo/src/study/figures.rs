@@ -102,7 +102,11 @@ pub fn figure(
         PlotKind::ModuliRaw => {
             let curves: Vec<ModuliCurve> = points
                 .iter()
-                .filter(|p| p.key.mode == mode && selected(spec, &p.key.tissue.family))
+                .filter(|p| {
+                    p.key.mode == mode
+                        && p.failure.is_none()
+                        && selected(spec, &p.key.tissue.family)
+                })
                 .map(|p| ModuliCurve {
                     label: format!("p0 = {:.3} seed {}", p.key.tissue.p0, p.key.tissue.seed),
                     omega: p.omega.clone(),

@@ -94,7 +94,7 @@ pub fn raw_csv(pts: &[PointResult], family: &str, mode: crate::geometry::StrainM
     let mut s = String::from("omega,storage,loss,p0,predeform,seed,phase\n");
     for p in pts
         .iter()
-        .filter(|p| p.key.tissue.family == family && p.key.mode == mode)
+        .filter(|p| p.key.tissue.family == family && p.key.mode == mode && p.failure.is_none())
     {
         for i in 0..p.omega.len() {
             let _ = writeln!(
@@ -219,7 +219,10 @@ impl PhaseRow {
 pub fn phase_table(study: &Study, pts: &[PointResult]) -> Vec<PhaseRow> {
     let mode = study.analysis.modes[0];
     let mut rows: Vec<PhaseRow> = Vec::new();
-    for p in pts.iter().filter(|p| p.key.mode == mode) {
+    for p in pts
+        .iter()
+        .filter(|p| p.key.mode == mode && p.failure.is_none())
+    {
         let Some(ph) = p.phase else { continue };
         let t = &p.key.tissue;
         let idx = rows

@@ -88,7 +88,7 @@ pub fn merge_study(study: &Study, store: &Store) -> Result<(), StudyRunError> {
         .map_err(StudyRunError::Figure)?;
     store.write_text(
         "report.md",
-        &report::report(study, &fits, &phases, &drawn, pts.len()),
+        &report::report(study, &fits, &phases, &drawn, &pts),
     )?;
     Ok(())
 }

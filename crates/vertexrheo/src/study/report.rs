@@ -21,8 +21,9 @@ pub fn report(
     fits: &[EnsembleFit],
     phases: &[PhaseRow],
     drawn: &[(usize, String)],
-    n_points: usize,
+    points: &[super::compute::PointResult],
 ) -> String {
+    let n_points = points.len();
     let mut s = String::new();
     let _ = writeln!(s, "# Study `{}`\n", study.name);
     if !study.description.is_empty() {
@@ -34,6 +35,21 @@ pub fn report(
         "{} points; {} frequencies from {} to {} K A0/gamma; method {:?}. Units: moduli and springs K A0, dashpots gamma, times gamma/(K A0). G'' >= 0 is dissipation.\n",
         n_points, f.points, f.min, f.max, study.analysis.method
     );
+    let failed: Vec<_> = points
+        .iter()
+        .filter_map(|p| p.failure.as_ref().map(|f| (p.key.id(), f)))
+        .collect();
+    if !failed.is_empty() {
+        let _ = writeln!(
+            s,
+            "## Failed points ({} of {n_points}; left out of ensembles and fits)\n",
+            failed.len()
+        );
+        for (id, f) in failed {
+            let _ = writeln!(s, "- `{id}`: {f}");
+        }
+        s.push('\n');
+    }
     for (i, name) in drawn {
         let spec = &study.plots[*i];
         let _ = writeln!(

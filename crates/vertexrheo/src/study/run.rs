@@ -2,6 +2,7 @@
 //! then, for a whole run, merge.
 
 use super::compute::{build_tissue, compute_point, tissue_from_record, tissue_record, PointResult};
+
 use super::points::{points, tissues, PointKey, Shard, TissueKey};
 use super::schema::Study;
 use super::store::Store;
@@ -33,6 +34,8 @@ pub struct RunSummary {
     pub computed: usize,
     /// Of which found finished.
     pub skipped: usize,
+    /// Points of this shard that failed (recorded, listed in the report).
+    pub failed: usize,
     /// Whether the merged outputs were written.
     pub merged: bool,
 }
@@ -62,6 +65,7 @@ pub fn run_study(
     observer.start(mine.len() * n_modes);
     let computed = AtomicUsize::new(0);
     let skipped = AtomicUsize::new(0);
+    let failed = AtomicUsize::new(0);
     mine.par_iter()
         .map(|(tkey, fam)| -> Result<(), StudyRunError> {
             let keys: Vec<PointKey> = study
@@ -75,7 +79,10 @@ pub fn run_study(
                 .collect();
             let mut todo = Vec::new();
             for k in keys {
-                if store.load::<PointResult>("points", &k.id())?.is_some() {
+                if let Some(p) = store.load::<PointResult>("points", &k.id())? {
+                    if p.failure.is_some() {
+                        failed.fetch_add(1, Ordering::Relaxed);
+                    }
                     skipped.fetch_add(1, Ordering::Relaxed);
                     observer.point_done(&k, false);
                 } else {
@@ -87,25 +94,25 @@ pub fn run_study(
             }
             let tid = tkey.id();
             let tissue = match store.load::<serde_json::Value>("tissues", &tid)? {
-                Some(v) => tissue_from_record(&v, &tid).map_err(|m| StudyRunError::Point {
-                    id: tid.clone(),
-                    message: m,
-                })?,
-                None => {
-                    let (t, prov) = build_tissue(tkey, fam).map_err(|m| StudyRunError::Point {
-                        id: tid.clone(),
-                        message: m,
-                    })?;
-                    store.save("tissues", &tid, &tissue_record(&t, &prov))?;
+                Some(v) => tissue_from_record(&v, &tid),
+                None => build_tissue(tkey, fam).and_then(|(t, prov)| {
+                    store
+                        .save("tissues", &tid, &tissue_record(&t, &prov))
+                        .map_err(|e| e.to_string())?;
                     observer.tissue_built(tkey);
-                    t
-                }
+                    Ok(t)
+                }),
             };
+            let method = study.analysis.method;
             for k in todo {
-                let r = compute_point(study, &k, &tissue).map_err(|m| StudyRunError::Point {
-                    id: k.id(),
-                    message: m,
-                })?;
+                let r = match &tissue {
+                    Ok(t) => compute_point(study, &k, t)
+                        .unwrap_or_else(|m| PointResult::failed(&k, m, method)),
+                    Err(m) => PointResult::failed(&k, format!("tissue {tid}: {m}"), method),
+                };
+                if r.failure.is_some() {
+                    failed.fetch_add(1, Ordering::Relaxed);
+                }
                 store.save("points", &k.id(), &r)?;
                 computed.fetch_add(1, Ordering::Relaxed);
                 observer.point_done(&k, true);
@@ -121,6 +128,7 @@ pub fn run_study(
         points: mine.len() * n_modes,
         computed: computed.into_inner(),
         skipped: skipped.into_inner(),
+        failed: failed.into_inner(),
         merged,
     })
 }
