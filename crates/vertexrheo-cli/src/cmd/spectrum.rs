@@ -4,18 +4,23 @@
 //! for systems up to a few thousand vertices), the cumulative density of
 //! states and the discrete relaxation spectrum of the strain mode.
 
+use crate::cmd::ensemble::{members, GenerateArgs};
 use crate::cmd::sweep::ModeArg;
 use crate::output::{emit, json};
+use anyhow::Context;
 use clap::Args;
 use std::path::PathBuf;
-use vertexrheo::io::read_tissue;
-use vertexrheo::rheology::{require_force_free, Spectrum, SpectrumOptions, FORCE_TOLERANCE};
+use vertexrheo::rheology::{require_force_free, Phase, Spectrum, SpectrumOptions, FORCE_TOLERANCE};
 
 /// Options of `spectrum`.
 #[derive(Debug, Args)]
 pub struct SpectrumArgs {
-    /// Input tissue file (force-free).
-    pub input: PathBuf,
+    /// Input tissue file(s) (force-free). With several files (or
+    /// `--seeds`), a per-member summary and the fraction of fluid members.
+    pub inputs: Vec<PathBuf>,
+    /// Generate the members instead of reading files.
+    #[command(flatten)]
+    pub generate: GenerateArgs,
     /// Strain mode of the couplings and relaxation spectrum.
     #[arg(long, value_enum, default_value_t = ModeArg::Shear)]
     pub mode: ModeArg,
@@ -29,12 +34,46 @@ pub struct SpectrumArgs {
 
 /// Compute and write the spectrum.
 pub fn run(a: &SpectrumArgs) -> anyhow::Result<()> {
-    let (t, _) = read_tissue(&a.input)?;
-    require_force_free(&t, FORCE_TOLERANCE)?;
+    let members = members(&a.inputs, &a.generate)?;
     let opts = SpectrumOptions {
         zero_tolerance: a.zero_tolerance,
         ..SpectrumOptions::default()
     };
+    if members.len() > 1 || a.generate.seeds.is_some() {
+        let mut rows = Vec::new();
+        let (mut solid, mut fluid, mut unstable) = (0, 0, 0);
+        for (label, t) in &members {
+            require_force_free(t, FORCE_TOLERANCE).with_context(|| label.clone())?;
+            let s = Spectrum::compute(t, a.mode.into(), &opts)?;
+            match s.phase {
+                Phase::Solid => solid += 1,
+                Phase::Fluid => fluid += 1,
+                Phase::Unstable => unstable += 1,
+            }
+            rows.push(serde_json::json!({
+                "member": label,
+                "phase": s.phase,
+                "zero_modes": s.zero_modes,
+                "zero_mode_tolerance": s.zero_mode_tolerance,
+                "lambda_min_nontrivial": s.lambda_min_nontrivial,
+                "affine_modulus": s.affine_modulus,
+                "equilibrium_modulus": s.equilibrium_modulus(),
+            }));
+        }
+        let n = members.len();
+        let v = serde_json::json!({
+            "members": rows,
+            "count": n,
+            "solid": solid,
+            "fluid": fluid,
+            "unstable": unstable,
+            "fluid_fraction": fluid as f64 / n as f64,
+        });
+        return emit(a.output.as_deref(), &json(&v)?);
+    }
+    let t = &members[0].1;
+    let t = t.clone();
+    require_force_free(&t, FORCE_TOLERANCE)?;
     let s = Spectrum::compute(&t, a.mode.into(), &opts)?;
     let (omega, cumulative) = s.dos();
     let (tau, weight): (Vec<f64>, Vec<f64>) = s.relaxation_spectrum().into_iter().unzip();

@@ -15,6 +15,7 @@
 //! `G*` between the last two blocks). `--blocks` writes every block's
 //! estimate: `omega,block,storage,loss,rel_change`.
 
+use crate::cmd::ensemble::{members, GenerateArgs};
 use crate::output::emit;
 use anyhow::Context;
 use clap::{Args, ValueEnum};
@@ -24,11 +25,11 @@ use std::fmt::Write as _;
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use vertexrheo::geometry::StrainMode;
-use vertexrheo::io::read_tissue;
 use vertexrheo::rheology::{
     log_frequencies, oscillate, require_force_free, sweep_linear, sweep_linear_discrete,
-    LinearMethod, LinearOptions, TimeDomainParams, FORCE_TOLERANCE,
+    LinearMethod, LinearOptions, Spectrum, SpectrumOptions, TimeDomainParams, FORCE_TOLERANCE,
 };
+use vertexrheo::study::ensemble::mean_sem;
 
 /// Strain mode on the command line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -71,8 +72,20 @@ pub enum PathArg {
 /// Options of `sweep`.
 #[derive(Debug, Args)]
 pub struct SweepArgs {
-    /// Input tissue file (force-free).
-    pub input: PathBuf,
+    /// Input tissue file(s) (force-free). With several files (or
+    /// `--seeds`), the output is the ensemble mean and standard error of the
+    /// mean per frequency.
+    pub inputs: Vec<PathBuf>,
+    /// Generate the members instead of reading files.
+    #[command(flatten)]
+    pub generate: GenerateArgs,
+    /// Ensembles: average solid and fluid members (by non-trivial zero
+    /// modes of the Hessian) separately.
+    #[arg(long)]
+    pub split_phase: bool,
+    /// Ensembles: also write every member's moduli to this CSV.
+    #[arg(long)]
+    pub members: Option<PathBuf>,
     /// Strain mode.
     #[arg(long, value_enum, default_value_t = ModeArg::Shear)]
     pub mode: ModeArg,
@@ -122,12 +135,92 @@ fn opt(x: Option<f64>) -> String {
     x.map(|v| format!("{v:e}")).unwrap_or_default()
 }
 
-/// Run a sweep.
+/// Run a sweep: one tissue, or an ensemble.
 pub fn run(a: &SweepArgs) -> anyhow::Result<()> {
-    let (t, _) = read_tissue(&a.input)?;
+    let members = members(&a.inputs, &a.generate)?;
+    if members.len() == 1 && a.generate.seeds.is_none() {
+        let (csv, blocks, _) = sweep_one(&members[0].1, a)?;
+        if let (Some(p), Some(b)) = (&a.blocks, blocks) {
+            emit(Some(p), &b)?;
+        }
+        return emit(a.output.as_deref(), &csv);
+    }
+    if a.blocks.is_some() {
+        anyhow::bail!("--blocks applies to a single tissue");
+    }
+    let mut per_member = Vec::new();
+    let mut member_csv = String::from("member,phase,omega,storage,loss\n");
+    for (label, t) in &members {
+        let (_, _, (omega, storage, loss)) = sweep_one(t, a).with_context(|| label.clone())?;
+        let phase = phase_of(t, a.mode.into())?;
+        for i in 0..omega.len() {
+            writeln!(
+                member_csv,
+                "{label},{phase},{:e},{:e},{:e}",
+                omega[i], storage[i], loss[i]
+            )?;
+        }
+        per_member.push((phase, omega, storage, loss));
+    }
+    let groups: Vec<&str> = if a.split_phase {
+        let mut g: Vec<&str> = per_member.iter().map(|m| m.0).collect();
+        g.sort_unstable();
+        g.dedup();
+        g
+    } else {
+        vec!["all"]
+    };
+    let mut csv = String::from("omega,storage,loss,storage_sem,loss_sem,members,phase\n");
+    for g in groups {
+        let sel: Vec<_> = per_member
+            .iter()
+            .filter(|m| g == "all" || m.0 == g)
+            .collect();
+        let st = mean_sem(&sel.iter().map(|m| m.2.as_slice()).collect::<Vec<_>>());
+        let lo = mean_sem(&sel.iter().map(|m| m.3.as_slice()).collect::<Vec<_>>());
+        for i in 0..sel[0].1.len() {
+            writeln!(
+                csv,
+                "{:e},{:e},{:e},{:e},{:e},{},{g}",
+                sel[0].1[i],
+                st.mean[i],
+                lo.mean[i],
+                st.sem[i],
+                lo.sem[i],
+                sel.len()
+            )?;
+        }
+    }
+    if let Some(p) = &a.members {
+        emit(Some(p), &member_csv)?;
+    }
+    emit(a.output.as_deref(), &csv)
+}
+
+/// `solid`, `fluid` or `unstable` from the Hessian spectrum (`unknown`
+/// above the dense size limit).
+pub fn phase_of(t: &vertexrheo::tissue::Tissue, mode: StrainMode) -> anyhow::Result<&'static str> {
+    if 2 * t.n_vertices() > vertexrheo::rheology::linear::DENSE_MAX_DOFS {
+        return Ok("unknown");
+    }
+    let s = Spectrum::compute(t, mode, &SpectrumOptions::default())?;
+    Ok(vertexrheo::study::ensemble::phase_name(s.phase))
+}
+
+type Moduli = (Vec<f64>, Vec<f64>, Vec<f64>);
+
+/// The sweep of one tissue: its CSV, the blocks CSV (time method) and the
+/// moduli.
+fn sweep_one(
+    t: &vertexrheo::tissue::Tissue,
+    a: &SweepArgs,
+) -> anyhow::Result<(String, Option<String>, Moduli)> {
+    let t = t.clone();
     require_force_free(&t, FORCE_TOLERANCE)?;
     let mode: StrainMode = a.mode.into();
     let omegas = log_frequencies(a.omega_min, a.omega_max, a.points)?;
+    let mut moduli: Moduli = (Vec::new(), Vec::new(), Vec::new());
+    let mut blocks_out = None;
     let mut csv = String::from("omega,storage,loss,method,dt,cycles,converged,last_change\n");
     match a.method {
         MethodArg::Linear => {
@@ -156,6 +249,9 @@ pub fn run(a: &SweepArgs) -> anyhow::Result<()> {
                 _ => "linear-dense",
             };
             for p in &sweep.points {
+                moduli.0.push(p.omega);
+                moduli.1.push(p.storage);
+                moduli.2.push(p.loss);
                 let dt = if a.discrete {
                     Some(vertexrheo::rheology::schedule(p.omega, a.dt, 25)?.dt)
                 } else {
@@ -200,6 +296,9 @@ pub fn run(a: &SweepArgs) -> anyhow::Result<()> {
             pb.finish_and_clear();
             let mut blocks = String::from("omega,block,storage,loss,rel_change\n");
             for r in &results {
+                moduli.0.push(r.omega);
+                moduli.1.push(r.storage);
+                moduli.2.push(r.loss);
                 writeln!(
                     csv,
                     "{:e},{:e},{:e},time,{:e},{},{},{}",
@@ -231,10 +330,8 @@ pub fn run(a: &SweepArgs) -> anyhow::Result<()> {
                     a.max_cycles
                 );
             }
-            if let Some(p) = &a.blocks {
-                emit(Some(p), &blocks)?;
-            }
+            blocks_out = Some(blocks);
         }
     }
-    emit(a.output.as_deref(), &csv)
+    Ok((csv, blocks_out, moduli))
 }

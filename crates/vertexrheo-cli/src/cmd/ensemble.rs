@@ -1,0 +1,117 @@
+//! Ensembles on the command line: several tissue files, or a generator
+//! (`--seeds 1..10` with tiling options), shared by `sweep` and `spectrum`.
+
+use anyhow::Context;
+use clap::{Args, ValueEnum};
+use std::path::PathBuf;
+use vertexrheo::io::read_tissue;
+use vertexrheo::study::compute::build_tissue;
+use vertexrheo::study::{TilingKind, TissueFamily, TissueKey};
+use vertexrheo::tissue::Tissue;
+
+/// Tiling of a generated ensemble.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum TilingArg {
+    /// Hexagonal, perturbed by `--perturb` (then relaxed).
+    Hex,
+    /// Random sequential addition + periodic Voronoi (relaxed with T1s).
+    Disordered,
+}
+
+/// Generator options: `--seeds A..B` builds one relaxed tissue per seed.
+#[derive(Debug, Args)]
+pub struct GenerateArgs {
+    /// Seeds `A..B` (inclusive) or `A,B,C`: generate the members instead of
+    /// reading files.
+    #[arg(long)]
+    pub seeds: Option<String>,
+    /// Tiling of generated members.
+    #[arg(long, value_enum, default_value_t = TilingArg::Disordered)]
+    pub tiling: TilingArg,
+    /// Target shape index of generated members.
+    #[arg(long, default_value_t = 3.8)]
+    pub p0: f64,
+    /// Hex: cells per row.
+    #[arg(long, default_value_t = 15)]
+    pub nx: usize,
+    /// Hex: perturbation sigma (sqrt(A0)).
+    #[arg(long, default_value_t = 1.5e-4)]
+    pub perturb: f64,
+    /// Disordered: number of cells.
+    #[arg(long, default_value_t = 200)]
+    pub cells: usize,
+    /// Disordered: box side L (input units; A0 = L^2/N).
+    #[arg(long = "box", default_value_t = 15.0)]
+    pub side: f64,
+}
+
+/// Parse `A..B` or `A,B,C`.
+pub fn parse_seeds(s: &str) -> anyhow::Result<Vec<u64>> {
+    if let Some((a, b)) = s.split_once("..") {
+        let a: u64 = a
+            .trim()
+            .parse()
+            .with_context(|| format!("seed range '{s}': bad start"))?;
+        let b: u64 = b
+            .trim()
+            .parse()
+            .with_context(|| format!("seed range '{s}': bad end"))?;
+        anyhow::ensure!(a <= b, "seed range '{s}' is empty");
+        return Ok((a..=b).collect());
+    }
+    s.split(',')
+        .map(|x| {
+            x.trim()
+                .parse::<u64>()
+                .with_context(|| format!("seed '{x}' is not a whole number"))
+        })
+        .collect()
+}
+
+/// The members: `(label, tissue)`.
+pub fn members(inputs: &[PathBuf], g: &GenerateArgs) -> anyhow::Result<Vec<(String, Tissue)>> {
+    match &g.seeds {
+        Some(s) => {
+            anyhow::ensure!(inputs.is_empty(), "give tissue files or --seeds, not both");
+            let fam = TissueFamily {
+                name: "cli".into(),
+                kind: match g.tiling {
+                    TilingArg::Hex => TilingKind::Hex,
+                    TilingArg::Disordered => TilingKind::Disordered,
+                },
+                p0: vec![g.p0],
+                seeds: Vec::new(),
+                predeform: Vec::new(),
+                nx: (g.tiling == TilingArg::Hex).then_some(g.nx),
+                perturb: (g.tiling == TilingArg::Hex).then_some(g.perturb),
+                stress_free: false,
+                cells: (g.tiling == TilingArg::Disordered).then_some(g.cells),
+                side: (g.tiling == TilingArg::Disordered).then_some(g.side),
+                exclusion: None,
+                relax: Some(true),
+                gamma: None,
+            };
+            parse_seeds(s)?
+                .into_iter()
+                .map(|seed| {
+                    let key = TissueKey {
+                        family: "cli".into(),
+                        p0: g.p0,
+                        seed,
+                        predeform: None,
+                    };
+                    let (t, _) = build_tissue(&key, &fam)
+                        .map_err(|e| anyhow::anyhow!("seed {seed}: {e}"))?;
+                    Ok((format!("seed {seed}"), t))
+                })
+                .collect()
+        }
+        None => {
+            anyhow::ensure!(!inputs.is_empty(), "no tissue file given (or use --seeds)");
+            inputs
+                .iter()
+                .map(|p| Ok((p.display().to_string(), read_tissue(p)?.0)))
+                .collect()
+        }
+    }
+}
