@@ -13,10 +13,12 @@
 //! 200 cells, with 3 on 1 of 10).
 //!
 //! A junction whose four cells keep exchanging neighbours (a stable
-//! four-fold vertex, which three-fold topology cannot represent) would make
-//! a minimiser cycle for ever; FIRE therefore stops with
-//! [`crate::solvers::FireError::T1Cycling`] once the same four cells have
-//! undergone more than [`T1Params::max_repeats`] T1s. After
+//! four-fold vertex) would make a minimiser cycle for ever; once the same
+//! four cells have undergone more than [`T1Params::max_repeats`] T1s, FIRE
+//! merges the junction into one four-fold vertex ([`merge_junction`]; the
+//! paper notes such vertices in disordered tilings), which T1s then leave
+//! alone, and stops with [`crate::solvers::FireError::T1Cycling`] only if
+//! the merge is impossible. After
 //! the transition `C1` and `C2` are no longer neighbours and the other two
 //! cells at the junction's ends, `C3` (at `a`) and `C4` (at `b`), are.
 //! Vertex `a` keeps its index and moves to the `C1` side, `b` to the `C2`
@@ -46,7 +48,7 @@
 
 use crate::geometry::{cross, sub, Vec2};
 use crate::tissue::Tissue;
-use crate::topology::{Corner, Junction};
+use crate::topology::{Corner, Junction, Topology};
 use serde::{Deserialize, Serialize};
 
 /// Parameters of the T1 rule (TOML table `[fire.t1]` when used in FIRE).
@@ -392,4 +394,81 @@ pub fn t1_sweep(t: &mut Tissue, params: &T1Params) -> Vec<T1Event> {
         events.push(t1_transition(t, &j, params.new_length()));
     }
     events
+}
+
+/// Merge the junction `a`–`b` into one four-fold vertex at its midpoint
+/// (vertex `b` disappears; the last vertex takes its index). Used when a
+/// junction keeps flipping (a stable four-fold vertex, which the paper
+/// notes occurs in disordered tilings). Fails, leaving the tissue
+/// unchanged, if `a`–`b` is not a junction or a cell would drop below three
+/// sides.
+pub fn merge_junction(t: &mut Tissue, a: u32, b: u32) -> Result<(), String> {
+    let topo = &t.topology;
+    let j = topo
+        .junctions()
+        .into_iter()
+        .find(|j| (j.a == a && j.b == b) || (j.a == b && j.b == a))
+        .ok_or_else(|| format!("vertices {a} and {b} share no junction"))?;
+    let (a, b) = (j.a, j.b);
+    let s_ab = j.shift; // image of b relative to a
+    let pa = t.positions[a as usize];
+    let ob = t.pbox.image(s_ab);
+    let pb = [
+        t.positions[b as usize][0] + ob[0],
+        t.positions[b as usize][1] + ob[1],
+    ];
+    let mut loops: Vec<Vec<Corner>> = Vec::with_capacity(t.n_cells());
+    for c in 0..t.n_cells() {
+        let cell = topo.cell(c);
+        let m = cell.len();
+        let mut out = Vec::with_capacity(m);
+        for k in 0..m {
+            let ck = cell[k];
+            if ck.vertex != b {
+                out.push(ck);
+                continue;
+            }
+            // drop b where it is adjacent to a in the same image (the two
+            // cells of the junction), otherwise rename it to a
+            let prev = cell[(k + m - 1) % m];
+            let next = cell[(k + 1) % m];
+            let adjacent = |o: Corner| {
+                o.vertex == a && [ck.shift[0] - o.shift[0], ck.shift[1] - o.shift[1]] == s_ab
+            };
+            if adjacent(prev) || adjacent(next) {
+                continue;
+            }
+            out.push(Corner::new(
+                a,
+                [ck.shift[0] - s_ab[0], ck.shift[1] - s_ab[1]],
+            ));
+        }
+        if out.len() < 3 {
+            return Err(format!(
+                "merging {a}-{b} would leave cell {c} with {} sides",
+                out.len()
+            ));
+        }
+        loops.push(out);
+    }
+    let last = (t.n_vertices() - 1) as u32;
+    for l in loops.iter_mut() {
+        for ck in l.iter_mut() {
+            if ck.vertex == last {
+                ck.vertex = b;
+            }
+        }
+    }
+    let topology = Topology::from_cells(t.n_vertices() - 1, &loops).map_err(|e| e.to_string())?;
+    let mut positions = t.positions.clone();
+    positions[a as usize] = [0.5 * (pa[0] + pb[0]), 0.5 * (pa[1] + pb[1])];
+    positions.swap_remove(b as usize);
+    if a == last {
+        // a was moved into b's slot
+        let mid = [0.5 * (pa[0] + pb[0]), 0.5 * (pa[1] + pb[1])];
+        positions[b as usize] = mid;
+    }
+    t.positions = positions;
+    t.topology = topology;
+    Ok(())
 }

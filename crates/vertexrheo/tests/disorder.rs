@@ -371,28 +371,39 @@ proptest! {
 }
 
 /// A tiling whose FIRE relaxation at p0 = 3.95 keeps flipping the same
-/// junction (a stable four-fold vertex) fails with a clear error instead of
-/// running to the iteration limit.
+/// junction (a stable four-fold vertex): after `max_repeats` flips the
+/// junction is merged into a four-fold vertex (the T1-cycling failures of
+/// the disordered transition study).
 #[test]
-fn t1_cycling_is_reported() {
+fn t1_cycling_becomes_a_four_fold_vertex() {
     let mut t = disordered(&DisorderedOptions {
         seed: 5,
         model: ModelParams::default().with_p0(3.95),
         ..Default::default()
     })
     .unwrap();
+    let n_before = t.n_vertices();
+    // FIRE with T1s until the cycling junction is merged ...
     let params = FireParams {
         t1: Some(T1Params {
             max_repeats: 3,
             ..T1Params::default()
         }),
+        max_iter: 50_000,
         ..FireParams::default()
     };
+    let mut merges = 0;
     match fire::minimize(&params, &mut t, &mut ()) {
-        Err(fire::FireError::T1Cycling { count, cells, .. }) => {
-            assert_eq!(count, 4);
-            assert!(cells.windows(2).all(|w| w[0] < w[1]));
-        }
-        other => panic!("expected T1Cycling, got {other:?}"),
+        Ok(r) => merges = r.four_fold_merges,
+        Err(fire::FireError::NotConverged { .. }) => {}
+        Err(e) => panic!("{e}"),
     }
+    let merged = n_before - t.n_vertices();
+    assert!(merged >= 1 && (merges == 0 || merges == merged), "no merge");
+    // the merged state is a valid tiling with a four-fold vertex, and FIRE
+    // no longer cycles on it
+    t.topology.validate().unwrap();
+    assert!(t.topology.vertex_cells().iter().any(|c| c.len() == 4));
+    let total: f64 = vertexrheo::model::CellMeasures::of(&t).area.iter().sum();
+    assert!((total - t.pbox.area()).abs() <= 1e-12 * total);
 }

@@ -16,7 +16,7 @@
 
 use crate::geometry::Vec2;
 use crate::model::{energy_and_forces, Workspace};
-use crate::t1::{t1_sweep, T1Event, T1Params};
+use crate::t1::{merge_junction, t1_sweep, T1Event, T1Params};
 use crate::tissue::Tissue;
 use serde::{Deserialize, Serialize};
 use std::ops::ControlFlow;
@@ -130,6 +130,9 @@ pub struct FireReport {
     /// short and unflippable is counted once per sweep).
     #[serde(default)]
     pub t1_skipped: usize,
+    /// Junctions merged into four-fold vertices after cycling.
+    #[serde(default)]
+    pub four_fold_merges: usize,
 }
 
 /// Failures of the minimiser.
@@ -152,7 +155,7 @@ pub enum FireError {
     #[error("invalid FIRE parameter: {0}")]
     BadParams(String),
     /// The same four cells keep exchanging neighbours (a stable four-fold
-    /// vertex): the minimisation would never converge.
+    /// vertex) and the junction could not be merged into a four-fold vertex.
     #[error("T1 cycling: cells {cells:?} exchanged neighbours {count} times by iteration {iteration} (a stable four-fold vertex?)")]
     T1Cycling {
         /// The four cells (sorted).
@@ -221,7 +224,7 @@ pub fn minimize(
     let mut alpha = params.alpha_start;
     let mut n_pos = 0usize;
     let mut history = std::collections::VecDeque::with_capacity(101);
-    let (mut n_t1, mut n_skip) = (0usize, 0usize);
+    let (mut n_t1, mut n_skip, mut n_merged) = (0usize, 0usize, 0usize);
     let mut repeats: std::collections::HashMap<[u32; 4], usize> = Default::default();
     for it in 0..=params.max_iter {
         let mut e = energy_and_forces(tissue, &mut ws, &mut f);
@@ -238,18 +241,31 @@ pub fn minimize(
                     let done = events.iter().filter(|ev| ev.performed()).count();
                     n_t1 += done;
                     n_skip += events.len() - done;
+                    let mut merged = false;
                     for ev in events.iter().filter(|ev| ev.performed()) {
                         let mut cells = ev.cells;
                         cells.sort_unstable();
                         let count = repeats.entry(cells).or_default();
                         *count += 1;
                         if *count > t1.max_repeats {
-                            return Err(FireError::T1Cycling {
-                                cells,
-                                count: *count,
-                                iteration: it,
-                            });
+                            // a stable four-fold vertex: stop flipping and
+                            // represent it as one
+                            merge_junction(tissue, ev.vertices[0], ev.vertices[1]).map_err(
+                                |_| FireError::T1Cycling {
+                                    cells,
+                                    count: *count,
+                                    iteration: it,
+                                },
+                            )?;
+                            n_merged += 1;
+                            merged = true;
+                            repeats.clear();
+                            break;
                         }
+                    }
+                    if merged {
+                        f = vec![[0.0; 2]; tissue.n_vertices()];
+                        v = vec![[0.0; 2]; tissue.n_vertices()];
                     }
                     if done > 0 {
                         v.iter_mut().for_each(|vi| *vi = [0.0; 2]);
@@ -293,6 +309,7 @@ pub fn minimize(
                 relative_energy_change: rel_de,
                 t1_transitions: n_t1,
                 t1_skipped: n_skip,
+                four_fold_merges: n_merged,
             });
         }
         if it == params.max_iter {
