@@ -57,6 +57,7 @@ pub fn run(a: &BenchArgs) -> anyhow::Result<()> {
             PathArg::Auto => LinearMethod::Auto,
             PathArg::Dense => LinearMethod::Dense,
             PathArg::Sparse => LinearMethod::Sparse,
+            PathArg::Krylov => LinearMethod::Krylov,
         },
         ..LinearOptions::default()
     };

@@ -66,6 +66,8 @@ pub enum PathArg {
     Dense,
     /// Sparse complex LU per frequency.
     Sparse,
+    /// One Lanczos recurrence for all frequencies.
+    Krylov,
 }
 
 /// Options of `sweep`.
@@ -139,6 +141,7 @@ pub fn run(a: &SweepArgs) -> anyhow::Result<()> {
                     PathArg::Auto => LinearMethod::Auto,
                     PathArg::Dense => LinearMethod::Dense,
                     PathArg::Sparse => LinearMethod::Sparse,
+                    PathArg::Krylov => LinearMethod::Krylov,
                 },
                 dt: None,
                 ..LinearOptions::default()
@@ -153,6 +156,7 @@ pub fn run(a: &SweepArgs) -> anyhow::Result<()> {
             };
             let name = match sweep.method {
                 LinearMethod::Sparse => "linear-sparse",
+                LinearMethod::Krylov => "linear-krylov",
                 _ => "linear-dense",
             };
             for p in &sweep.points {

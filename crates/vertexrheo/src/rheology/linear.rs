@@ -19,6 +19,7 @@
 //! `z = (gamma/dt)(e^{i omega dt} - 1)`, which tends to `G*` as
 //! `dt -> 0` with an `O(omega dt)` error.
 
+use super::krylov::{KrylovOptions, KrylovResponse};
 use super::sparse::SparseResponse;
 use super::spectrum::{Spectrum, SpectrumOptions};
 use super::{RheologyError, C64};
@@ -53,6 +54,8 @@ pub enum LinearMethod {
     Dense,
     /// Sparse complex LU per frequency (symbolic factorisation once).
     Sparse,
+    /// One Lanczos recurrence for all frequencies ([`super::krylov`]).
+    Krylov,
 }
 
 /// Options of a linear sweep.
@@ -67,6 +70,8 @@ pub struct LinearOptions {
     pub dt: Option<f64>,
     /// Mode-analysis options of the dense path.
     pub spectrum: SpectrumOptions,
+    /// Options of the Krylov path.
+    pub krylov: KrylovOptions,
 }
 
 impl Default for LinearOptions {
@@ -76,6 +81,7 @@ impl Default for LinearOptions {
             friction: 1.0,
             dt: None,
             spectrum: SpectrumOptions::default(),
+            krylov: KrylovOptions::default(),
         }
     }
 }
@@ -161,6 +167,22 @@ fn sweep_impl(
         loss: g.im,
     };
     let points = match method {
+        LinearMethod::Krylov => {
+            let solver = KrylovResponse::new(&sd, opts.friction, &opts.krylov)?;
+            let shifts: Vec<(C64, C64)> = omegas
+                .iter()
+                .map(|&w| match dt_of(w) {
+                    Some(dt) => discrete_euler_factors(w, dt, opts.friction),
+                    None => (C64::new(0.0, w * opts.friction), C64::new(1.0, 0.0)),
+                })
+                .collect();
+            let sol = solver.responses(&shifts)?;
+            omegas
+                .iter()
+                .zip(sol.values)
+                .map(|(&w, g)| point(w, g))
+                .collect()
+        }
         LinearMethod::Sparse => {
             let solver = SparseResponse::new(&sd, opts.friction)?;
             omegas

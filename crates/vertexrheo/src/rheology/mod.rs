@@ -29,6 +29,7 @@
 
 pub mod blocks;
 pub mod engine;
+pub mod krylov;
 pub mod linear;
 pub mod sparse;
 pub mod spectrum;
@@ -36,6 +37,7 @@ pub mod time_domain;
 
 pub use blocks::{BlockEstimate, BlockFourier};
 pub use engine::OscillatoryEngine;
+pub use krylov::{KrylovOptions, KrylovResponse, KrylovSolution};
 pub use linear::{
     discrete_euler_factors, resolve, sweep_linear, sweep_linear_discrete, LinearMethod,
     LinearOptions, LinearPoint, LinearSweep,
@@ -74,6 +76,17 @@ pub enum RheologyError {
     /// The sparse factorisation failed.
     #[error("sparse LU factorisation failed: {0}")]
     Factorisation(String),
+    /// The Krylov recurrence did not reach its tolerance within the
+    /// iteration limit.
+    #[error("Krylov recurrence not converged: {unconverged} frequencies above relative tolerance {tolerance:.1e} after {iterations} iterations")]
+    NotConverged {
+        /// Iterations done.
+        iterations: usize,
+        /// Number of frequencies not converged.
+        unconverged: usize,
+        /// Relative tolerance asked for.
+        tolerance: f64,
+    },
     /// The dense eigendecomposition failed.
     #[error("eigendecomposition failed: {0}")]
     Eigen(String),

@@ -1,0 +1,324 @@
+//! Krylov path of the exact linear response: one Lanczos recurrence on the
+//! Hessian serves every frequency (shift invariance of Krylov spaces).
+//!
+//! # Method
+//!
+//! The response is `G = A + p dsigma/dr . (H + z I)^{-1} Xi` with
+//! `z = i omega gamma` and `p = 1` (continuous time) or the discrete-Euler
+//! `(z, p)` of [`super::linear::discrete_euler_factors`]. Lanczos on `H`
+//! started from `b = P Xi` (`P` removes uniform translations, exact because
+//! `H` annihilates them) gives `H V_k = V_k T_k + beta_k v_{k+1} e_k^T`
+//! with the *same* real tridiagonal `T_k` for every shift. The Galerkin
+//! approximation in the Krylov space,
+//! `x_k(z) = |b| V_k (T_k + z I)^{-1} e_1`, is the CG/COCG iterate of the
+//! shifted system `(H + z I) x = b`; for `dsigma/dr = -Xi/(c V)` (force
+//! balance) `dsigma . x_k` is the Gauss-quadrature estimate
+//! `-(|b|^2/(c V)) e_1^T (T_k + z)^{-1} e_1` of the quadratic form, whose
+//! error `r_k^T (H + z)^{-1} r_k` is quadratic in the residual.
+//!
+//! Per shift the estimate is updated in `O(1)` per iteration from the
+//! `L D L^T` factorisation of `T_k + z` (which extends row by row):
+//! with `d_1 = alpha_1 + z`, `l_j = beta_j / d_j`,
+//! `d_{j+1} = alpha_{j+1} + z - l_j beta_j`, `w_1 = 1`,
+//! `w_{j+1} = -l_j w_j`, `s_1 = c_1`, `s_{j+1} = c_{j+1} - l_j s_j`
+//! (`c_j = dsigma . v_j`), the increment of `dsigma . x` at iteration `j`
+//! is `t_j = |b| s_j w_j / d_j`. The pivots cannot vanish for
+//! `Im z != 0` (every `T_j + z` is then non-singular); a non-finite or
+//! zero pivot is reported as an error. The cost is one sparse
+//! matrix-vector product and a few vector operations per iteration plus
+//! `O(shifts)` scalar work, with `O(n)` memory (no basis is stored).
+//!
+//! Without reorthogonalisation, finite-precision Lanczos loses global
+//! orthogonality once Ritz values converge; for such quadratic forms this
+//! only delays convergence (Greenbaum; Strakos & Tichy), it does not bias
+//! the converged estimate. A second local orthogonalisation pass against
+//! the current Lanczos vector is done every iteration (cheap). Uniform
+//! translations are projected out of every new vector, so round-off cannot
+//! excite these exact zero modes; the non-trivial zero modes of a fluid are
+//! orthogonal to `Xi` to round-off and contribute `~eps^2 / |z|` at most.
+//!
+//! # Accuracy criterion
+//!
+//! Shift `z` is converged once `|t_j| <= tolerance * |S_j|` for `window`
+//! consecutive iterations, where `S_j = dsigma . x_j` is the current
+//! estimate: the relative accuracy of the *relaxation part*
+//! `G - A = p S` (units `K A0`), by default `tolerance = 1e-12`,
+//! `window = 8` (geometric convergence makes the neglected tail a few
+//! times the last increment; the window guards against short plateaus).
+//! For the absolute error of `G` this means `<~ 1e-12 |G - A|`; where
+//! `G << G - A` (e.g. a fluid at low frequency, where `G -> 0` by
+//! cancellation against `A`) the error relative to `|G|` is correspondingly
+//! larger, as for every path that forms `A + p S` in floating point. When
+//! some shift has not converged after `max_iterations`, the evaluation
+//! fails with [`RheologyError::NotConverged`] (never a silent result).
+//! Lucky breakdown (`beta_k` at round-off level, an invariant subspace)
+//! makes every estimate exact and ends the recurrence.
+
+use super::{remove_translations, RheologyError, C64};
+use crate::model::{Hessian, SecondDerivatives};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// Options of the Krylov path.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct KrylovOptions {
+    /// Relative tolerance on `G - A` per frequency (default `1e-12`); see
+    /// the module documentation for the criterion.
+    pub tolerance: f64,
+    /// Number of consecutive iterations the increment must stay below the
+    /// tolerance (default 8).
+    pub window: usize,
+    /// Iteration limit (default 50000); exceeding it is an error.
+    pub max_iterations: usize,
+}
+
+impl Default for KrylovOptions {
+    fn default() -> Self {
+        KrylovOptions {
+            tolerance: 1e-12,
+            window: 8,
+            max_iterations: 50_000,
+        }
+    }
+}
+
+/// Result of a multi-shift evaluation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct KrylovSolution {
+    /// `A + p dsigma . (H + z)^{-1} Xi` per shift, in input order (`K A0`).
+    pub values: Vec<C64>,
+    /// Lanczos iterations (matrix-vector products) used.
+    pub iterations: usize,
+    /// Iteration at which each shift converged.
+    pub converged_at: Vec<usize>,
+}
+
+/// Reusable Krylov linear-response solver (holds a copy of the Hessian and
+/// of the projected couplings).
+#[derive(Debug, Clone)]
+pub struct KrylovResponse {
+    hessian: Hessian,
+    xi: Vec<f64>,
+    dsigma: Vec<f64>,
+    affine: f64,
+    friction: f64,
+    opts: KrylovOptions,
+}
+
+/// Per-shift state of the `L D L^T` recurrence.
+#[derive(Debug, Clone, Copy)]
+struct ShiftState {
+    z: C64,
+    d: C64,
+    w: C64,
+    s: C64,
+    sum: C64,
+    streak: usize,
+    done: Option<usize>,
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// `y = H x` in gather form (`H` stores both triangles and is symmetric,
+/// so column `i` holds row `i`); parallel over rows for large systems.
+fn mul_into(h: &Hessian, x: &[f64], y: &mut [f64]) {
+    let row = |i: usize| -> f64 {
+        let mut s = 0.0;
+        for k in h.col_ptr[i]..h.col_ptr[i + 1] {
+            s += h.values[k] * x[h.row_idx[k]];
+        }
+        s
+    };
+    const CHUNK: usize = 4096;
+    if h.n >= 2 * CHUNK {
+        y.par_chunks_mut(CHUNK).enumerate().for_each(|(c, ys)| {
+            for (j, yi) in ys.iter_mut().enumerate() {
+                *yi = row(c * CHUNK + j);
+            }
+        });
+    } else {
+        for (i, yi) in y.iter_mut().enumerate() {
+            *yi = row(i);
+        }
+    }
+}
+
+impl KrylovResponse {
+    /// Build the solver from second derivatives; `friction` is `gamma`.
+    pub fn new(
+        sd: &SecondDerivatives,
+        friction: f64,
+        opts: &KrylovOptions,
+    ) -> Result<Self, RheologyError> {
+        if !(friction.is_finite() && friction > 0.0) {
+            return Err(RheologyError::BadParameter(format!(
+                "friction {friction} must be finite and > 0"
+            )));
+        }
+        if !(opts.tolerance.is_finite() && opts.tolerance > 0.0) {
+            return Err(RheologyError::BadParameter(format!(
+                "Krylov tolerance {} must be finite and > 0",
+                opts.tolerance
+            )));
+        }
+        if opts.max_iterations == 0 || opts.window == 0 {
+            return Err(RheologyError::BadParameter(
+                "Krylov max_iterations and window must be >= 1".into(),
+            ));
+        }
+        let mut xi = sd.xi.clone();
+        let mut dsigma = sd.dsigma_dr.clone();
+        remove_translations(&mut xi);
+        remove_translations(&mut dsigma);
+        Ok(KrylovResponse {
+            hessian: sd.hessian.clone(),
+            xi,
+            dsigma,
+            affine: sd.affine_modulus,
+            friction,
+            opts: *opts,
+        })
+    }
+
+    /// Friction `gamma`.
+    pub fn friction(&self) -> f64 {
+        self.friction
+    }
+
+    /// `A + p_i dsigma . (H + z_i I)^{-1} Xi` for every `(z_i, p_i)` from
+    /// one Lanczos recurrence.
+    pub fn responses(&self, shifts: &[(C64, C64)]) -> Result<KrylovSolution, RheologyError> {
+        let n = self.hessian.n;
+        let zero = C64::new(0.0, 0.0);
+        let mut st: Vec<ShiftState> = shifts
+            .iter()
+            .map(|&(z, _)| ShiftState {
+                z,
+                d: zero,
+                w: zero,
+                s: zero,
+                sum: zero,
+                streak: 0,
+                done: None,
+            })
+            .collect();
+        for &(z, p) in shifts {
+            if !(z.re.is_finite() && z.im.is_finite() && p.re.is_finite() && p.im.is_finite()) {
+                return Err(RheologyError::BadParameter(format!(
+                    "non-finite shift {z} or prefactor {p}"
+                )));
+            }
+        }
+        let finish = |st: &[ShiftState], iterations: usize| KrylovSolution {
+            values: st
+                .iter()
+                .zip(shifts)
+                .map(|(s, &(_, p))| C64::new(self.affine, 0.0) + p * s.sum)
+                .collect(),
+            iterations,
+            converged_at: st.iter().map(|s| s.done.unwrap_or(iterations)).collect(),
+        };
+        let beta0 = dot(&self.xi, &self.xi).sqrt();
+        if beta0 == 0.0 || shifts.is_empty() {
+            return Ok(finish(&st, 0));
+        }
+        let tol = self.opts.tolerance;
+        let mut v: Vec<f64> = self.xi.iter().map(|x| x / beta0).collect();
+        let mut v_prev = vec![0.0; n];
+        let mut u = vec![0.0; n];
+        let mut beta_prev = 0.0;
+        let mut remaining = st.len();
+        let mut norm_scale: f64 = 0.0;
+        for k in 1..=self.opts.max_iterations {
+            let c = dot(&self.dsigma, &v);
+            mul_into(&self.hessian, &v, &mut u);
+            remove_translations(&mut u);
+            let mut alpha = dot(&v, &u);
+            for i in 0..n {
+                u[i] -= alpha * v[i] + beta_prev * v_prev[i];
+            }
+            // second local pass against v (keeps the three-term recurrence
+            // locally orthogonal at negligible cost)
+            let a2 = dot(&v, &u);
+            for i in 0..n {
+                u[i] -= a2 * v[i];
+            }
+            alpha += a2;
+            let beta = dot(&u, &u).sqrt();
+            norm_scale = norm_scale.max(alpha.abs() + beta + beta_prev);
+            for s in st.iter_mut().filter(|s| s.done.is_none()) {
+                if k == 1 {
+                    s.d = C64::new(alpha, 0.0) + s.z;
+                    s.w = C64::new(1.0, 0.0);
+                    s.s = C64::new(c, 0.0);
+                } else {
+                    let l = C64::new(beta_prev, 0.0) / s.d;
+                    s.d = C64::new(alpha, 0.0) + s.z - l * beta_prev;
+                    s.w = -l * s.w;
+                    s.s = C64::new(c, 0.0) - l * s.s;
+                }
+                let t = s.s * s.w * beta0 / s.d;
+                if !(t.re.is_finite() && t.im.is_finite()) || s.d == zero {
+                    return Err(RheologyError::Factorisation(format!(
+                        "Krylov recurrence broke down for shift {} at iteration {k} \
+                         (singular H + z I?)",
+                        s.z
+                    )));
+                }
+                s.sum += t;
+                if t.norm() <= tol * s.sum.norm() {
+                    s.streak += 1;
+                } else {
+                    s.streak = 0;
+                }
+                if s.streak >= self.opts.window {
+                    s.done = Some(k);
+                    remaining -= 1;
+                }
+            }
+            if remaining == 0 {
+                return Ok(finish(&st, k));
+            }
+            if beta <= 1e-14 * norm_scale {
+                // invariant subspace: the Galerkin estimates are exact
+                for s in st.iter_mut().filter(|s| s.done.is_none()) {
+                    s.done = Some(k);
+                }
+                return Ok(finish(&st, k));
+            }
+            for i in 0..n {
+                let next = u[i] / beta;
+                v_prev[i] = v[i];
+                v[i] = next;
+            }
+            beta_prev = beta;
+        }
+        Err(RheologyError::NotConverged {
+            iterations: self.opts.max_iterations,
+            unconverged: remaining,
+            tolerance: tol,
+        })
+    }
+
+    /// Continuous-time `G*(omega)` (`K A0`) at every frequency
+    /// (`K A0 / gamma`).
+    pub fn moduli(&self, omegas: &[f64]) -> Result<Vec<C64>, RheologyError> {
+        let shifts: Vec<(C64, C64)> = omegas
+            .iter()
+            .map(|&w| (C64::new(0.0, w * self.friction), C64::new(1.0, 0.0)))
+            .collect();
+        Ok(self.responses(&shifts)?.values)
+    }
+
+    /// Discrete-Euler `G*_dt(omega)` (`K A0`) at every `(omega, dt)`.
+    pub fn moduli_dt(&self, points: &[(f64, f64)]) -> Result<Vec<C64>, RheologyError> {
+        let shifts: Vec<(C64, C64)> = points
+            .iter()
+            .map(|&(w, dt)| super::linear::discrete_euler_factors(w, dt, self.friction))
+            .collect();
+        Ok(self.responses(&shifts)?.values)
+    }
+}
