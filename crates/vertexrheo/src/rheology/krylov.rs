@@ -39,18 +39,19 @@
 //!
 //! # Accuracy criterion
 //!
-//! Shift `z` is converged once `|t_j| <= tolerance * |S_j|` for `window`
-//! consecutive iterations, where `S_j = dsigma . x_j` is the current
-//! estimate: the relative accuracy of the *relaxation part*
-//! `G - A = p S` (units `K A0`), by default `tolerance = 1e-12`,
-//! `window = 8` (geometric convergence makes the neglected tail a few
-//! times the last increment; the window guards against short plateaus).
-//! For the absolute error of `G` this means `<~ 1e-12 |G - A|`; where
-//! `G << G - A` (e.g. a fluid at low frequency, where `G -> 0` by
-//! cancellation against `A`) the error relative to `|G|` is correspondingly
-//! larger, as for every path that forms `A + p S` in floating point. When
-//! some shift has not converged after `max_iterations`, the evaluation
-//! fails with [`RheologyError::NotConverged`] (never a silent result).
+//! Shift `z` is converged once, for `window` consecutive iterations, the
+//! increment of the estimate `G_j = A + p S_j` (`S_j = dsigma . x_j`)
+//! satisfies `|p t_j| <= max(tolerance |G_j|, ROUNDOFF_FLOOR |G_j - A|)`
+//! (units `K A0`; defaults `tolerance = 1e-12`, `window = 8`,
+//! [`ROUNDOFF_FLOOR`] `= 1e-16`). Convergence is geometric, so the
+//! neglected tail is a few times the last increment; the window guards
+//! against short plateaus. The criterion is thus relative to `|G*|`, except
+//! where `|G*| < 1e-4 |G* - A|` (a fluid at low frequency, where `G -> 0`
+//! by cancellation against `A`): there it is the round-off floor
+//! `1e-16 |G* - A|`, which limits every path that forms `A + p S` in
+//! floating point. When some shift has not converged after
+//! `max_iterations`, the evaluation fails with
+//! [`RheologyError::NotConverged`] (never a silent result).
 //! Lucky breakdown (`beta_k` at round-off level, an invariant subspace)
 //! makes every estimate exact and ends the recurrence.
 
@@ -59,12 +60,18 @@ use crate::model::{Hessian, SecondDerivatives};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+/// Relative round-off floor of the convergence test: `G = A + p S` cannot
+/// be formed to better than `~1e-16 |p S|` in double precision (by any
+/// path), so the increment test never asks for less than
+/// `ROUNDOFF_FLOOR |G - A|`.
+pub const ROUNDOFF_FLOOR: f64 = 1e-16;
+
 /// Options of the Krylov path.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct KrylovOptions {
-    /// Relative tolerance on `G - A` per frequency (default `1e-12`); see
-    /// the module documentation for the criterion.
+    /// Relative tolerance on `G` per frequency (default `1e-12`); see the
+    /// module documentation for the criterion.
     pub tolerance: f64,
     /// Number of consecutive iterations the increment must stay below the
     /// tolerance (default 8).
@@ -110,6 +117,7 @@ pub struct KrylovResponse {
 #[derive(Debug, Clone, Copy)]
 struct ShiftState {
     z: C64,
+    p: C64,
     d: C64,
     w: C64,
     s: C64,
@@ -195,8 +203,9 @@ impl KrylovResponse {
         let zero = C64::new(0.0, 0.0);
         let mut st: Vec<ShiftState> = shifts
             .iter()
-            .map(|&(z, _)| ShiftState {
+            .map(|&(z, p)| ShiftState {
                 z,
+                p,
                 d: zero,
                 w: zero,
                 s: zero,
@@ -269,7 +278,9 @@ impl KrylovResponse {
                     )));
                 }
                 s.sum += t;
-                if t.norm() <= tol * s.sum.norm() {
+                let relax = (s.p * s.sum).norm();
+                let g = (C64::new(self.affine, 0.0) + s.p * s.sum).norm();
+                if (s.p * t).norm() <= (tol * g).max(ROUNDOFF_FLOOR * relax) {
                     s.streak += 1;
                 } else {
                     s.streak = 0;
