@@ -3,7 +3,9 @@
 //! with the sparse LU path.
 //!
 //! `cargo run --release -p vertexrheo --example krylov_bench -- NX [sparse|-] [P0] [SIGMA] [voronoi]`
-//! (`SIGMA > 0`: vertices perturbed by `SIGMA` and relaxed with FIRE;
+//! (`SIGMA > 0`: vertices perturbed by `SIGMA` and relaxed with FIRE; `SIGMA < 0`: perturbed by `|SIGMA|`, not relaxed
+//! (not force-free: the bilinear form `dsigma/dr . (H + z)^{-1} Xi` is still
+//! evaluated, a solid-like stress test with a full Krylov space);
 //! `voronoi`: a disordered Voronoi tiling with the same number of cells).
 
 use std::time::Instant;
@@ -23,7 +25,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut t = hexagonal(&HexOptions {
         nx,
         model: ModelParams::default().with_p0(p0),
-        perturb: sigma,
+        perturb: sigma.abs(),
         ..HexOptions::default()
     })?;
     if args.get(5).is_some_and(|s| s == "voronoi") {
@@ -59,7 +61,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let solver = KrylovResponse::new(&sd, 1.0, &KrylovOptions::default())?;
     let shifts: Vec<_> = omegas
         .iter()
-        .map(|&w| (vertexrheo::rheology::C64::new(0.0, w), vertexrheo::rheology::C64::new(1.0, 0.0)))
+        .map(|&w| {
+            (
+                vertexrheo::rheology::C64::new(0.0, w),
+                vertexrheo::rheology::C64::new(1.0, 0.0),
+            )
+        })
         .collect();
     let sol = solver.responses(&shifts)?;
     println!(

@@ -15,12 +15,7 @@ fn omegas() -> Vec<f64> {
 }
 
 fn krylov(t: &Tissue, mode: StrainMode) -> KrylovResponse {
-    KrylovResponse::new(
-        &second_derivatives(t, mode),
-        1.0,
-        &KrylovOptions::default(),
-    )
-    .unwrap()
+    KrylovResponse::new(&second_derivatives(t, mode), 1.0, &KrylovOptions::default()).unwrap()
 }
 
 /// Largest `|a - b| / |b|` over the points.

@@ -60,7 +60,8 @@ pub enum MethodArg {
 /// Linear-response path.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum PathArg {
-    /// Dense for small systems, sparse for large ones.
+    /// Dense for small systems, Krylov for large ones (sparse if Krylov
+    /// does not converge).
     Auto,
     /// Eigendecomposition and modal sums.
     Dense,

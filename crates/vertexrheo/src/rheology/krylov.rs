@@ -76,7 +76,8 @@ pub struct KrylovOptions {
     /// Number of consecutive iterations the increment must stay below the
     /// tolerance (default 8).
     pub window: usize,
-    /// Iteration limit (default 50000); exceeding it is an error.
+    /// Iteration limit (default 10000; force-free tissues up to 92000
+    /// dofs needed at most ~400); exceeding it is an error.
     pub max_iterations: usize,
 }
 
@@ -85,7 +86,7 @@ impl Default for KrylovOptions {
         KrylovOptions {
             tolerance: 1e-12,
             window: 8,
-            max_iterations: 50_000,
+            max_iterations: 10_000,
         }
     }
 }

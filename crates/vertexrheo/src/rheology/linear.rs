@@ -48,7 +48,13 @@ pub fn discrete_euler_factors(omega: f64, dt: f64, friction: f64) -> (C64, C64) 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum LinearMethod {
-    /// Dense up to [`DENSE_MAX_DOFS`] degrees of freedom, sparse above.
+    /// Dense up to [`DENSE_MAX_DOFS`] degrees of freedom, Krylov above
+    /// (measured 60-point sweeps, `1e-5..1e3`, release, 2 cores: Nx = 51,
+    /// 10608 dofs, Krylov 0.06-0.08 s vs sparse 26-31 s at a relative
+    /// difference <= 4e-11). Should the Krylov recurrence not converge
+    /// within its iteration limit (e.g. an unstable state with eigenvalues
+    /// `< 0` at low frequency), `Auto` falls back to the sparse path and
+    /// reports [`LinearMethod::Sparse`] in [`LinearSweep::method`].
     Auto,
     /// Eigendecomposition once, modal sum per frequency.
     Dense,
@@ -100,7 +106,7 @@ pub struct LinearPoint {
 /// Result of a linear sweep.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct LinearSweep {
-    /// Path actually used (dense or sparse).
+    /// Path actually used (dense, sparse or Krylov).
     pub method: LinearMethod,
     /// One point per frequency, in input order.
     pub points: Vec<LinearPoint>,
@@ -110,7 +116,7 @@ pub struct LinearSweep {
 pub fn resolve(method: LinearMethod, dofs: usize) -> LinearMethod {
     match method {
         LinearMethod::Auto if dofs <= DENSE_MAX_DOFS => LinearMethod::Dense,
-        LinearMethod::Auto => LinearMethod::Sparse,
+        LinearMethod::Auto => LinearMethod::Krylov,
         m => m,
     }
 }
@@ -160,29 +166,23 @@ fn sweep_impl(
     opts: &LinearOptions,
 ) -> Result<LinearSweep, RheologyError> {
     let sd = second_derivatives(t, mode);
-    let method = resolve(opts.method, sd.hessian.n);
+    let mut method = resolve(opts.method, sd.hessian.n);
     let point = |omega: f64, g: C64| LinearPoint {
         omega,
         storage: g.re,
         loss: g.im,
     };
-    let points = match method {
-        LinearMethod::Krylov => {
-            let solver = KrylovResponse::new(&sd, opts.friction, &opts.krylov)?;
-            let shifts: Vec<(C64, C64)> = omegas
-                .iter()
-                .map(|&w| match dt_of(w) {
-                    Some(dt) => discrete_euler_factors(w, dt, opts.friction),
-                    None => (C64::new(0.0, w * opts.friction), C64::new(1.0, 0.0)),
-                })
-                .collect();
-            let sol = solver.responses(&shifts)?;
-            omegas
-                .iter()
-                .zip(sol.values)
-                .map(|(&w, g)| point(w, g))
-                .collect()
+    if method == LinearMethod::Krylov {
+        match krylov_points(&sd, omegas, dt_of, opts) {
+            Ok(points) => return Ok(LinearSweep { method, points }),
+            Err(RheologyError::NotConverged { .. }) if opts.method == LinearMethod::Auto => {
+                method = LinearMethod::Sparse;
+            }
+            Err(e) => return Err(e),
         }
+    }
+    let points = match method {
+        LinearMethod::Krylov => unreachable!("handled above"),
         LinearMethod::Sparse => {
             let solver = SparseResponse::new(&sd, opts.friction)?;
             omegas
@@ -215,4 +215,30 @@ fn sweep_impl(
         }
     };
     Ok(LinearSweep { method, points })
+}
+
+fn krylov_points(
+    sd: &crate::model::SecondDerivatives,
+    omegas: &[f64],
+    dt_of: &(dyn Fn(f64) -> Option<f64> + Sync),
+    opts: &LinearOptions,
+) -> Result<Vec<LinearPoint>, RheologyError> {
+    let solver = KrylovResponse::new(sd, opts.friction, &opts.krylov)?;
+    let shifts: Vec<(C64, C64)> = omegas
+        .iter()
+        .map(|&w| match dt_of(w) {
+            Some(dt) => discrete_euler_factors(w, dt, opts.friction),
+            None => (C64::new(0.0, w * opts.friction), C64::new(1.0, 0.0)),
+        })
+        .collect();
+    let sol = solver.responses(&shifts)?;
+    Ok(omegas
+        .iter()
+        .zip(sol.values)
+        .map(|(&omega, g)| LinearPoint {
+            omega,
+            storage: g.re,
+            loss: g.im,
+        })
+        .collect())
 }
