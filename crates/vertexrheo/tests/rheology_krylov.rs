@@ -139,3 +139,17 @@ fn krylov_iteration_limit_is_an_error() {
     );
     assert!(matches!(sweep, Err(RheologyError::NotConverged { .. })));
 }
+
+#[test]
+fn auto_uses_krylov_above_dense_limit() {
+    assert_eq!(
+        resolve(LinearMethod::Auto, DENSE_MAX_DOFS),
+        LinearMethod::Dense
+    );
+    assert_eq!(
+        resolve(LinearMethod::Auto, DENSE_MAX_DOFS + 2),
+        LinearMethod::Krylov
+    );
+    assert_eq!(resolve(LinearMethod::Sparse, 10), LinearMethod::Sparse);
+    assert_eq!(resolve(LinearMethod::Krylov, 10), LinearMethod::Krylov);
+}

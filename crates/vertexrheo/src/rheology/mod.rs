@@ -40,7 +40,7 @@ pub use engine::OscillatoryEngine;
 pub use krylov::{KrylovOptions, KrylovResponse, KrylovSolution};
 pub use linear::{
     discrete_euler_factors, resolve, sweep_linear, sweep_linear_discrete, LinearMethod,
-    LinearOptions, LinearPoint, LinearSweep,
+    LinearOptions, LinearPoint, LinearSweep, DENSE_MAX_DOFS,
 };
 pub use sparse::SparseResponse;
 pub use spectrum::{Phase, Spectrum, SpectrumOptions};
