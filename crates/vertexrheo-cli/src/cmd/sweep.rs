@@ -61,12 +61,15 @@ pub enum MethodArg {
 /// Linear-response path.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum PathArg {
-    /// Dense for small systems, sparse for large ones.
+    /// Dense for small systems, Krylov for large ones (sparse if Krylov
+    /// does not converge).
     Auto,
     /// Eigendecomposition and modal sums.
     Dense,
     /// Sparse complex LU per frequency.
     Sparse,
+    /// One Lanczos recurrence for all frequencies.
+    Krylov,
 }
 
 /// Options of `sweep`.
@@ -232,6 +235,7 @@ fn sweep_one(
                     PathArg::Auto => LinearMethod::Auto,
                     PathArg::Dense => LinearMethod::Dense,
                     PathArg::Sparse => LinearMethod::Sparse,
+                    PathArg::Krylov => LinearMethod::Krylov,
                 },
                 dt: None,
                 ..LinearOptions::default()
@@ -246,6 +250,7 @@ fn sweep_one(
             };
             let name = match sweep.method {
                 LinearMethod::Sparse => "linear-sparse",
+                LinearMethod::Krylov => "linear-krylov",
                 _ => "linear-dense",
             };
             for p in &sweep.points {
