@@ -134,3 +134,15 @@ pub fn evaluate(t: &Tissue) -> (f64, Vec<Vec2>, Mat2) {
     let (e, s) = energy_forces_stress(t, &mut ws, &mut f);
     (e, f, s)
 }
+
+/// Force unit `K A0^{3/2}`, averaged over cells (the scale of the relative
+/// force criteria of the solvers).
+pub fn force_unit(t: &Tissue) -> f64 {
+    let p = &t.params;
+    let n = p.len().max(1) as f64;
+    p.k.iter()
+        .zip(&p.a0)
+        .map(|(k, a)| k * a.powf(1.5))
+        .sum::<f64>()
+        / n
+}

@@ -11,7 +11,9 @@ pub mod hessian;
 mod params;
 pub mod stress;
 
-pub use energy::{energy, energy_and_forces, energy_forces_stress, evaluate, Workspace};
+pub use energy::{
+    energy, energy_and_forces, energy_forces_stress, evaluate, force_unit, Workspace,
+};
 pub use hessian::{affine_modulus, hessian, second_derivatives, Hessian, SecondDerivatives};
 pub use params::{require_positive, CellParams, ModelParams, ParamError, DEFAULT_GAMMA};
 pub use stress::{average_stress, cell_stresses, CellMeasures};

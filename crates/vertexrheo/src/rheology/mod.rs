@@ -95,16 +95,7 @@ pub enum RheologyError {
     NonFinite(usize),
 }
 
-/// Force unit `K A0^{3/2}`, averaged over cells.
-pub fn force_unit(t: &Tissue) -> f64 {
-    let p = &t.params;
-    let n = p.len().max(1) as f64;
-    p.k.iter()
-        .zip(&p.a0)
-        .map(|(k, a)| k * a.powf(1.5))
-        .sum::<f64>()
-        / n
-}
+pub use crate::model::force_unit;
 
 /// Largest vertex force in units of `K A0^{3/2}`.
 pub fn max_force(t: &Tissue) -> f64 {

@@ -15,7 +15,7 @@
 //! [`FireObserver::t1_events`] and counted in the [`FireReport`].
 
 use crate::geometry::Vec2;
-use crate::model::{energy_and_forces, Workspace};
+use crate::model::{energy_and_forces, force_unit, Workspace};
 use crate::t1::{merge_junction, t1_sweep, T1Event, T1Params};
 use crate::tissue::Tissue;
 use serde::{Deserialize, Serialize};
@@ -189,16 +189,6 @@ impl FireParams {
         }
         Ok(())
     }
-}
-
-fn force_unit(t: &Tissue) -> f64 {
-    let p = &t.params;
-    let n = p.len().max(1) as f64;
-    p.k.iter()
-        .zip(&p.a0)
-        .map(|(k, a)| k * a.powf(1.5))
-        .sum::<f64>()
-        / n
 }
 
 fn max_norm(f: &[Vec2]) -> f64 {

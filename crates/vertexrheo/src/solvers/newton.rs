@@ -10,7 +10,7 @@
 //! translations alone. Dense, so for systems up to a few thousand degrees of
 //! freedom.
 
-use crate::model::{energy_and_forces, hessian, Workspace};
+use crate::model::{energy_and_forces, force_unit, hessian, Workspace};
 use crate::tissue::Tissue;
 use serde::{Deserialize, Serialize};
 
@@ -74,14 +74,7 @@ pub enum NewtonError {
 
 fn max_force(t: &Tissue, ws: &mut Workspace, f: &mut [[f64; 2]]) -> (f64, f64) {
     let e = energy_and_forces(t, ws, f);
-    let unit = t
-        .params
-        .k
-        .iter()
-        .zip(&t.params.a0)
-        .map(|(k, a)| k * a.powf(1.5))
-        .sum::<f64>()
-        / t.n_cells() as f64;
+    let unit = force_unit(t);
     (
         e,
         f.iter()
