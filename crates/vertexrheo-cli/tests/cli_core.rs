@@ -1,11 +1,9 @@
 //! End-to-end tests of the core commands, with good and bad input fixtures.
 
-use std::path::Path;
-use std::process::Command;
+mod common;
+use common::*;
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_vertexrheo"))
-}
+use std::path::Path;
 
 fn fixture(name: &str) -> String {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -16,33 +14,6 @@ fn fixture(name: &str) -> String {
 }
 
 /// Run and return (exit code, stdout, stderr).
-fn run(args: &[&str]) -> (i32, String, String) {
-    let out = bin().args(args).output().expect("binary runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
-
-fn assert_one_line_error(args: &[&str], expected: &str) {
-    let (code, stdout, stderr) = run(args);
-    assert!(
-        code != 0 && code != 101,
-        "exit {code} for {args:?}: {stderr}"
-    );
-    assert_eq!(
-        stderr.trim_end().lines().count(),
-        1,
-        "not one line: {stderr}"
-    );
-    assert!(
-        stderr.contains(expected),
-        "{args:?}: '{stderr}' lacks '{expected}'"
-    );
-    assert!(stdout.is_empty());
-}
-
 #[test]
 fn hex_relax_measure_pipeline() {
     let dir = tempfile::tempdir().unwrap();

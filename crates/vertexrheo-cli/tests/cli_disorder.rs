@@ -1,37 +1,7 @@
 //! End-to-end tests of `tissue disordered` and `render`.
 
-use std::process::Command;
-
-fn run(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_vertexrheo"))
-        .args(args)
-        .output()
-        .expect("binary runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
-
-fn assert_one_line_error(args: &[&str], expected: &str) {
-    let (code, stdout, stderr) = run(args);
-    assert!(
-        code != 0 && code != 101,
-        "exit {code} for {args:?}: {stderr}"
-    );
-    assert_eq!(
-        stderr.trim_end().lines().count(),
-        1,
-        "not one line: {stderr}"
-    );
-    assert!(
-        stderr.contains(expected),
-        "{args:?}: '{stderr}' lacks '{expected}'"
-    );
-    assert!(!stderr.contains("panicked"));
-    assert!(stdout.is_empty());
-}
+mod common;
+use common::*;
 
 #[test]
 fn disordered_relax_render_pipeline() {

@@ -1,18 +1,7 @@
 //! End-to-end tests of `sweep`, `spectrum` and `bench`.
 
-use std::process::Command;
-
-fn run(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_vertexrheo"))
-        .args(args)
-        .output()
-        .expect("binary runs");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+mod common;
+use common::*;
 
 fn hex(dir: &std::path::Path, name: &str, extra: &[&str]) -> String {
     let p = dir.join(name).display().to_string();
@@ -21,13 +10,6 @@ fn hex(dir: &std::path::Path, name: &str, extra: &[&str]) -> String {
     let (code, _, err) = run(&args);
     assert_eq!(code, 0, "{err}");
     p
-}
-
-fn rows(csv: &str) -> Vec<Vec<String>> {
-    csv.lines()
-        .skip(1)
-        .map(|l| l.split(',').map(str::to_owned).collect())
-        .collect()
 }
 
 #[test]
