@@ -9,9 +9,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 use vertexrheo::geometry::StrainMode;
 use vertexrheo::model::ModelParams;
-use vertexrheo::rheology::{
-    log_frequencies, sweep_linear, LinearMethod, LinearOptions, OscillatoryEngine,
-};
+use vertexrheo::rheology::{log_frequencies, sweep_linear, LinearOptions, OscillatoryEngine};
 use vertexrheo::tiling::{hexagonal, HexOptions};
 
 /// Options of `bench`.
@@ -53,12 +51,7 @@ pub fn run(a: &BenchArgs) -> anyhow::Result<()> {
     };
     let omegas = log_frequencies(1e-5, 1e3, 60)?;
     let opts = LinearOptions {
-        method: match a.path {
-            PathArg::Auto => LinearMethod::Auto,
-            PathArg::Dense => LinearMethod::Dense,
-            PathArg::Sparse => LinearMethod::Sparse,
-            PathArg::Krylov => LinearMethod::Krylov,
-        },
+        method: a.path.into(),
         ..LinearOptions::default()
     };
     let start = Instant::now();

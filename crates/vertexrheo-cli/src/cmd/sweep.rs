@@ -72,6 +72,17 @@ pub enum PathArg {
     Krylov,
 }
 
+impl From<PathArg> for LinearMethod {
+    fn from(p: PathArg) -> Self {
+        match p {
+            PathArg::Auto => LinearMethod::Auto,
+            PathArg::Dense => LinearMethod::Dense,
+            PathArg::Sparse => LinearMethod::Sparse,
+            PathArg::Krylov => LinearMethod::Krylov,
+        }
+    }
+}
+
 /// Options of `sweep`.
 #[derive(Debug, Args)]
 pub struct SweepArgs {
@@ -231,12 +242,7 @@ fn sweep_one(
                 anyhow::bail!("--blocks applies to --method time only");
             }
             let opts = LinearOptions {
-                method: match a.path {
-                    PathArg::Auto => LinearMethod::Auto,
-                    PathArg::Dense => LinearMethod::Dense,
-                    PathArg::Sparse => LinearMethod::Sparse,
-                    PathArg::Krylov => LinearMethod::Krylov,
-                },
+                method: a.path.into(),
                 dt: None,
                 ..LinearOptions::default()
             };
