@@ -113,3 +113,38 @@ fn affine_shear_modulus_vanishes_at_predeformed_pc() {
         }
     }
 }
+
+/// The exact linear response of the regular hexagonal solid (Hessian, Xi)
+/// equals the SLS derived in closed form from the two-vertex unit cell
+/// (`theory::hex_dynamic_shear_modulus`): G'(0) = 2/3 G_affine,
+/// G'(inf) = G_affine, one relaxation rate.
+#[test]
+fn hexagonal_linear_response_is_the_closed_form_sls() {
+    use vertexrheo::rheology::{log_frequencies, Spectrum, SpectrumOptions};
+    for p0 in P0S {
+        let t = tiling(p0, None, false);
+        let hp = HexParams::paper_default(p0).unwrap();
+        let sp = Spectrum::compute(&t, StrainMode::Shear, &SpectrumOptions::default()).unwrap();
+        let g0 = sp.equilibrium_modulus();
+        let g0_th = theory::hex_shear_relaxed_modulus(&hp);
+        assert!(
+            rel_err(g0, g0_th, 1e-12) < 1e-9,
+            "p0 {p0}: G'(0) {g0} vs {g0_th}"
+        );
+        assert!(rel_err(sp.affine_modulus, theory::shear_modulus_affine(&hp), 1e-12) < 1e-9);
+        for w in log_frequencies(1e-4, 1e3, 15).unwrap() {
+            let g = sp.modulus(w);
+            let (s, l) = theory::hex_dynamic_shear_modulus(&hp, 1.0, 1.0, w).unwrap();
+            assert!(
+                rel_err(g.re, s, 1e-12) < 1e-9,
+                "p0 {p0} w {w}: G' {} vs {s}",
+                g.re
+            );
+            assert!(
+                rel_err(g.im, l, 1e-12) < 1e-9,
+                "p0 {p0} w {w}: G'' {} vs {l}",
+                g.im
+            );
+        }
+    }
+}
