@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use vertexrheo::plot::{
     moduli_panel, write_figure, write_figure_sized, xy_panel, Colour, Figure, Marker, ModuliCurve,
-    Panel, PlotError, Scale, Series, SeriesStyle, PANEL_SIZE,
+    Panel, PlotError, Polygon, Scale, Series, SeriesStyle, PANEL_SIZE,
 };
 
 /// A fresh, empty directory for one test.
@@ -309,4 +309,54 @@ fn bulk_moduli_panel_with_vanishing_loss() {
     assert!(texts.iter().any(|t| t == "B″"));
     assert!(!texts.iter().any(|t| t == "no data"));
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn polygons_are_drawn_filled_in_svg_and_png() {
+    let dir = scratch("polygons");
+    let red = Colour::rgb(255, 0, 0);
+    let blue = Colour::rgb(0, 0, 255);
+    let square = |x0: f64| vec![(x0, 0.0), (x0 + 1.0, 0.0), (x0 + 1.0, 1.0), (x0, 1.0)];
+    let panel = Panel::new("", "x", "y")
+        .with_polygon(Polygon::filled(square(0.0), red))
+        .with_polygon(Polygon::filled(square(1.0), blue))
+        .with_equal_aspect();
+    let stem = dir.join("cells");
+    write_figure(&Figure::single(panel), &stem).unwrap();
+    let src = std::fs::read_to_string(stem.with_extension("svg")).unwrap();
+    let doc = roxmltree::Document::parse(&src).expect("SVG is XML");
+    let fills: Vec<String> = doc
+        .descendants()
+        .filter(|n| n.tag_name().name() == "polygon")
+        .filter_map(|n| n.attribute("fill").map(|f| f.to_ascii_uppercase()))
+        .collect();
+    assert!(fills.iter().any(|f| f == "#FF0000"), "fills: {fills:?}");
+    assert!(fills.iter().any(|f| f == "#0000FF"), "fills: {fills:?}");
+
+    // one red square filling the data range: red at the centre of the panel's plot area
+    let panel = Panel::new("", "x", "y").with_polygon(Polygon::filled(square(0.0), red));
+    let stem = dir.join("red");
+    write_figure(&Figure::single(panel), &stem).unwrap();
+    let (w, h, px) = decode_png(&stem.with_extension("png"));
+    // plot area: left label area ~104 px + margin, bottom ~72 px
+    let (cx, cy) = (
+        (12 + 104 + (w as usize - 12 - 34 - 104) / 2),
+        (12 + (h as usize - 24 - 72) / 2),
+    );
+    let i = 3 * (cy * w as usize + cx);
+    assert_eq!(&px[i..i + 3], &[255, 0, 0], "centre pixel of {w}x{h}");
+}
+
+#[test]
+fn polygons_on_log_axes_are_skipped() {
+    let dir = scratch("polygons-log");
+    let panel = Panel::new("", "x", "y")
+        .with_scales(Scale::Log, Scale::Log)
+        .with_polygon(Polygon::filled(
+            vec![(1.0, 1.0), (2.0, 1.0), (2.0, 2.0)],
+            Colour::rgb(255, 0, 0),
+        ));
+    write_figure(&Figure::single(panel), &dir.join("log")).unwrap();
+    let src = std::fs::read_to_string(dir.join("log.svg")).unwrap();
+    assert!(!src.to_ascii_uppercase().contains("#FF0000"));
 }

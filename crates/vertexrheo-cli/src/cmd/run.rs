@@ -7,7 +7,8 @@ use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use vertexrheo::study::{
-    merge_study, run_study, PointKey, Shard, Store, Study, StudyObserver, TissueKey,
+    collection, merge_study, run_study, PointKey, RunSummary, Shard, Store, Study, StudyObserver,
+    TissueKey,
 };
 
 /// Options of `run`.
@@ -60,7 +61,7 @@ impl StudyObserver for Progress {
     }
 }
 
-/// Run a study.
+/// Run a study, or each study of a collection.
 pub fn run(a: &RunArgs) -> anyhow::Result<()> {
     let (text, origin) = match &a.study {
         Some(p) => (
@@ -73,6 +74,68 @@ pub fn run(a: &RunArgs) -> anyhow::Result<()> {
         ),
     };
     let study = Study::from_toml(&text, &origin)?;
+    if study.include.is_empty() {
+        let (summary, _) = run_one(a, &study, &text)?;
+        if summary.failed > 0 {
+            anyhow::bail!(
+                "{} of {} points failed (recorded; listed in {}/report.md after the merge)",
+                summary.failed,
+                summary.points,
+                a.results.join(&study.name).display()
+            );
+        }
+        return Ok(());
+    }
+    let base = a
+        .study
+        .as_ref()
+        .and_then(|p| p.parent())
+        .map(PathBuf::from)
+        .unwrap_or_default();
+    let members = collection::members(&study, &base)?;
+    let mut runs = Vec::new();
+    for m in &members {
+        let (s, seconds) = run_one(a, &m.study, &m.text)?;
+        runs.push(collection::MemberRun {
+            name: m.study.name.clone(),
+            description: m.study.description.clone(),
+            path: m.path.clone(),
+            points: s.points,
+            computed: s.computed,
+            cached: s.cached,
+            failed: s.failed,
+            seconds,
+        });
+    }
+    let store = Store::open(&a.results.join(&study.name))?;
+    store.write_text("study.toml", &text)?;
+    let names: Vec<&str> = runs.iter().map(|r| r.name.as_str()).collect();
+    store.write_text(
+        "studies.json",
+        &serde_json::to_string_pretty(&names).expect("names serialise"),
+    )?;
+    store.write_text("report.md", &collection::index(&study, &runs))?;
+    let total: f64 = runs.iter().map(|r| r.seconds).sum();
+    if !a.quiet {
+        eprintln!(
+            "{}: {} studies in {total:.1} s -> {}/report.md",
+            study.name,
+            runs.len(),
+            a.results.join(&study.name).display()
+        );
+    }
+    let failed: usize = runs.iter().map(|r| r.failed).sum();
+    if failed > 0 {
+        anyhow::bail!(
+            "{failed} points failed in {} (recorded; listed in each study's report.md)",
+            study.name
+        );
+    }
+    Ok(())
+}
+
+/// Run one (non-collection) study; returns its summary and wall time.
+fn run_one(a: &RunArgs, study: &Study, text: &str) -> anyhow::Result<(RunSummary, f64)> {
     let shard = a.shard.unwrap_or(Shard::ALL);
     let bar = if a.quiet || !std::io::stderr().is_terminal() {
         ProgressBar::hidden()
@@ -92,17 +155,18 @@ pub fn run(a: &RunArgs) -> anyhow::Result<()> {
         verbose: a.verbose,
     };
     let start = std::time::Instant::now();
-    let summary = run_study(&study, &text, &a.results, shard, &obs)?;
+    let summary = run_study(study, text, &a.results, shard, &obs)?;
     obs.bar.finish_and_clear();
+    let seconds = start.elapsed().as_secs_f64();
     if !a.quiet {
         let dir = a.results.join(&study.name);
         eprintln!(
-            "{}: {} points ({} computed, {} already done) in {:.1} s -> {}{}",
+            "{}: {} points ({} computed, of which {} from the cache; {} already done) in {seconds:.1} s -> {}{}",
             study.name,
             summary.points,
             summary.computed,
+            summary.cached,
             summary.skipped,
-            start.elapsed().as_secs_f64(),
             dir.display(),
             if summary.merged {
                 "/report.md"
@@ -111,15 +175,7 @@ pub fn run(a: &RunArgs) -> anyhow::Result<()> {
             }
         );
     }
-    if summary.failed > 0 {
-        anyhow::bail!(
-            "{} of {} points failed (recorded; listed in {}/report.md after the merge)",
-            summary.failed,
-            summary.points,
-            a.results.join(&study.name).display()
-        );
-    }
-    Ok(())
+    Ok((summary, seconds))
 }
 
 /// Merge the shards of a study.
@@ -128,7 +184,22 @@ pub fn merge(a: &MergeArgs) -> anyhow::Result<()> {
     let text = std::fs::read_to_string(&path)
         .with_context(|| format!("cannot read {}", path.display()))?;
     let study = Study::from_toml(&text, &path.display().to_string())?;
-    let store = Store::open(&a.dir)?;
-    merge_study(&study, &store)?;
+    if study.include.is_empty() {
+        let store = Store::open(&a.dir)?;
+        merge_study(&study, &store)?;
+        return Ok(());
+    }
+    // a collection: merge each of its studies (listed by the run)
+    let list = a.dir.join("studies.json");
+    let names: Vec<String> = serde_json::from_str(
+        &std::fs::read_to_string(&list)
+            .with_context(|| format!("cannot read {}", list.display()))?,
+    )
+    .with_context(|| format!("{}: not a list of study names", list.display()))?;
+    let root = a.dir.parent().map(PathBuf::from).unwrap_or_default();
+    for name in names {
+        let dir = root.join(&name);
+        merge(&MergeArgs { dir })?;
+    }
     Ok(())
 }

@@ -117,6 +117,8 @@ pub fn xy_panel(
         y_scale,
         series,
         shaded_x_ranges: Vec::new(),
+        polygons: Vec::new(),
+        equal_aspect: false,
         legend,
     }
 }

@@ -8,7 +8,8 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters_backend::{BackendCoord, DrawingErrorKind};
 
-use super::axis::{extend, Axis};
+use super::axis::{extend, Axis, Scale};
+use super::polygon::equal_aspect;
 use super::style::{Line, Marker, SeriesStyle};
 use super::{Figure, Panel, FONT};
 
@@ -184,6 +185,15 @@ where
             lo.into_iter().chain(hi).for_each(|v| extend(&mut y_ext, v));
         }
     }
+    let linear = panel.x_scale == Scale::Linear && panel.y_scale == Scale::Linear;
+    if linear {
+        for &(x, y) in panel.polygons.iter().flat_map(|p| &p.points) {
+            if x.is_finite() && y.is_finite() {
+                extend(&mut x_ext, x);
+                extend(&mut y_ext, y);
+            }
+        }
+    }
     let has_data = x_ext.is_some();
     if has_data {
         for &(a, b) in &panel.shaded_x_ranges {
@@ -193,6 +203,19 @@ where
                 }
             }
         }
+    }
+    if let (true, Some(x), Some(y)) = (linear && panel.equal_aspect, x_ext, y_ext) {
+        // approximate plotting area: the panel minus margins and label areas
+        let title_h = if panel.title.is_empty() {
+            0.0
+        } else {
+            px(40.0)
+        };
+        let pw = f64::from(w) - px(12.0) - px(34.0) - px(104.0);
+        let ph = f64::from(h) - 2.0 * px(12.0) - px(72.0) - title_h;
+        let (x, y) = equal_aspect(x, y, pw, ph);
+        x_ext = Some(x);
+        y_ext = Some(y);
     }
     let xa = Axis::from_extent(panel.x_scale, x_ext);
     let ya = Axis::from_extent(panel.y_scale, y_ext);
@@ -240,6 +263,32 @@ where
                     shade,
                 )))
                 .map_err(msg)?;
+        }
+    }
+
+    if linear {
+        for poly in panel.polygons.iter().filter(|p| p.points.len() >= 3) {
+            let pts: Vec<(f64, f64)> = poly.points.clone();
+            if let Some(fill) = poly.fill {
+                let style = fill.rgb_color().mix(poly.fill_opacity).filled();
+                chart
+                    .draw_series(std::iter::once(plotters::element::Polygon::new(
+                        pts.clone(),
+                        style,
+                    )))
+                    .map_err(msg)?;
+            }
+            if let Some(stroke) = poly.stroke {
+                let mut closed = pts;
+                closed.push(closed[0]);
+                let width = px(poly.stroke_width).max(1.0) as u32;
+                chart
+                    .draw_series(std::iter::once(PathElement::new(
+                        closed,
+                        stroke.rgb_color().stroke_width(width),
+                    )))
+                    .map_err(msg)?;
+            }
         }
     }
 

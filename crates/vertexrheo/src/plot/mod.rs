@@ -17,6 +17,10 @@
 //! * **Ranges** come from the data (including error bars and shaded ranges)
 //!   with a 5% margin; log axes are labelled at decades (`1e-3`, `0.1`, `1`,
 //!   `10`, `1e3`), linear axes at 1–2–5 steps.
+//! * **Polygons** (tissue snapshots) are drawn in data coordinates behind
+//!   the series and count as data for the ranges; on a log axis they are
+//!   skipped. `equal_aspect` widens the shorter range so that cells are not
+//!   squashed.
 //! * **Empty data.** A series without points is allowed and draws nothing;
 //!   a panel with nothing drawable is rendered as an empty frame with a
 //!   "no data" note (a study with a failed point still gets its figure).
@@ -31,12 +35,14 @@
 mod axis;
 mod builders;
 mod draw;
+mod polygon;
 mod style;
 
 use std::path::{Path, PathBuf};
 
 pub use axis::Scale;
 pub use builders::{moduli_panel, moduli_panel_for, xy_panel, ModuliCurve};
+pub use polygon::Polygon;
 pub use style::{Colour, Line, Marker, SeriesStyle, PALETTE};
 
 /// Default size of one panel in pixels (width, height).
@@ -95,6 +101,12 @@ pub struct Panel {
     /// Abscissa intervals `(from, to)` shaded in light grey behind the data,
     /// e.g. the paper's intermediate regime between solid and fluid.
     pub shaded_x_ranges: Vec<(f64, f64)>,
+    /// Polygons in data coordinates (tissue snapshots), drawn after the
+    /// shaded ranges and before the series, in order; linear axes only.
+    pub polygons: Vec<Polygon>,
+    /// One data unit has the same length in pixels on both axes (the
+    /// shorter range is widened around its centre); linear axes only.
+    pub equal_aspect: bool,
     /// Whether to draw a legend (series with non-empty labels only).
     pub legend: bool,
 }
@@ -114,8 +126,28 @@ impl Panel {
             y_scale: Scale::Linear,
             series: Vec::new(),
             shaded_x_ranges: Vec::new(),
+            polygons: Vec::new(),
+            equal_aspect: false,
             legend: true,
         }
+    }
+
+    /// The same panel with one more polygon.
+    pub fn with_polygon(mut self, polygon: Polygon) -> Self {
+        self.polygons.push(polygon);
+        self
+    }
+
+    /// The same panel with more polygons.
+    pub fn with_polygons(mut self, polygons: impl IntoIterator<Item = Polygon>) -> Self {
+        self.polygons.extend(polygons);
+        self
+    }
+
+    /// The same panel with equal data-to-pixel scales on both axes.
+    pub fn with_equal_aspect(mut self) -> Self {
+        self.equal_aspect = true;
+        self
     }
 
     /// The same panel with the given axis scales.

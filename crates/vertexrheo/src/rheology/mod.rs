@@ -44,7 +44,9 @@ pub use linear::{
 };
 pub use sparse::SparseResponse;
 pub use spectrum::{Phase, Spectrum, SpectrumOptions};
-pub use time_domain::{oscillate, schedule, Schedule, TimeDomainParams, TimeDomainResult};
+pub use time_domain::{
+    oscillate, oscillate_observed, schedule, Sample, Schedule, TimeDomainParams, TimeDomainResult,
+};
 
 use crate::model::{energy_and_forces, Workspace};
 use crate::tissue::Tissue;

@@ -151,6 +151,17 @@ impl TimeDomainResult {
     }
 }
 
+/// One stress sample of the protocol.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Sample {
+    /// Time since the start (`gamma/(K A0)`).
+    pub time: f64,
+    /// Applied strain `e0 sin(omega t)`.
+    pub strain: f64,
+    /// Conjugate stress minus that of the reference state (`K A0`).
+    pub stress: f64,
+}
+
 /// Run the oscillatory protocol on `t` (taken as the reference state, which
 /// should be force-free) at frequency `omega`.
 pub fn oscillate(
@@ -158,6 +169,18 @@ pub fn oscillate(
     mode: StrainMode,
     omega: f64,
     params: &TimeDomainParams,
+) -> Result<TimeDomainResult, RheologyError> {
+    oscillate_observed(t, mode, omega, params, &mut |_| {})
+}
+
+/// [`oscillate`], handing every stress sample to `on_sample` as it is
+/// taken (for plots of the signal; the protocol is unchanged).
+pub fn oscillate_observed(
+    t: &Tissue,
+    mode: StrainMode,
+    omega: f64,
+    params: &TimeDomainParams,
+    on_sample: &mut dyn FnMut(Sample),
 ) -> Result<TimeDomainResult, RheologyError> {
     let p = params;
     if !(p.amplitude.is_finite() && p.amplitude > 0.0) {
@@ -208,6 +231,11 @@ pub fn oscillate(
                 if !s.is_finite() {
                     return Err(RheologyError::NonFinite(cycles));
                 }
+                on_sample(Sample {
+                    time: (cycles * nc + k) as f64 * sched.dt,
+                    strain: e,
+                    stress: s,
+                });
                 if let Some(b) = fourier.push(phase, e, s) {
                     if b.rel_change.is_some_and(|c| c <= p.rel_tol) {
                         converged = true;

@@ -146,6 +146,23 @@ fn model_params(fam: &TissueFamily, p0: f64) -> ModelParams {
     m
 }
 
+/// The tiling options of a disordered tissue of a study.
+pub fn disordered_options(key: &TissueKey, fam: &TissueFamily) -> DisorderedOptions {
+    let mut opts = DisorderedOptions {
+        seed: key.seed,
+        model: model_params(fam, key.p0),
+        ..DisorderedOptions::default()
+    };
+    if let Some(n) = fam.cells {
+        opts.cells = n;
+    }
+    if let Some(l) = fam.side {
+        opts.side = l;
+    }
+    opts.exclusion = fam.exclusion;
+    opts
+}
+
 /// Build (and relax, if asked) one tissue.
 pub fn build_tissue(key: &TissueKey, fam: &TissueFamily) -> Result<(Tissue, Provenance), String> {
     let predeform = key
@@ -169,18 +186,7 @@ pub fn build_tissue(key: &TissueKey, fam: &TissueFamily) -> Result<(Tissue, Prov
             (t, opts.perturb > 0.0, None, v)
         }
         TilingKind::Disordered => {
-            let mut opts = DisorderedOptions {
-                seed: key.seed,
-                model,
-                ..DisorderedOptions::default()
-            };
-            if let Some(n) = fam.cells {
-                opts.cells = n;
-            }
-            if let Some(l) = fam.side {
-                opts.side = l;
-            }
-            opts.exclusion = fam.exclusion;
+            let opts = disordered_options(key, fam);
             let mut t = disordered(&opts).map_err(|e| e.to_string())?;
             if let Some(pd) = predeform {
                 t.deform(&pd.gradient()).map_err(|e| e.to_string())?;

@@ -5,6 +5,8 @@
 //! [`compute`] (tissues and points, stored by [`store`]) → [`merge`]
 //! ([`ensemble`] statistics, fits, tables) → [`figures`] and [`report`].
 
+pub mod cache;
+pub mod collection;
 pub mod compute;
 pub mod ensemble;
 pub mod figures;
@@ -84,8 +86,15 @@ pub fn merge_study(study: &Study, store: &Store) -> Result<(), StudyRunError> {
         }
     }
     store.write_text("data/phases.csv", &merge::phases_csv(&phases))?;
-    let drawn = figures::draw_all(study, &store.root().join("figures"), &fits, &pts, &phases)
-        .map_err(StudyRunError::Figure)?;
+    let input = figures::FigureInput {
+        study,
+        store,
+        fits: &fits,
+        points: &pts,
+        phases: &phases,
+    };
+    let drawn =
+        figures::draw_all(&input, &store.root().join("figures")).map_err(StudyRunError::Figure)?;
     store.write_text(
         "report.md",
         &report::report(study, &fits, &phases, &drawn, &pts),

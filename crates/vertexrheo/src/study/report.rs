@@ -20,7 +20,7 @@ pub fn report(
     study: &Study,
     fits: &[EnsembleFit],
     phases: &[PhaseRow],
-    drawn: &[(usize, String)],
+    drawn: &[super::figures::Drawn],
     points: &[super::compute::PointResult],
 ) -> String {
     let n_points = points.len();
@@ -50,7 +50,8 @@ pub fn report(
         }
         s.push('\n');
     }
-    for (i, name) in drawn {
+    for d in drawn {
+        let (i, name) = (&d.index, &d.stem);
         let spec = &study.plots[*i];
         let _ = writeln!(
             s,
@@ -66,7 +67,14 @@ pub fn report(
             s,
             "![{name}](figures/{name}.png)\n\n[SVG](figures/{name}.svg)\n"
         );
+        for n in &d.notes {
+            let _ = writeln!(s, "- {n}");
+        }
+        if !d.notes.is_empty() {
+            s.push('\n');
+        }
         match spec.kind {
+            _ if spec.kind.reads_tissues() => {}
             PlotKind::FluidFraction => {
                 let _ = writeln!(s, "| family | p0 | pre-deformation | members | fluid | fraction |\n|---|---|---|---|---|---|");
                 for r in phases
@@ -111,6 +119,7 @@ pub fn report(
                 for e in fits.iter().filter(|e| {
                     e.ensemble.mode == mode
                         && (spec.tissues.is_empty() || spec.tissues.contains(&e.ensemble.family))
+                        && (spec.phase.is_none() || e.ensemble.phase == spec.phase)
                 }) {
                     let en = &e.ensemble;
                     let (model, params) = match &e.fit {

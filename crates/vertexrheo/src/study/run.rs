@@ -1,6 +1,7 @@
 //! Running a study: compute the points of a shard (skipping finished ones),
 //! then, for a whole run, merge.
 
+use super::cache::Cache;
 use super::compute::{build_tissue, compute_point, tissue_from_record, tissue_record, PointResult};
 
 use super::points::{points, tissues, PointKey, Shard, TissueKey};
@@ -34,6 +35,9 @@ pub struct RunSummary {
     pub computed: usize,
     /// Of which found finished.
     pub skipped: usize,
+    /// Of which taken from the shared cache (`<results>/.cache`, see
+    /// [`super::cache`]); counted in `computed` too.
+    pub cached: usize,
     /// Points of this shard that failed (recorded, listed in the report).
     pub failed: usize,
     /// Whether the merged outputs were written.
@@ -53,6 +57,7 @@ pub fn run_study(
 ) -> Result<RunSummary, StudyRunError> {
     faer::set_global_parallelism(faer::Par::Seq);
     let store = Store::open(&results_root.join(&study.name))?;
+    let cache = Cache::open(results_root)?;
     store.write_text("study.toml", study_text)?;
     let all = tissues(study);
     let mine: Vec<&(TissueKey, &super::schema::TissueFamily)> = all
@@ -66,6 +71,7 @@ pub fn run_study(
     let computed = AtomicUsize::new(0);
     let skipped = AtomicUsize::new(0);
     let failed = AtomicUsize::new(0);
+    let cached = AtomicUsize::new(0);
     mine.par_iter()
         .map(|(tkey, fam)| -> Result<(), StudyRunError> {
             let keys: Vec<PointKey> = study
@@ -85,19 +91,38 @@ pub fn run_study(
                     }
                     skipped.fetch_add(1, Ordering::Relaxed);
                     observer.point_done(&k, false);
+                } else if let Some(p) = cache.point(study, &k, fam)? {
+                    store.save("points", &k.id(), &p)?;
+                    cached.fetch_add(1, Ordering::Relaxed);
+                    computed.fetch_add(1, Ordering::Relaxed);
+                    observer.point_done(&k, true);
                 } else {
                     todo.push(k);
                 }
             }
+            let tid = tkey.id();
+            let stored = match store.load::<serde_json::Value>("tissues", &tid)? {
+                Some(v) => Some(v),
+                None => {
+                    // from the cache (figures read the stored tissues, so it
+                    // is copied even when every point is cached too)
+                    let v = cache.tissue(tkey, fam)?;
+                    if let Some(v) = &v {
+                        store.save("tissues", &tid, v)?;
+                    }
+                    v
+                }
+            };
             if todo.is_empty() {
                 return Ok(());
             }
-            let tid = tkey.id();
-            let tissue = match store.load::<serde_json::Value>("tissues", &tid)? {
+            let tissue = match stored {
                 Some(v) => tissue_from_record(&v, &tid),
                 None => build_tissue(tkey, fam).and_then(|(t, prov)| {
+                    let record = tissue_record(&t, &prov);
                     store
-                        .save("tissues", &tid, &tissue_record(&t, &prov))
+                        .save("tissues", &tid, &record)
+                        .and_then(|()| cache.save_tissue(tkey, fam, &record))
                         .map_err(|e| e.to_string())?;
                     observer.tissue_built(tkey);
                     Ok(t)
@@ -114,6 +139,7 @@ pub fn run_study(
                     failed.fetch_add(1, Ordering::Relaxed);
                 }
                 store.save("points", &k.id(), &r)?;
+                cache.save_point(study, fam, &r)?;
                 computed.fetch_add(1, Ordering::Relaxed);
                 observer.point_done(&k, true);
             }
@@ -129,6 +155,7 @@ pub fn run_study(
         computed: computed.into_inner(),
         skipped: skipped.into_inner(),
         failed: failed.into_inner(),
+        cached: cached.into_inner(),
         merged,
     })
 }

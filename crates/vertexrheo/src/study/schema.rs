@@ -47,7 +47,14 @@ pub struct Study {
     /// Frequency grid.
     #[serde(default)]
     pub frequencies: FrequencyGrid,
+    /// Other study files to run, in order, each into its own
+    /// `results/<its name>/` (paths relative to this file). A study with
+    /// `include` is a collection: it has no tissues or plots of its own and
+    /// its report indexes the included ones.
+    #[serde(default)]
+    pub include: Vec<String>,
     /// Tissue families.
+    #[serde(default)]
     pub tissues: Vec<TissueFamily>,
     /// What to compute on each tissue.
     #[serde(default)]
@@ -267,6 +274,44 @@ pub enum PlotKind {
     FluidFraction,
     /// Cumulative density of states.
     Dos,
+    /// Tissue snapshots coloured by number of neighbours (paper Fig. 1),
+    /// one panel per selected family (the tissue nearest `p0`/`seed`).
+    Snapshot,
+    /// Reference (grey) and deformed (yellow) configurations overlaid, the
+    /// quasi-static response to the strain `mode` exaggerated to `strain`.
+    Overlay,
+    /// How a disordered tiling is made: RSA seeds, periodic Voronoi
+    /// tessellation, relaxed tiling (paper Fig. S1).
+    Procedure,
+    /// Hessian stability in the (p0, a) plane of pre-deformed hexagonal
+    /// tilings, with the closed-form boundary `p_c(a)` (paper Fig. 8a, S7).
+    PhaseDiagram,
+    /// Strain and stress against time in the time-domain protocol at
+    /// frequency `omega` (paper Fig. S2).
+    StressSignal,
+    /// Block Fourier steady-state analysis: the signal cut into blocks and
+    /// each block's modulus against block number (paper Fig. S3).
+    Blocks,
+    /// One ensemble mean fitted by each of `models`, one panel per model
+    /// (paper Fig. S11).
+    Fits,
+}
+
+impl PlotKind {
+    /// Whether the figure is drawn from the stored tissues (and has its
+    /// key numbers as notes) rather than from the points' moduli alone.
+    pub fn reads_tissues(self) -> bool {
+        matches!(
+            self,
+            PlotKind::Snapshot
+                | PlotKind::Overlay
+                | PlotKind::Procedure
+                | PlotKind::PhaseDiagram
+                | PlotKind::StressSignal
+                | PlotKind::Blocks
+                | PlotKind::Fits
+        )
+    }
 }
 
 /// One figure.
@@ -287,6 +332,42 @@ pub struct PlotSpec {
     /// Caption for the report.
     #[serde(default)]
     pub caption: String,
+    /// Snapshot, overlay, stress-signal, blocks, fits: the tissue (or
+    /// ensemble) of each family whose `p0` is nearest this (default: the
+    /// family's first).
+    #[serde(default)]
+    pub p0: Option<f64>,
+    /// Snapshot, overlay, stress-signal, blocks: the seed (default: the
+    /// family's first).
+    #[serde(default)]
+    pub seed: Option<u64>,
+    /// Overlay: the strain shown (exaggerated; default 0.2).
+    #[serde(default, deserialize_with = "positive_opt")]
+    pub strain: Option<f64>,
+    /// Stress-signal, blocks: angular frequency (`K A0/gamma`, default 1).
+    #[serde(default, deserialize_with = "positive_opt")]
+    pub omega: Option<f64>,
+    /// Stress-signal: cycles simulated and shown (default 6, at least 6).
+    #[serde(default)]
+    pub cycles: Option<usize>,
+    /// Fits: the models compared (any `fit --model` name; default `sls`,
+    /// `maxwell:2`, `maxwell:3`).
+    #[serde(default)]
+    pub models: Vec<String>,
+    /// Collapse: the fitted spring that scales the moduli (default `E1`;
+    /// `E2` with `timescale = "tau2"` gives the high-frequency collapse of
+    /// the fluid).
+    #[serde(default)]
+    pub spring: Option<String>,
+    /// Collapse: the fitted timescale that scales the frequency (default
+    /// `tau1`; `none` leaves the frequency unscaled, for pure springs).
+    #[serde(default)]
+    pub timescale: Option<String>,
+    /// Moduli, collapse, constants: only ensembles of this phase (`solid`
+    /// or `fluid`; default both), e.g. the solid and fluid members of mixed
+    /// ensembles near the transition.
+    #[serde(default)]
+    pub phase: Option<crate::rheology::Phase>,
 }
 
 /// Errors in a study file.
@@ -346,6 +427,15 @@ impl Study {
         if f.points == 0 {
             return Err("frequencies: points must be >= 1".into());
         }
+        if !self.include.is_empty() {
+            if !self.tissues.is_empty() || !self.plots.is_empty() {
+                return Err(
+                    "a study with `include` is a collection: it cannot have [[tissues]] or [[plots]]"
+                        .into(),
+                );
+            }
+            return Ok(());
+        }
         if self.tissues.is_empty() {
             return Err("no [[tissues]] given".into());
         }
@@ -396,6 +486,14 @@ impl Study {
         for p in &self.plots {
             if let Some(bad) = p.tissues.iter().find(|n| !names.contains(n)) {
                 return Err(format!("plots: unknown tissue family '{bad}'"));
+            }
+            for m in &p.models {
+                if m.parse::<crate::fit::ModelSpec>().is_err() {
+                    return Err(format!("plots: unknown model '{m}'"));
+                }
+            }
+            if p.cycles.is_some_and(|c| c < 6) {
+                return Err("plots: cycles must be >= 6 (two blocks of 3 cycles)".into());
             }
         }
         Ok(())

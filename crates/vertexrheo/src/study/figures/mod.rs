@@ -1,12 +1,25 @@
 //! The figures of a study, drawn from the merged data.
+//!
+//! Moduli, collapses, constants, fluid fractions and densities of states
+//! come from the points alone. Snapshots and overlays ([`snapshots`]), the
+//! time-domain signal and its blocks ([`protocol`]), phase diagrams
+//! ([`phase`]) and model comparisons ([`models`]) also read the stored
+//! tissues, and write the data they plot to `data/<figure>.csv`.
+
+mod models;
+mod phase;
+mod protocol;
+mod snapshots;
 
 use super::compute::PointResult;
 use super::ensemble::phase_name;
 use super::merge::{EnsembleFit, PhaseRow};
+use super::points::TissueKey;
 use super::schema::{PlotKind, PlotSpec, Study, TilingKind};
+use super::store::Store;
 use crate::geometry::StrainMode;
 use crate::plot::{
-    moduli_panel_for, write_figure, xy_panel, Figure, Marker, ModuliCurve, Scale, Series,
+    moduli_panel_for, write_figure, xy_panel, Figure, Marker, ModuliCurve, Panel, Scale, Series,
     SeriesStyle,
 };
 use crate::theory::{self, HexParams};
@@ -31,7 +44,7 @@ pub fn stem(p: &PlotSpec, index: usize) -> String {
     )
 }
 
-fn selected(p: &PlotSpec, family: &str) -> bool {
+pub(super) fn selected(p: &PlotSpec, family: &str) -> bool {
     p.tissues.is_empty() || p.tissues.iter().any(|t| t == family)
 }
 
@@ -42,26 +55,139 @@ fn symbol(mode: StrainMode) -> &'static str {
     }
 }
 
-fn fine_grid(omega: &[f64]) -> Vec<f64> {
+pub(super) fn fine_grid(omega: &[f64]) -> Vec<f64> {
     let (a, b) = (omega[0].ln(), omega[omega.len() - 1].ln());
     (0..120)
         .map(|i| (a + (b - a) * i as f64 / 119.0).exp())
         .collect()
 }
 
-/// Build the figure of one plot spec (`None` if it has no data).
-pub fn figure(
-    study: &Study,
+/// Everything a figure is drawn from.
+pub struct FigureInput<'a> {
+    /// The study.
+    pub study: &'a Study,
+    /// Its results (stored tissues; figure data are written to `data/`).
+    pub store: &'a Store,
+    /// Fitted ensemble means.
+    pub fits: &'a [EnsembleFit<'a>],
+    /// Every point.
+    pub points: &'a [PointResult],
+    /// Solid/fluid table.
+    pub phases: &'a [PhaseRow],
+}
+
+/// A figure that was written.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Drawn {
+    /// Index of its plot spec.
+    pub index: usize,
+    /// File stem under `figures/`.
+    pub stem: String,
+    /// Key numbers for the report (one line each).
+    pub notes: Vec<String>,
+}
+
+/// A figure and its key numbers.
+type Built = (Figure, Vec<String>);
+
+/// The tissue of `family` nearest the spec's `p0` and `seed` (first
+/// finished point in study order on ties).
+pub(super) fn pick_tissue<'a>(
     spec: &PlotSpec,
-    fits: &[EnsembleFit],
-    points: &[PointResult],
-    phases: &[PhaseRow],
-) -> Option<Figure> {
+    points: &'a [PointResult],
+    family: &str,
+) -> Option<&'a TissueKey> {
+    let mut best: Option<(&TissueKey, (f64, u64))> = None;
+    for p in points
+        .iter()
+        .filter(|p| p.failure.is_none() && p.key.tissue.family == family)
+    {
+        let k = &p.key.tissue;
+        let d = spec.p0.map_or(0.0, |x| (k.p0 - x).abs());
+        let s = spec.seed.map_or(0, |s| u64::from(s != k.seed));
+        if best.is_none_or(|(_, b)| (d, s) < b) {
+            best = Some((k, (d, s)));
+        }
+    }
+    best.map(|(k, _)| k)
+}
+
+/// Load a stored tissue.
+pub(super) fn load_tissue(store: &Store, key: &TissueKey) -> Result<crate::tissue::Tissue, String> {
+    let id = key.id();
+    let v = store
+        .load::<serde_json::Value>("tissues", &id)
+        .map_err(|e| e.to_string())?
+        .ok_or_else(|| format!("tissue {id} is not stored"))?;
+    super::compute::tissue_from_record(&v, &id)
+}
+
+/// The picked tissue of each selected family that has one, loaded.
+pub(super) fn picked_tissues<'a>(
+    input: &FigureInput<'a>,
+    spec: &PlotSpec,
+) -> Result<Vec<(&'a super::TissueFamily, &'a TissueKey, crate::tissue::Tissue)>, String> {
+    let mut out = Vec::new();
+    for fam in families(input.study, spec) {
+        if let Some(key) = pick_tissue(spec, input.points, &fam.name) {
+            out.push((fam, key, load_tissue(input.store, key)?));
+        }
+    }
+    Ok(out)
+}
+
+/// Panels on a grid of at most `max_columns` columns (`None` if empty).
+pub(super) fn grid(panels: Vec<Panel>, max_columns: usize) -> Option<Figure> {
+    if panels.is_empty() {
+        return None;
+    }
+    let columns = panels.len().min(max_columns);
+    Some(Figure {
+        title: String::new(),
+        panels,
+        columns,
+    })
+}
+
+/// Families a spec selects, in study order.
+pub(super) fn families<'a>(study: &'a Study, spec: &PlotSpec) -> Vec<&'a super::TissueFamily> {
+    study
+        .tissues
+        .iter()
+        .filter(|t| selected(spec, &t.name))
+        .collect()
+}
+
+/// Build the figure of one plot spec (`None` if it has no data).
+pub fn figure(input: &FigureInput, spec: &PlotSpec, stem: &str) -> Result<Option<Built>, String> {
+    match spec.kind {
+        PlotKind::Snapshot => return snapshots::snapshot(input, spec),
+        PlotKind::Overlay => return snapshots::overlay(input, spec),
+        PlotKind::Procedure => return snapshots::procedure(input, spec),
+        PlotKind::PhaseDiagram => return phase::phase_diagram(input, spec, stem),
+        PlotKind::StressSignal => return protocol::stress_signal(input, spec, stem),
+        PlotKind::Blocks => return protocol::blocks(input, spec, stem),
+        PlotKind::Fits => return models::fits(input, spec),
+        _ => {}
+    }
+    Ok(point_figure(input, spec).map(|f| (f, Vec::new())))
+}
+
+/// The figures drawn from points and fits alone.
+fn point_figure(input: &FigureInput, spec: &PlotSpec) -> Option<Figure> {
+    let FigureInput {
+        study,
+        fits,
+        points,
+        phases,
+        ..
+    } = *input;
     let mode = spec.mode.unwrap_or(StrainMode::Shear);
     let sym = symbol(mode);
     let sel: Vec<&EnsembleFit> = fits
         .iter()
         .filter(|f| f.ensemble.mode == mode && selected(spec, &f.ensemble.family))
+        .filter(|f| spec.phase.is_none() || f.ensemble.phase == spec.phase)
         .collect();
     let title = if spec.caption.is_empty() {
         format!("{:?}", spec.kind)
@@ -123,11 +249,18 @@ pub fn figure(
             moduli_panel_for(&title, &curves, sym)
         }
         PlotKind::Collapse => {
+            let spring = spec.spring.as_deref().unwrap_or("E1");
+            let timescale = spec.timescale.as_deref().unwrap_or("tau1");
             let mut series = Vec::new();
             for (i, f) in sel.iter().enumerate() {
                 let Some(ft) = &f.fit else { continue };
-                let (Some(e1), Some(tau)) = (ft.parameters.get("E1"), ft.timescales.get("tau1"))
-                else {
+                // `timescale = "none"`: frequency unscaled (a pure spring)
+                let tau = if timescale == "none" {
+                    Some(&1.0)
+                } else {
+                    ft.timescales.get(timescale)
+                };
+                let (Some(e1), Some(tau)) = (ft.parameters.get(spring), tau) else {
                     continue;
                 };
                 let x: Vec<f64> = f.ensemble.omega().iter().map(|w| w * tau).collect();
@@ -135,7 +268,7 @@ pub fn figure(
                 let l: Vec<f64> = f.loss.iter().map(|g| g / e1).collect();
                 let lab = f.ensemble.label();
                 series.push(Series::new(
-                    format!("{sym}'/E1 {lab}"),
+                    format!("{sym}'/{spring} {lab}"),
                     x.clone(),
                     s,
                     SeriesStyle::markers(i, Marker::Circle),
@@ -152,8 +285,12 @@ pub fn figure(
             }
             xy_panel(
                 &title,
-                "omega eta1/E1",
-                &format!("{sym}'/E1 (filled), {sym}''/E1 (open)"),
+                &if timescale == "none" {
+                    "omega [K A0/gamma]".to_string()
+                } else {
+                    format!("omega {timescale} [1]")
+                },
+                &format!("{sym}'/{spring} (filled), {sym}''/{spring} (open)"),
                 Scale::Log,
                 Scale::Log,
                 series,
@@ -174,6 +311,15 @@ pub fn figure(
                 .filter(|n| selected(spec, n))
                 .collect();
             for fam in &families {
+                let stress_free = study
+                    .tissues
+                    .iter()
+                    .any(|t| t.name == *fam && t.stress_free);
+                let marker = if stress_free {
+                    Marker::OpenCircle
+                } else {
+                    Marker::Circle
+                };
                 for name in names {
                     let mut x = Vec::new();
                     let mut y = Vec::new();
@@ -193,7 +339,7 @@ pub fn figure(
                                 format!("{name} {fam}"),
                                 x,
                                 y,
-                                SeriesStyle::line_markers(colour, Marker::Circle),
+                                SeriesStyle::line_markers(colour, marker),
                             )
                             .with_err(err),
                         );
@@ -212,7 +358,21 @@ pub fn figure(
                 PlotKind::Dashpots => ("dashpot constant [gamma]", Scale::Log),
                 _ => ("timescale [gamma/(K A0)]", Scale::Log),
             };
-            xy_panel(&title, "p0", ylabel, Scale::Linear, yscale, series)
+            let mut panel = xy_panel(&title, "p0", ylabel, Scale::Linear, yscale, series);
+            // the paper's shaded intermediate regime: p0 with mixed ensembles
+            let mixed: Vec<f64> = phases
+                .iter()
+                .filter(|r| families.contains(&r.family.as_str()))
+                .filter(|r| r.fluid > 0 && r.fluid < r.members)
+                .map(|r| r.p0)
+                .collect();
+            if let (Some(lo), Some(hi)) = (
+                mixed.iter().cloned().reduce(f64::min),
+                mixed.iter().cloned().reduce(f64::max),
+            ) {
+                panel = panel.with_shaded(lo, hi);
+            }
+            panel
         }
         PlotKind::FluidFraction => {
             let mut series = Vec::new();
@@ -245,6 +405,13 @@ pub fn figure(
                 series,
             )
         }
+        PlotKind::Snapshot
+        | PlotKind::Overlay
+        | PlotKind::Procedure
+        | PlotKind::PhaseDiagram
+        | PlotKind::StressSignal
+        | PlotKind::Blocks
+        | PlotKind::Fits => return None,
         PlotKind::Dos => {
             let mut series = Vec::new();
             for (i, p) in points
@@ -352,20 +519,19 @@ fn closed_form_springs(
     }
 }
 
-/// Draw every figure of the study into `dir`; returns the stems written.
-pub fn draw_all(
-    study: &Study,
-    dir: &std::path::Path,
-    fits: &[EnsembleFit],
-    points: &[PointResult],
-    phases: &[PhaseRow],
-) -> Result<Vec<(usize, String)>, String> {
+/// Draw every figure of the study into `dir`; returns what was written.
+pub fn draw_all(input: &FigureInput, dir: &std::path::Path) -> Result<Vec<Drawn>, String> {
     let mut out = Vec::new();
-    for (i, spec) in study.plots.iter().enumerate() {
+    for (i, spec) in input.study.plots.iter().enumerate() {
         let s = stem(spec, i + 1);
-        if let Some(fig) = figure(study, spec, fits, points, phases) {
+        let built = figure(input, spec, &s).map_err(|e| format!("figure {s}: {e}"))?;
+        if let Some((fig, notes)) = built {
             write_figure(&fig, &dir.join(&s)).map_err(|e| format!("figure {s}: {e}"))?;
-            out.push((i, s));
+            out.push(Drawn {
+                index: i,
+                stem: s,
+                notes,
+            });
         }
     }
     Ok(out)

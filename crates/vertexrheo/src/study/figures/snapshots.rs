@@ -1,0 +1,234 @@
+//! Tissue snapshots (paper Fig. 1), reference/deformed overlays (Fig. 2a-b,
+//! 5a-b) and the making of a disordered tiling (Fig. S1).
+
+use super::{families, grid, load_tissue, pick_tissue, picked_tissues, Built, FigureInput};
+use crate::geometry::StrainMode;
+use crate::plot::{Colour, Figure, Marker, Panel, Polygon, Series, SeriesStyle};
+use crate::render::{box_corners, cell_polygons, colours::neighbour_colour};
+use crate::solvers::{relax, RelaxParams};
+use crate::study::schema::{PlotSpec, TilingKind};
+use crate::tissue::Tissue;
+
+/// Strain actually applied for an overlay; the displacement is then scaled
+/// up to the strain shown (linear response).
+const PROBE_STRAIN: f64 = 1e-4;
+
+fn pts(q: &[[f64; 2]]) -> Vec<(f64, f64)> {
+    q.iter().map(|p| (p[0], p[1])).collect()
+}
+
+fn colour(c: [u8; 3]) -> Colour {
+    Colour::rgb(c[0], c[1], c[2])
+}
+
+fn frame(title: String) -> Panel {
+    let mut p = Panel::new(title, "x [sqrt(A0)]", "y [sqrt(A0)]").with_equal_aspect();
+    p.legend = true;
+    p
+}
+
+fn box_outline(t: &Tissue) -> Polygon {
+    Polygon::outline(pts(&box_corners(t)), Colour::BLACK, 2.5)
+}
+
+/// Cells coloured by number of neighbours, box outline, colour legend.
+pub(crate) fn tissue_panel(t: &Tissue, title: String) -> Panel {
+    let sides = t.topology.sides();
+    let mut panel = frame(title);
+    for (q, &n) in cell_polygons(t).iter().zip(&sides) {
+        panel = panel.with_polygon(Polygon::filled(pts(q), colour(neighbour_colour(n))));
+    }
+    panel = panel.with_polygon(box_outline(t));
+    let mut present: Vec<usize> = sides.clone();
+    present.sort_unstable();
+    present.dedup();
+    for n in present {
+        let name = match n {
+            0..=3 => "green",
+            4 => "white",
+            5 => "red",
+            6 => "grey",
+            7 => "blue",
+            8 => "yellow",
+            _ => "purple",
+        };
+        panel = panel.with_series(Series::new(
+            format!("{n} neighbours ({name})"),
+            Vec::new(),
+            Vec::new(),
+            SeriesStyle::markers(0, Marker::Square).with_colour(colour(neighbour_colour(n))),
+        ));
+    }
+    panel
+}
+
+/// One snapshot per selected family.
+pub(super) fn snapshot(input: &FigureInput, spec: &PlotSpec) -> Result<Option<Built>, String> {
+    let mut panels = Vec::new();
+    let mut notes = Vec::new();
+    for (fam, key, t) in picked_tissues(input, spec)? {
+        let sides = t.topology.sides();
+        let mean = sides.iter().sum::<usize>() as f64 / sides.len() as f64;
+        notes.push(format!(
+            "`{}` p0 = {}, seed {}: {} cells, mean number of neighbours {mean:.4}",
+            fam.name,
+            key.p0,
+            key.seed,
+            t.n_cells()
+        ));
+        panels.push(tissue_panel(
+            &t,
+            format!("{} (p0 = {}, {} cells)", fam.name, key.p0, t.n_cells()),
+        ));
+    }
+    Ok(grid(panels, 3).map(|f| (f, notes)))
+}
+
+
+/// The quasi-static response of `t` to a strain `PROBE_STRAIN` in `mode`
+/// (affine deformation, then relaxation at fixed box without T1s).
+fn quasi_static(t: &Tissue, mode: StrainMode) -> Result<Tissue, String> {
+    let mut d = t.clone();
+    d.deform(&mode.gradient(PROBE_STRAIN))
+        .map_err(|e| e.to_string())?;
+    relax(&RelaxParams::default(), &mut d).map_err(|e| format!("overlay relaxation: {e}"))?;
+    Ok(d)
+}
+
+/// A cell's corners in order.
+type Outline = Vec<[f64; 2]>;
+
+/// Cell polygons of a reference tissue and of its deformed copy (same
+/// topology), each cell translated by the same box image in both, so that
+/// corresponding corners can be compared.
+fn matched_polygons(t: &Tissue, d: &Tissue) -> (Vec<Outline>, Vec<Outline>) {
+    let mut a = Vec::with_capacity(t.n_cells());
+    let mut b = Vec::with_capacity(t.n_cells());
+    for cell in t.topology.cells() {
+        let q: Vec<[f64; 2]> = cell.iter().map(|&c| t.corner_position(c)).collect();
+        let r: Vec<[f64; 2]> = cell.iter().map(|&c| d.corner_position(c)).collect();
+        let m = q.len() as f64;
+        let c = [
+            q.iter().map(|p| p[0]).sum::<f64>() / m,
+            q.iter().map(|p| p[1]).sum::<f64>() / m,
+        ];
+        let n = t.pbox.wrap_shift(c);
+        let (o, od) = (t.pbox.image(n), d.pbox.image(n));
+        a.push(q.iter().map(|p| [p[0] - o[0], p[1] - o[1]]).collect());
+        b.push(r.iter().map(|p| [p[0] - od[0], p[1] - od[1]]).collect());
+    }
+    (a, b)
+}
+
+/// Reference (grey) and exaggerated deformed (yellow) configurations.
+pub(super) fn overlay(input: &FigureInput, spec: &PlotSpec) -> Result<Option<Built>, String> {
+    let mode = spec.mode.unwrap_or(StrainMode::Shear);
+    let shown = spec.strain.unwrap_or(0.2);
+    let k = shown / PROBE_STRAIN;
+    let grey = Colour::rgb(170, 170, 170);
+    let yellow = Colour::rgb(255, 210, 0);
+    let mut panels = Vec::new();
+    let mut notes = Vec::new();
+    for (fam, key, t) in picked_tissues(input, spec)? {
+        let d = quasi_static(&t, mode)?;
+        let (p_ref, p_def) = matched_polygons(&t, &d);
+        let scale = |a: &[[f64; 2]], b: &[[f64; 2]]| -> Vec<(f64, f64)> {
+            a.iter()
+                .zip(b)
+                .map(|(r, s)| (r[0] + k * (s[0] - r[0]), r[1] + k * (s[1] - r[1])))
+                .collect()
+        };
+        // non-affine part of the displacement, relative to the affine one
+        let g = mode.gradient(PROBE_STRAIN);
+        let (mut na, mut af) = (0.0, 0.0);
+        for (a, b) in p_ref.iter().zip(&p_def) {
+            for (r, s) in a.iter().zip(b) {
+                let aff = [
+                    g[0][0] * r[0] + g[0][1] * r[1] - r[0],
+                    g[1][0] * r[0] + g[1][1] * r[1] - r[1],
+                ];
+                na += (s[0] - r[0] - aff[0]).powi(2) + (s[1] - r[1] - aff[1]).powi(2);
+                af += aff[0].powi(2) + aff[1].powi(2);
+            }
+        }
+        notes.push(format!(
+            "`{}` p0 = {}: non-affine / affine displacement (rms) = {:.4} under {}",
+            fam.name,
+            key.p0,
+            (na / af.max(f64::MIN_POSITIVE)).sqrt(),
+            mode.name()
+        ));
+        let mut panel = frame(format!(
+            "{} p0 = {} ({} strain {shown} shown)",
+            fam.name,
+            key.p0,
+            mode.name()
+        ));
+        for q in &p_ref {
+            panel = panel.with_polygon(Polygon::filled(pts(q), grey));
+        }
+        for (a, b) in p_ref.iter().zip(&p_def) {
+            let mut p = Polygon::filled(scale(a, b), yellow).with_opacity(0.55);
+            p.stroke = Some(Colour::rgb(150, 110, 0));
+            panel = panel.with_polygon(p);
+        }
+        let bx: Vec<[f64; 2]> = box_corners(&t).to_vec();
+        let by: Vec<[f64; 2]> = box_corners(&d).to_vec();
+        panel = panel.with_polygon(box_outline(&t));
+        panel = panel.with_polygon(Polygon::outline(scale(&bx, &by), yellow, 2.5));
+        panel.legend = false;
+        panels.push(panel);
+    }
+    Ok(grid(panels, 3).map(|f| (f, notes)))
+}
+
+/// RSA seeds, their periodic Voronoi tessellation, and the relaxed tiling
+/// of the first selected disordered family.
+pub(super) fn procedure(input: &FigureInput, spec: &PlotSpec) -> Result<Option<Built>, String> {
+    let Some(fam) = families(input.study, spec)
+        .into_iter()
+        .find(|f| f.kind == TilingKind::Disordered)
+    else {
+        return Ok(None);
+    };
+    let Some(key) = pick_tissue(spec, input.points, &fam.name) else {
+        return Ok(None);
+    };
+    let opts = crate::study::compute::disordered_options(key, fam);
+    let seeds = crate::tiling::rsa_points(&opts).map_err(|e| e.to_string())?;
+    let voronoi = crate::tiling::disordered(&opts).map_err(|e| e.to_string())?;
+    let relaxed = load_tissue(input.store, key)?;
+    let side = voronoi.pbox.vectors().0[0];
+    let mut a = frame(format!("(a) {} RSA seed points", seeds.len()));
+    a.legend = false;
+    a = a
+        .with_polygon(box_outline(&voronoi))
+        .with_series(Series::new(
+            "",
+            seeds.iter().map(|p| p[0] * side).collect(),
+            seeds.iter().map(|p| p[1] * side).collect(),
+            SeriesStyle::markers(0, Marker::Circle),
+        ));
+    let mut b = tissue_panel(&voronoi, "(b) periodic Voronoi tessellation".into());
+    b.legend = false;
+    let c = tissue_panel(&relaxed, format!("(c) relaxed, p0 = {}", key.p0));
+    let count = |t: &Tissue, n: usize| t.topology.sides().iter().filter(|&&s| s == n).count();
+    let notes = vec![format!(
+        "`{}` seed {}: {} seeds, exclusion distance {:.4} (box {}); six-sided cells {} before and {} after relaxation",
+        fam.name,
+        key.seed,
+        seeds.len(),
+        opts.exclusion_distance(),
+        opts.side,
+        count(&voronoi, 6),
+        count(&relaxed, 6)
+    )];
+    Ok(Some((
+        Figure {
+            title: String::new(),
+            panels: vec![a, b, c],
+            columns: 3,
+        },
+        notes,
+    )))
+}
