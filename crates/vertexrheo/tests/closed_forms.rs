@@ -148,3 +148,47 @@ fn hexagonal_linear_response_is_the_closed_form_sls() {
         }
     }
 }
+
+/// Mean cell perimeter (`A0 = 1`).
+fn mean_perimeter(t: &vertexrheo::tissue::Tissue) -> f64 {
+    (0..t.n_cells())
+        .map(|c| vertexrheo::model::cell::CellCorners::gather(t, c).perimeter())
+        .sum::<f64>()
+        / t.n_cells() as f64
+}
+
+/// Paper-notes check: for uniaxial and pure-shear pre-deformation the affine
+/// honeycomb is not force-free; relaxed at fixed box it becomes a
+/// tension-balanced honeycomb whose stability is lost where its own
+/// perimeter equals P0 — not at the affine closed form p_c(a), which lies
+/// above it (pure shear a = 0.7: closed form 4.0975, relaxed 3.9617).
+#[test]
+fn predeformed_relaxed_honeycomb_loses_stability_at_its_own_perimeter() {
+    use vertexrheo::solvers::{relax, RelaxParams};
+    for pre in [
+        Predeformation::PureShear(0.7),
+        Predeformation::Uniaxial(0.9),
+    ] {
+        let relaxed = |p0: f64| {
+            let mut t = tiling(p0, Some(pre), false);
+            relax(&RelaxParams::default(), &mut t).unwrap();
+            t
+        };
+        let pr = mean_perimeter(&relaxed(3.4));
+        let pc = theory::p_c_predeformed(&pre).unwrap();
+        assert!(pr < pc - 1e-3, "{pre:?}: relaxed {pr} vs affine {pc}");
+        assert!(
+            lowest_nontrivial_eigenvalue(&relaxed(pr - 0.01)) > 1e-7,
+            "{pre:?}"
+        );
+        assert!(
+            lowest_nontrivial_eigenvalue(&relaxed(pr + 0.01)) < 1e-7,
+            "{pre:?}"
+        );
+        // between the two boundaries the affine closed form says solid
+        // but the relaxed tiling is not stable
+        if pc - pr > 0.02 {
+            assert!(lowest_nontrivial_eigenvalue(&relaxed(0.5 * (pr + pc))) < 1e-7);
+        }
+    }
+}

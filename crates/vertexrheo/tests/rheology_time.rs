@@ -142,3 +142,39 @@ fn reports_non_convergence() {
     assert_eq!(r.blocks.len(), 2);
     assert!(r.last_change.is_some());
 }
+
+#[test]
+fn observed_samples_reproduce_the_block_estimates() {
+    // the samples handed out are the protocol's: their Fourier transform
+    // over the last block (an independent sum here) is the last estimate
+    let t = hex(5, 3.6, 0.0, 0);
+    let w = 2.0;
+    let mut samples = Vec::new();
+    let r = oscillate_observed(&t, StrainMode::Shear, w, &params(), &mut |s| {
+        samples.push(s)
+    })
+    .unwrap();
+    let per_block = 25 * 3;
+    assert_eq!(samples.len(), r.blocks.len() * per_block);
+    assert!(samples.windows(2).all(|p| p[1].time > p[0].time));
+    let last = &samples[samples.len() - per_block..];
+    let transform = |sign: f64| {
+        let (mut num, mut den) = (C64::new(0.0, 0.0), C64::new(0.0, 0.0));
+        for s in last {
+            let e = C64::new(0.0, sign * w * s.time).exp();
+            num += e * s.stress;
+            den += e * s.strain;
+        }
+        num / den
+    };
+    // e^{-i w t} gives G'' >= 0; the paper's printed e^{+i w t} gives the
+    // conjugate (docs/paper-notes.md, Fourier sign)
+    let g = transform(-1.0);
+    assert!(rel(g, r.modulus()) < 1e-9, "{g} vs {}", r.modulus());
+    assert!(rel(transform(1.0), r.modulus().conj()) < 1e-9);
+    assert!(r.loss > 0.0);
+    // strain e0 sin(w t) at the sample times
+    for s in last {
+        assert!((s.strain - 1e-7 * (w * s.time).sin()).abs() < 1e-12);
+    }
+}

@@ -126,7 +126,14 @@ pub(super) fn load_tissue(store: &Store, key: &TissueKey) -> Result<crate::tissu
 pub(super) fn picked_tissues<'a>(
     input: &FigureInput<'a>,
     spec: &PlotSpec,
-) -> Result<Vec<(&'a super::TissueFamily, &'a TissueKey, crate::tissue::Tissue)>, String> {
+) -> Result<
+    Vec<(
+        &'a super::TissueFamily,
+        &'a TissueKey,
+        crate::tissue::Tissue,
+    )>,
+    String,
+> {
     let mut out = Vec::new();
     for fam in families(input.study, spec) {
         if let Some(key) = pick_tissue(spec, input.points, &fam.name) {

@@ -84,7 +84,6 @@ pub(super) fn snapshot(input: &FigureInput, spec: &PlotSpec) -> Result<Option<Bu
     Ok(grid(panels, 3).map(|f| (f, notes)))
 }
 
-
 /// The quasi-static response of `t` to a strain `PROBE_STRAIN` in `mode`
 /// (affine deformation, then relaxation at fixed box without T1s).
 fn quasi_static(t: &Tissue, mode: StrainMode) -> Result<Tissue, String> {
@@ -104,9 +103,11 @@ type Outline = Vec<[f64; 2]>;
 fn matched_polygons(t: &Tissue, d: &Tissue) -> (Vec<Outline>, Vec<Outline>) {
     let mut a = Vec::with_capacity(t.n_cells());
     let mut b = Vec::with_capacity(t.n_cells());
-    for cell in t.topology.cells() {
+    // each tissue's own corners: relaxation may re-wrap vertices, which
+    // changes the corners' image shifts but not their unwrapped positions
+    for (cell, dcell) in t.topology.cells().zip(d.topology.cells()) {
         let q: Vec<[f64; 2]> = cell.iter().map(|&c| t.corner_position(c)).collect();
-        let r: Vec<[f64; 2]> = cell.iter().map(|&c| d.corner_position(c)).collect();
+        let r: Vec<[f64; 2]> = dcell.iter().map(|&c| d.corner_position(c)).collect();
         let m = q.len() as f64;
         let c = [
             q.iter().map(|p| p[0]).sum::<f64>() / m,

@@ -1,0 +1,330 @@
+//! The figure kinds that read stored tissues (snapshot, overlay, procedure,
+//! phase diagram, stress signal, blocks, model comparison), collections of
+//! studies (`include`) and the shared cache.
+
+mod common;
+
+use common::bin;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+fn run_ok(args: &[&str]) -> String {
+    let out = bin().args(args).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(out.status.success(), "{args:?}: {err}");
+    err
+}
+
+const FIGURES: &str = r#"
+name = "kinds"
+[frequencies]
+min = 1e-3
+max = 1e2
+points = 12
+[[tissues]]
+name = "solid"
+kind = "hex"
+nx = 5
+p0 = [3.6]
+[[tissues]]
+name = "fluid"
+kind = "hex"
+nx = 5
+p0 = [3.9]
+perturb = 0.02
+seeds = [1, 2]
+[[tissues]]
+name = "dis"
+kind = "disordered"
+cells = 30
+box = 5.809475
+p0 = [3.7]
+seeds = [1]
+[[tissues]]
+name = "biaxial"
+kind = "hex"
+nx = 5
+p0 = [3.5, 3.8]
+predeform = ["biaxial:0.98", "biaxial:1.02"]
+[analysis]
+modes = ["shear"]
+[[plots]]
+kind = "snapshot"
+name = "snap"
+tissues = ["solid", "dis"]
+[[plots]]
+kind = "overlay"
+name = "overlay"
+tissues = ["solid", "fluid"]
+strain = 0.3
+[[plots]]
+kind = "procedure"
+name = "procedure"
+[[plots]]
+kind = "phase-diagram"
+name = "phase"
+tissues = ["biaxial"]
+[[plots]]
+kind = "stress-signal"
+name = "signal"
+tissues = ["solid", "fluid"]
+omega = 1.0
+cycles = 6
+[[plots]]
+kind = "blocks"
+name = "blocks"
+tissues = ["solid"]
+omega = 1.0
+[[plots]]
+kind = "fits"
+name = "fits"
+tissues = ["fluid"]
+models = ["burgers", "maxwell-fluid:3"]
+"#;
+
+#[test]
+fn every_tissue_figure_kind_is_drawn_with_its_key_numbers() {
+    let dir = tempfile::tempdir().unwrap();
+    let s = write(dir.path(), "kinds.toml", FIGURES);
+    let res = dir.path().join("res");
+    run_ok(&[
+        "run",
+        s.to_str().unwrap(),
+        "--results",
+        res.to_str().unwrap(),
+        "-q",
+    ]);
+    let root = res.join("kinds");
+    for stem in [
+        "snap",
+        "overlay",
+        "procedure",
+        "phase",
+        "signal",
+        "blocks",
+        "fits",
+    ] {
+        for ext in ["svg", "png"] {
+            let p = root.join(format!("figures/{stem}.{ext}"));
+            assert!(p.exists(), "{} missing", p.display());
+        }
+    }
+    for data in ["phase", "signal", "blocks"] {
+        assert!(root.join(format!("data/{data}.csv")).exists(), "{data}.csv");
+    }
+    let report = std::fs::read_to_string(root.join("report.md")).unwrap();
+    // the phase diagram of biaxial pre-deformation brackets a p_c(a) on
+    // each side of the boundary: 3.5 < 0.98 * 3.7224 = 3.648 <= 3.8 and
+    // 3.5 < 1.02 * 3.7224 = 3.797 <= 3.8
+    assert!(
+        report.contains("inside the Hessian bracket for 2 of 2 values of a (affine closed form)"),
+        "{report}"
+    );
+    // the time-domain blocks reach the exact steady state of the Euler scheme
+    let line = report
+        .lines()
+        .find(|l| l.contains("exact discrete steady state"))
+        .expect("blocks note");
+    assert!(line.contains("steady after"), "{line}");
+    let rel: f64 = line
+        .rsplit("relative difference ")
+        .next()
+        .unwrap()
+        .trim_end_matches(')')
+        .parse()
+        .unwrap();
+    assert!(rel < 1e-5, "{line}");
+    assert!(
+        report.contains("mean number of neighbours 6.0000"),
+        "{report}"
+    );
+    assert!(report.contains("burgers: rms log residual"), "{report}");
+    assert!(
+        report.contains("maxwell-fluid:3: rms log residual"),
+        "{report}"
+    );
+    // the signal has 25 samples per cycle for each of the 6 cycles
+    let csv = std::fs::read_to_string(root.join("data/signal.csv")).unwrap();
+    let solid_rows = csv.lines().filter(|l| l.starts_with("solid_")).count();
+    assert_eq!(solid_rows, 6 * 25);
+    // the overlay is drawn around the box, not blown up by a re-wrapped
+    // vertex (regression: corners of the deformed copy used the reference
+    // topology's image shifts)
+    for line in report.lines().filter(|l| l.contains("non-affine / affine")) {
+        let ratio: f64 = line
+            .split("(rms) = ")
+            .nth(1)
+            .and_then(|r| r.split_whitespace().next())
+            .unwrap()
+            .parse()
+            .unwrap();
+        assert!(ratio < 0.5, "{line}");
+    }
+}
+
+fn member(name: &str, family: &str, p0: &str) -> String {
+    format!(
+        r#"
+name = "{name}"
+[frequencies]
+min = 1e-3
+max = 1e2
+points = 8
+[[tissues]]
+name = "{family}"
+kind = "hex"
+nx = 4
+p0 = {p0}
+perturb = 0.02
+seeds = [1, 2]
+[analysis]
+modes = ["shear", "bulk"]
+[[plots]]
+kind = "moduli"
+"#
+    )
+}
+
+/// Every non-hidden file below `root`, by relative path.
+fn files(root: &Path) -> BTreeMap<String, Vec<u8>> {
+    let mut out = BTreeMap::new();
+    let mut stack = vec![root.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap().flatten() {
+            let p = e.path();
+            if e.file_name().to_string_lossy().starts_with('.') {
+                continue;
+            }
+            if p.is_dir() {
+                stack.push(p);
+            } else {
+                let rel = p.strip_prefix(root).unwrap().display().to_string();
+                out.insert(rel, std::fs::read(&p).unwrap());
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn collection_runs_its_studies_and_shares_tissues_through_the_cache() {
+    let dir = tempfile::tempdir().unwrap();
+    write(
+        dir.path(),
+        "a.toml",
+        &member("first", "fluid", "[3.9, 4.0]"),
+    );
+    // same tissues under another family name and a different p0 list
+    write(dir.path(), "b.toml", &member("second", "minima", "[3.9]"));
+    let c = write(
+        dir.path(),
+        "all.toml",
+        "name = \"all\"\ninclude = [\"a.toml\", \"b.toml\"]\n",
+    );
+    let res = dir.path().join("res");
+    let err = run_ok(&[
+        "run",
+        c.to_str().unwrap(),
+        "--results",
+        res.to_str().unwrap(),
+    ]);
+    assert!(
+        err.contains("second: 4 points (4 computed, of which 4 from the cache"),
+        "{err}"
+    );
+    let index = std::fs::read_to_string(res.join("all/report.md")).unwrap();
+    assert!(index.contains("[first](../first/report.md)"), "{index}");
+    assert!(index.contains("[second](../second/report.md)"), "{index}");
+    // a study's files do not depend on whether the cache was warm
+    let alone = dir.path().join("alone");
+    run_ok(&[
+        "run",
+        dir.path().join("b.toml").to_str().unwrap(),
+        "--results",
+        alone.to_str().unwrap(),
+        "-q",
+    ]);
+    let (x, y) = (files(&res.join("second")), files(&alone.join("second")));
+    assert_eq!(x.keys().collect::<Vec<_>>(), y.keys().collect::<Vec<_>>());
+    for (k, v) in &x {
+        assert!(v == &y[k], "{k} differs between a cached and a fresh run");
+    }
+    // merging the collection merges each of its studies
+    std::fs::remove_file(res.join("second/report.md")).unwrap();
+    run_ok(&["merge", res.join("all").to_str().unwrap()]);
+    assert!(res.join("second/report.md").exists());
+}
+
+#[test]
+fn bad_collections_and_plot_options_are_one_line_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    write(dir.path(), "a.toml", &member("first", "fluid", "[3.9]"));
+    write(
+        dir.path(),
+        "nested.toml",
+        "name = \"nested\"\ninclude = [\"a.toml\"]\n",
+    );
+    let cases = [
+        (
+            "name = \"c\"\ninclude = [\"nested.toml\"]\n",
+            "cannot be nested",
+        ),
+        (
+            "name = \"c\"\ninclude = [\"missing.toml\"]\n",
+            "cannot read",
+        ),
+        (
+            "name = \"c\"\ninclude = [\"a.toml\", \"a.toml\"]\n",
+            "used twice",
+        ),
+        (
+            &format!("include = [\"a.toml\"]\n{}", member("c", "x", "[3.9]")),
+            "cannot have [[tissues]]",
+        ),
+    ];
+    for (i, (text, expected)) in cases.iter().enumerate() {
+        let p = write(dir.path(), &format!("c{i}.toml"), text);
+        common::assert_one_line_error(
+            &[
+                "run",
+                p.to_str().unwrap(),
+                "--results",
+                dir.path().to_str().unwrap(),
+            ],
+            expected,
+        );
+    }
+    let base = member("p", "fluid", "[3.9]");
+    for (extra, expected) in [
+        (
+            "kind = \"fits\"\nmodels = [\"springy\"]\n",
+            "unknown model 'springy'",
+        ),
+        (
+            "kind = \"stress-signal\"\ncycles = 3\n",
+            "cycles must be >= 6",
+        ),
+        (
+            "kind = \"overlay\"\nstrain = -0.1\n",
+            "must be finite and > 0",
+        ),
+    ] {
+        let text = format!("{base}[[plots]]\n{extra}");
+        let p = write(dir.path(), "p.toml", &text);
+        common::assert_one_line_error(
+            &[
+                "run",
+                p.to_str().unwrap(),
+                "--results",
+                dir.path().to_str().unwrap(),
+            ],
+            expected,
+        );
+    }
+}
