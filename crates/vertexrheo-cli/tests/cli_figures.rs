@@ -115,6 +115,13 @@ fn every_tissue_figure_kind_is_drawn_with_its_key_numbers() {
             assert!(p.exists(), "{} missing", p.display());
         }
     }
+    let vtp = std::fs::read_to_string(root.join("snapshots/solid_p3.6000_s0.vtp")).unwrap();
+    assert!(
+        vtp.contains("NumberOfPolys=\"30\""),
+        "hex nx = 5 has 30 cells"
+    );
+    assert!(root.join("snapshots/solid_p3.6000_s0-shear.pvd").exists());
+    assert!(root.join("snapshots/dis_p3.7000_s1-voronoi.vtp").exists());
     for data in ["phase", "signal", "blocks"] {
         assert!(root.join(format!("data/{data}.csv")).exists(), "{data}.csv");
     }

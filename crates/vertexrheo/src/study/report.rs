@@ -152,7 +152,7 @@ pub fn report(
     }
     let _ = writeln!(
         s,
-        "Data: `data/*.csv` (raw members, ensemble means with standard errors, fitted constants, phases); points: `points/*.json`; tissues: `tissues/*.json`."
+        "Data: `data/*.csv` (raw members, ensemble means with standard errors, fitted constants, phases); points: `points/*.json`; tissues: `tissues/*.json`; VTK snapshots of the drawn tissues (ParaView): `snapshots/`."
     );
     s
 }

@@ -275,10 +275,12 @@ pub enum PlotKind {
     /// Cumulative density of states.
     Dos,
     /// Tissue snapshots coloured by number of neighbours (paper Fig. 1),
-    /// one panel per selected family (the tissue nearest `p0`/`seed`).
+    /// one panel per selected family (the tissue nearest `p0`/`seed`); each
+    /// tissue also as VTK PolyData in `snapshots/<tissue>.vtp`.
     Snapshot,
     /// Reference (grey) and deformed (yellow) configurations overlaid, the
-    /// quasi-static response to the strain `mode` exaggerated to `strain`.
+    /// quasi-static response to the strain `mode` exaggerated to `strain`;
+    /// both states also in `snapshots/` (`.vtp` and a `.pvd` series).
     Overlay,
     /// How a disordered tiling is made: RSA seeds, periodic Voronoi
     /// tessellation, relaxed tiling (paper Fig. S1).

@@ -9,6 +9,14 @@ use crate::solvers::{relax, RelaxParams};
 use crate::study::schema::{PlotSpec, TilingKind};
 use crate::tissue::Tissue;
 
+/// Write a VTK PolyData snapshot to `snapshots/<file>` (cell data: number
+/// of neighbours, area, perimeter, pressure, stress; ParaView reads it).
+fn write_vtk(input: &FigureInput, file: &str, t: &Tissue) -> Result<(), String> {
+    let dir = input.store.root().join("snapshots");
+    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    crate::render::write_vtp(t, &dir.join(file)).map_err(|e| e.to_string())
+}
+
 /// Strain actually applied for an overlay; the displacement is then scaled
 /// up to the strain shown (linear response).
 const PROBE_STRAIN: f64 = 1e-4;
@@ -67,6 +75,7 @@ pub(super) fn snapshot(input: &FigureInput, spec: &PlotSpec) -> Result<Option<Bu
     let mut panels = Vec::new();
     let mut notes = Vec::new();
     for (fam, key, t) in picked_tissues(input, spec)? {
+        write_vtk(input, &format!("{}.vtp", key.id()), &t)?;
         let sides = t.topology.sides();
         let mean = sides.iter().sum::<usize>() as f64 / sides.len() as f64;
         notes.push(format!(
@@ -132,6 +141,20 @@ pub(super) fn overlay(input: &FigureInput, spec: &PlotSpec) -> Result<Option<Bui
     let mut notes = Vec::new();
     for (fam, key, t) in picked_tissues(input, spec)? {
         let d = quasi_static(&t, mode)?;
+        // the reference and the (unexaggerated) deformed state as a series
+        let id = key.id();
+        let (f0, f1) = (format!("{id}.vtp"), format!("{id}-{}.vtp", mode.name()));
+        write_vtk(input, &f0, &t)?;
+        write_vtk(input, &f1, &d)?;
+        crate::render::write_pvd(
+            &input
+                .store
+                .root()
+                .join("snapshots")
+                .join(format!("{id}-{}.pvd", mode.name())),
+            &[(0.0, f0), (PROBE_STRAIN, f1)],
+        )
+        .map_err(|e| e.to_string())?;
         let (p_ref, p_def) = matched_polygons(&t, &d);
         let scale = |a: &[[f64; 2]], b: &[[f64; 2]]| -> Vec<(f64, f64)> {
             a.iter()
@@ -199,6 +222,8 @@ pub(super) fn procedure(input: &FigureInput, spec: &PlotSpec) -> Result<Option<B
     let seeds = crate::tiling::rsa_points(&opts).map_err(|e| e.to_string())?;
     let voronoi = crate::tiling::disordered(&opts).map_err(|e| e.to_string())?;
     let relaxed = load_tissue(input.store, key)?;
+    write_vtk(input, &format!("{}-voronoi.vtp", key.id()), &voronoi)?;
+    write_vtk(input, &format!("{}.vtp", key.id()), &relaxed)?;
     let side = voronoi.pbox.vectors().0[0];
     let mut a = frame(format!("(a) {} RSA seed points", seeds.len()));
     a.legend = false;
