@@ -317,17 +317,20 @@ fn point_figure(input: &FigureInput, spec: &PlotSpec) -> Option<Figure> {
                 .map(|t| t.name.as_str())
                 .filter(|n| selected(spec, n))
                 .collect();
-            for fam in &families {
+            // colour by family, marker by constant (open circles for
+            // stress-free rescaled families)
+            for (fi, fam) in families.iter().enumerate() {
                 let stress_free = study
                     .tissues
                     .iter()
                     .any(|t| t.name == *fam && t.stress_free);
-                let marker = if stress_free {
-                    Marker::OpenCircle
-                } else {
-                    Marker::Circle
-                };
-                for name in names {
+                for (ni, name) in names.iter().enumerate() {
+                    let marker = match (ni, stress_free) {
+                        (_, true) => Marker::OpenCircle,
+                        (0, false) => Marker::Circle,
+                        (1, false) => Marker::Square,
+                        _ => Marker::Triangle,
+                    };
                     let mut x = Vec::new();
                     let mut y = Vec::new();
                     let mut err = Vec::new();
@@ -346,11 +349,11 @@ fn point_figure(input: &FigureInput, spec: &PlotSpec) -> Option<Figure> {
                                 format!("{name} {fam}"),
                                 x,
                                 y,
-                                SeriesStyle::line_markers(colour, marker),
+                                SeriesStyle::line_markers(fi, marker),
                             )
                             .with_err(err),
                         );
-                        colour += 1;
+                        colour = colour.max(fi + 1);
                     }
                 }
             }
