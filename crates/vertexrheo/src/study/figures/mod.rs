@@ -493,6 +493,10 @@ fn closed_form_springs(
         .flat_map(|t| t.p0.iter())
         .cloned()
         .fold(f64::INFINITY, f64::min);
+    if lo >= pc {
+        // no solid in the figure: the closed forms of the solid do not apply
+        return Vec::new();
+    }
     let p0s: Vec<f64> = (0..50).map(|i| lo + (pc - lo) * i as f64 / 49.0).collect();
     let hp = |p0: f64| HexParams::new(1.0, 1.0, gamma, p0).expect("valid closed-form parameters");
     let curve = |name: &str, f: &dyn Fn(&HexParams) -> f64, c: usize| {
