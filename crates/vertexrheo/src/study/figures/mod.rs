@@ -550,3 +550,27 @@ pub fn draw_all(input: &FigureInput, dir: &std::path::Path) -> Result<Vec<Drawn>
     }
     Ok(out)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn study(p0: &str) -> Study {
+        let text = format!(
+            "name = \"s\"\n[[tissues]]\nname = \"h\"\nkind = \"hex\"\nnx = 5\np0 = {p0}\n[[plots]]\nkind = \"springs\"\n"
+        );
+        Study::from_toml(&text, "s.toml").unwrap()
+    }
+
+    #[test]
+    fn springs_closed_forms_are_not_drawn_above_p_c() {
+        // regression: with only fluid p0 the dashed closed forms were drawn
+        // from p0 down to p_c, i.e. negative
+        let s = study("[3.8, 3.9]");
+        assert!(closed_form_springs(&s, &s.plots[0], StrainMode::Shear, 0).is_empty());
+        let s = study("[3.5, 3.9]");
+        let c = closed_form_springs(&s, &s.plots[0], StrainMode::Shear, 0);
+        assert_eq!(c.len(), 3);
+        assert!(c.iter().all(|s| s.y.iter().all(|&y| y >= -1e-12)));
+    }
+}
