@@ -539,14 +539,20 @@ pub fn draw_all(input: &FigureInput, dir: &std::path::Path) -> Result<Vec<Drawn>
     for (i, spec) in input.study.plots.iter().enumerate() {
         let s = stem(spec, i + 1);
         let built = figure(input, spec, &s).map_err(|e| format!("figure {s}: {e}"))?;
-        if let Some((fig, notes)) = built {
-            write_figure(&fig, &dir.join(&s)).map_err(|e| format!("figure {s}: {e}"))?;
-            out.push(Drawn {
-                index: i,
-                stem: s,
-                notes,
-            });
-        }
+        // a figure without data is still drawn (an empty frame saying so),
+        // and the report says why
+        let (fig, notes) = built.unwrap_or_else(|| {
+            (
+                Figure::single(Panel::new("", "", "")),
+                vec!["no data: no finished point or ensemble matches this figure's selection (families, mode, phase)".into()],
+            )
+        });
+        write_figure(&fig, &dir.join(&s)).map_err(|e| format!("figure {s}: {e}"))?;
+        out.push(Drawn {
+            index: i,
+            stem: s,
+            notes,
+        });
     }
     Ok(out)
 }
