@@ -294,8 +294,9 @@ pub enum PlotKind {
     /// Block Fourier steady-state analysis: the signal cut into blocks and
     /// each block's modulus against block number (paper Fig. S3).
     Blocks,
-    /// One ensemble mean fitted by each of `models`, one panel per model
-    /// (paper Fig. S11).
+    /// Ensemble means fitted by each of `models`: one row per selected
+    /// family (its ensemble nearest `p0`), one panel per model (paper Fig.
+    /// S11; the fractional model's `alpha` for Fig. S12).
     Fits,
 }
 

@@ -1,5 +1,6 @@
-//! One ensemble mean fitted by several spring–dashpot models (paper Fig.
-//! S11: SLS, then SLS with one and two more Maxwell elements in parallel).
+//! Ensemble means fitted by several models (paper Fig. S11: SLS, then SLS
+//! with one and two more Maxwell elements in parallel; Fig. S12: the
+//! fractional SLS, whose springpot exponent is the anomalous slope of G'').
 
 use super::{families, Built, FigureInput};
 use crate::geometry::StrainMode;
@@ -10,76 +11,71 @@ use crate::study::schema::PlotSpec;
 /// Default models: the SLS (`maxwell:1`) and one and two extra elements.
 const DEFAULT_MODELS: [&str; 3] = ["sls", "maxwell:2", "maxwell:3"];
 
-/// One panel per model for the ensemble of the first selected family
-/// nearest the spec's `p0`.
+/// One row per selected family (its ensemble nearest the spec's `p0`), one
+/// panel per model.
 pub(super) fn fits(input: &FigureInput, spec: &PlotSpec) -> Result<Option<Built>, String> {
     let mode = spec.mode.unwrap_or(StrainMode::Shear);
-    let fams: Vec<&str> = families(input.study, spec)
-        .iter()
-        .map(|f| f.name.as_str())
-        .collect();
-    let candidates = input
-        .fits
-        .iter()
-        .filter(|f| f.ensemble.mode == mode && fams.contains(&f.ensemble.family.as_str()));
-    let mut best = None;
-    for f in candidates {
-        let d = spec.p0.map_or(0.0, |p| (f.ensemble.p0 - p).abs());
-        if best.as_ref().is_none_or(|(_, b)| d < *b) {
-            best = Some((f, d));
-        }
-    }
-    let Some((ens, _)) = best else {
-        return Ok(None);
-    };
     let models: Vec<String> = if spec.models.is_empty() {
         DEFAULT_MODELS.iter().map(|s| s.to_string()).collect()
     } else {
         spec.models.clone()
     };
-    let omega = ens.ensemble.omega().to_vec();
     let sym = if mode == StrainMode::Shear { "G" } else { "B" };
     let mut panels = Vec::new();
     let mut notes = Vec::new();
-    for m in &models {
-        let fit = fit_moduli(m, &omega, &ens.storage, &ens.loss)?;
-        let Some(fit) = fit else { continue };
-        let grid = super::fine_grid(&omega);
-        let curve: Option<(Vec<f64>, Vec<f64>)> = grid
+    for fam in families(input.study, spec) {
+        let mut best = None;
+        for f in input
+            .fits
             .iter()
-            .map(|&w| fit.modulus(w))
-            .collect::<Option<Vec<_>>>()
-            .map(|v| v.into_iter().unzip());
-        let params = fit
-            .parameters
-            .iter()
-            .map(|(k, v)| format!("{k} = {v:.4e}"))
-            .collect::<Vec<_>>()
-            .join(", ");
-        notes.push(format!(
-            "`{}` p0 = {} ({} members), {m}: rms log residual {:.4}; {params}",
-            ens.ensemble.family,
-            ens.ensemble.p0,
-            ens.ensemble.members.len(),
-            fit.rms_log_residual
-        ));
-        let c = ModuliCurve {
-            label: format!("{} p0 = {}", ens.ensemble.family, ens.ensemble.p0),
-            omega: omega.clone(),
-            storage: ens.storage.clone(),
-            loss: ens.loss.clone(),
-            storage_err: (ens.ensemble.members.len() > 1).then(|| ens.storage_sem.clone()),
-            loss_err: (ens.ensemble.members.len() > 1).then(|| ens.loss_sem.clone()),
-            fit: curve.map(|(s, l)| (grid.clone(), s, l)),
-        };
-        panels.push(moduli_panel_for(
-            &format!("{m} (rms log residual {:.3})", fit.rms_log_residual),
-            &[c],
-            sym,
-        ));
+            .filter(|f| f.ensemble.mode == mode && f.ensemble.family == fam.name)
+        {
+            let d = spec.p0.map_or(0.0, |p| (f.ensemble.p0 - p).abs());
+            if best.as_ref().is_none_or(|(_, b)| d < *b) {
+                best = Some((f, d));
+            }
+        }
+        let Some((ens, _)) = best else { continue };
+        let omega = ens.ensemble.omega().to_vec();
+        for m in &models {
+            let Some(fit) = fit_moduli(m, &omega, &ens.storage, &ens.loss)? else {
+                continue;
+            };
+            let grid = super::fine_grid(&omega);
+            let curve: Option<(Vec<f64>, Vec<f64>)> = grid
+                .iter()
+                .map(|&w| fit.modulus(w))
+                .collect::<Option<Vec<_>>>()
+                .map(|v| v.into_iter().unzip());
+            let params = fit
+                .parameters
+                .iter()
+                .map(|(k, v)| format!("{k} = {v:.4e}"))
+                .collect::<Vec<_>>()
+                .join(", ");
+            notes.push(format!(
+                "`{}` p0 = {} ({} members), {m}: rms log residual {:.4}; {params}",
+                ens.ensemble.family,
+                ens.ensemble.p0,
+                ens.ensemble.members.len(),
+                fit.rms_log_residual
+            ));
+            let many = ens.ensemble.members.len() > 1;
+            let c = ModuliCurve {
+                label: format!("{} p0 = {}", ens.ensemble.family, ens.ensemble.p0),
+                omega: omega.clone(),
+                storage: ens.storage.clone(),
+                loss: ens.loss.clone(),
+                storage_err: many.then(|| ens.storage_sem.clone()),
+                loss_err: many.then(|| ens.loss_sem.clone()),
+                fit: curve.map(|(s, l)| (grid.clone(), s, l)),
+            };
+            panels.push(moduli_panel_for(
+                &format!("{} {m} (rms log residual {:.3})", fam.name, fit.rms_log_residual),
+                &[c],
+                sym,
+            ));
+        }
     }
-    if panels.is_empty() {
-        return Ok(None);
-    }
-    Ok(super::grid(panels, 3).map(|f| (f, notes)))
+    Ok(super::grid(panels, models.len().max(1)).map(|f| (f, notes)))
 }
