@@ -86,6 +86,16 @@ kind = "fits"
 name = "fits"
 tissues = ["fluid"]
 models = ["burgers", "maxwell-fluid:3"]
+[[plots]]
+kind = "moduli"
+name = "solid-only"
+tissues = ["solid", "fluid"]
+phase = "solid"
+[[plots]]
+kind = "moduli"
+name = "nothing"
+tissues = ["solid"]
+phase = "fluid"
 "#;
 
 #[test]
@@ -151,6 +161,20 @@ fn every_tissue_figure_kind_is_drawn_with_its_key_numbers() {
         report.contains("mean number of neighbours 6.0000"),
         "{report}"
     );
+    // the phase filter: only solid ensembles; an empty selection is drawn
+    // as an empty frame and said so
+    let section = |stem: &str| {
+        let i = report.find(&format!("figures/{stem}.png")).unwrap();
+        let rest = &report[i..];
+        rest[..rest[1..].find("## Figure").map_or(rest.len(), |j| j + 1)].to_string()
+    };
+    let solid = section("solid-only");
+    assert!(
+        solid.contains("| solid |") && !solid.contains("| fluid |"),
+        "{solid}"
+    );
+    assert!(section("nothing").contains("no data"));
+    assert!(root.join("figures/nothing.png").exists());
     assert!(report.contains("burgers: rms log residual"), "{report}");
     assert!(
         report.contains("maxwell-fluid:3: rms log residual"),

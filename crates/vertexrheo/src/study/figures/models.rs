@@ -71,7 +71,10 @@ pub(super) fn fits(input: &FigureInput, spec: &PlotSpec) -> Result<Option<Built>
                 fit: curve.map(|(s, l)| (grid.clone(), s, l)),
             };
             panels.push(moduli_panel_for(
-                &format!("{} {m} (rms log residual {:.3})", fam.name, fit.rms_log_residual),
+                &format!(
+                    "{} {m} (rms log residual {:.3})",
+                    fam.name, fit.rms_log_residual
+                ),
                 &[c],
                 sym,
             ));
