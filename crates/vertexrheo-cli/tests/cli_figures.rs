@@ -348,14 +348,14 @@ fn bad_collections_and_plot_options_are_one_line_errors() {
     ] {
         let text = format!("{base}[[plots]]\n{extra}");
         let p = write(dir.path(), "p.toml", &text);
-        common::assert_one_line_error(
-            &[
-                "run",
-                p.to_str().unwrap(),
-                "--results",
-                dir.path().to_str().unwrap(),
-            ],
-            expected,
-        );
+        let args = [
+            "run",
+            p.to_str().unwrap(),
+            "--results",
+            dir.path().to_str().unwrap(),
+        ];
+        common::assert_one_line_error(&args, expected);
+        let (_, _, err) = common::run(&args);
+        assert!(err.contains("line") && err.contains("column"), "{err}");
     }
 }

@@ -137,6 +137,27 @@ fn positive_opt<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<f64>, D
     }
 }
 
+/// Deserialize an optional number of cycles (at least two blocks of 3).
+fn cycles_opt<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<usize>, D::Error> {
+    let v: Option<usize> = Option::deserialize(d)?;
+    match v {
+        Some(c) if c < 6 => Err(serde::de::Error::custom(format!(
+            "cycles = {c}: cycles must be >= 6 (two blocks of 3 cycles)"
+        ))),
+        _ => Ok(v),
+    }
+}
+
+/// Deserialize fit model names, checking each one.
+fn model_list<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Vec<String>, D::Error> {
+    let v: Vec<String> = Vec::deserialize(d)?;
+    for m in &v {
+        m.parse::<crate::fit::ModelSpec>()
+            .map_err(|e| serde::de::Error::custom(format!("unknown model '{m}': {e}")))?;
+    }
+    Ok(v)
+}
+
 /// Deserialize pre-deformation labels, checking each one.
 fn predeform_list<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Vec<String>, D::Error> {
     let v: Vec<String> = Vec::deserialize(d)?;
@@ -351,11 +372,11 @@ pub struct PlotSpec {
     #[serde(default, deserialize_with = "positive_opt")]
     pub omega: Option<f64>,
     /// Stress-signal: cycles simulated and shown (default 6, at least 6).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "cycles_opt")]
     pub cycles: Option<usize>,
     /// Fits: the models compared (any `fit --model` name; default `sls`,
     /// `maxwell:2`, `maxwell:3`).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "model_list")]
     pub models: Vec<String>,
     /// Collapse: the fitted spring that scales the moduli (default `E1`;
     /// `E2` with `timescale = "tau2"` gives the high-frequency collapse of
@@ -489,14 +510,6 @@ impl Study {
         for p in &self.plots {
             if let Some(bad) = p.tissues.iter().find(|n| !names.contains(n)) {
                 return Err(format!("plots: unknown tissue family '{bad}'"));
-            }
-            for m in &p.models {
-                if m.parse::<crate::fit::ModelSpec>().is_err() {
-                    return Err(format!("plots: unknown model '{m}'"));
-                }
-            }
-            if p.cycles.is_some_and(|c| c < 6) {
-                return Err("plots: cycles must be >= 6 (two blocks of 3 cycles)".into());
             }
         }
         Ok(())
