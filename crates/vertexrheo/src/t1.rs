@@ -365,6 +365,24 @@ fn short_edges(t: &Tissue, threshold: f64) -> Vec<(u32, u32)> {
     out
 }
 
+/// Length of the shortest junction, in `sqrt(A0)` (infinite without
+/// junctions). One pass over the corners.
+pub fn shortest_junction(t: &Tissue) -> f64 {
+    let mut best = f64::INFINITY;
+    for c in 0..t.n_cells() {
+        let cell = t.topology.cell(c);
+        let m = cell.len();
+        for k in 0..m {
+            let d = sub(
+                t.corner_position(cell[(k + 1) % m]),
+                t.corner_position(cell[k]),
+            );
+            best = best.min(d[0] * d[0] + d[1] * d[1]);
+        }
+    }
+    best.sqrt()
+}
+
 /// Flip every junction shorter than `params.threshold`, one at a time (each
 /// candidate is re-checked against the current topology, since an earlier
 /// T1 may have changed it). Returns all candidates with their outcomes

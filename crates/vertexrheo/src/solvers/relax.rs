@@ -1,9 +1,25 @@
 //! Relaxation to a force-free state: FIRE (optionally with T1s), then, if
-//! FIRE stalls along the soft directions of a fluid minimum, Newton
-//! polishing on the range of the Hessian.
+//! FIRE stalls along the soft directions of a minimum near the rigidity
+//! transition, trust-region Newton polishing ([`super::newton`]), in
+//! rounds.
+//!
+//! One round is a FIRE run of at most `fire.max_iter` iterations. If it
+//! converges, the relaxation is done (a tissue FIRE relaxes within one round
+//! is relaxed exactly as before rounds existed). If it stalls with a largest
+//! force at most `polish_below`, Newton polishing follows; with T1s on, the
+//! polish stops as soon as a junction shrinks below the T1 threshold, a T1
+//! sweep runs, and the next round starts with FIRE on the new topology (the
+//! same when the polish itself stalls). A polished state is accepted only
+//! after a T1 sweep that changes nothing, as in FIRE. When the polish has to
+//! exchange the same four cells a second time (both topologies collapse the
+//! junction: a stable four-fold vertex, which FIRE flips back and forth),
+//! the junction is merged into a four-fold vertex, as FIRE does after
+//! `t1.max_repeats` flips; [`FireError::T1Cycling`] if that is impossible.
 
 use super::fire::{minimize, FireError, FireParams, FireReport};
 use super::newton::{polish, NewtonError, NewtonParams, NewtonReport};
+use crate::model::{energy_and_forces, force_unit, Workspace};
+use crate::t1::{merge_junction, t1_sweep};
 use crate::tissue::Tissue;
 use serde::{Deserialize, Serialize};
 
@@ -11,13 +27,16 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct RelaxParams {
-    /// FIRE stage (its `ftol` is the target of the whole relaxation).
+    /// FIRE stage (its `ftol` is the target of the whole relaxation; its
+    /// `max_iter` is the length of one round).
     pub fire: FireParams,
     /// Newton stage, used when FIRE reaches its iteration limit with a
     /// largest force below `polish_below` (default 1e-6).
     pub newton: NewtonParams,
     /// Largest relative force from which Newton polishing is attempted.
     pub polish_below: f64,
+    /// Largest number of FIRE + Newton rounds (default 12).
+    pub max_rounds: usize,
 }
 
 impl Default for RelaxParams {
@@ -29,6 +48,7 @@ impl Default for RelaxParams {
             },
             newton: NewtonParams::default(),
             polish_below: 1e-6,
+            max_rounds: 12,
         }
     }
 }
@@ -38,10 +58,23 @@ impl Default for RelaxParams {
 pub struct RelaxReport {
     /// FIRE's report, when FIRE converged.
     pub fire: Option<FireReport>,
-    /// FIRE's iterations (including a stalled run).
+    /// FIRE's iterations (including stalled runs, all rounds).
     pub fire_iterations: usize,
-    /// Newton's report, when polishing was needed.
+    /// Newton's report, when the final polish converged.
     pub newton: Option<NewtonReport>,
+    /// Rounds used (1 when FIRE converged at once).
+    #[serde(default)]
+    pub rounds: usize,
+    /// Newton steps over all rounds.
+    #[serde(default)]
+    pub newton_steps: usize,
+    /// T1 transitions carried out between rounds (after a polish; those
+    /// within FIRE are in the FIRE report).
+    #[serde(default)]
+    pub polish_t1_transitions: usize,
+    /// Junctions merged into four-fold vertices between rounds.
+    #[serde(default)]
+    pub four_fold_merges: usize,
 }
 
 /// Relaxation failures.
@@ -51,14 +84,14 @@ pub enum RelaxError {
     /// too far from a minimum to polish.
     #[error(transparent)]
     Fire(#[from] FireError),
-    /// Newton polishing failed.
+    /// Newton polishing failed (in the last round).
     #[error(
         "FIRE stalled at max force {fire_force:.3e} after {fire_iterations} iterations; {source}"
     )]
     Newton {
-        /// Force where FIRE stopped.
+        /// Force where FIRE stopped (last round).
         fire_force: f64,
-        /// FIRE iterations.
+        /// FIRE iterations (all rounds).
         fire_iterations: usize,
         /// Newton's error.
         source: NewtonError,
@@ -67,32 +100,109 @@ pub enum RelaxError {
 
 /// Relax `t` in place.
 pub fn relax(params: &RelaxParams, t: &mut Tissue) -> Result<RelaxReport, RelaxError> {
-    match minimize(&params.fire, t, &mut ()) {
-        Ok(r) => Ok(RelaxReport {
-            fire_iterations: r.iterations,
-            fire: Some(r),
-            newton: None,
-        }),
-        Err(FireError::NotConverged {
-            iterations,
-            max_force,
-            ..
-        }) if max_force <= params.polish_below => {
-            let newton = NewtonParams {
-                ftol: params.fire.ftol,
-                ..params.newton
-            };
-            let n = polish(&newton, t).map_err(|source| RelaxError::Newton {
-                fire_force: max_force,
-                fire_iterations: iterations,
-                source,
-            })?;
-            Ok(RelaxReport {
-                fire: None,
-                fire_iterations: iterations,
-                newton: Some(n),
-            })
+    let mut report = RelaxReport {
+        fire: None,
+        fire_iterations: 0,
+        newton: None,
+        rounds: 0,
+        newton_steps: 0,
+        polish_t1_transitions: 0,
+        four_fold_merges: 0,
+    };
+    let newton = NewtonParams {
+        ftol: params.fire.ftol,
+        t1_threshold: params.fire.t1.map(|t1| t1.threshold),
+        ..params.newton
+    };
+    let mut last_error = None;
+    let mut repeats: std::collections::HashMap<[u32; 4], usize> = Default::default();
+    for _ in 0..params.max_rounds.max(1) {
+        report.rounds += 1;
+        let (iterations, max_force) = match minimize(&params.fire, t, &mut ()) {
+            Ok(r) => {
+                report.fire_iterations += r.iterations;
+                report.fire = Some(r);
+                return Ok(report);
+            }
+            Err(FireError::NotConverged {
+                iterations,
+                max_force,
+                ..
+            }) if max_force <= params.polish_below => (iterations, max_force),
+            Err(e) => return Err(e.into()),
+        };
+        report.fire_iterations += iterations;
+        let outcome = polish(&newton, t);
+        let (steps, converged) = match &outcome {
+            Ok(n) => (n.iterations, true),
+            Err(NewtonError::NotConverged { iterations, .. })
+            | Err(NewtonError::ShortJunction { iterations, .. }) => (*iterations, false),
+            Err(_) => (0, false),
+        };
+        report.newton_steps += steps;
+        if !converged {
+            if let Err(NewtonError::TooLarge(_) | NewtonError::Eigen) = outcome {
+                return Err(RelaxError::Newton {
+                    fire_force: max_force,
+                    fire_iterations: report.fire_iterations,
+                    source: outcome.unwrap_err(),
+                });
+            }
         }
-        Err(e) => Err(e.into()),
+        // T1s that are due (a junction the polish shrank), as FIRE does
+        // before accepting convergence; a junction whose four cells the
+        // polish has already had to exchange in an earlier round collapses
+        // in both topologies (a stable four-fold vertex, which FIRE keeps
+        // flipping back and forth): merge it, as FIRE does after cycling
+        let mut done = 0;
+        if let Some(t1p) = &params.fire.t1 {
+            let events = t1_sweep(t, t1p);
+            for ev in events.iter().filter(|ev| ev.performed()) {
+                done += 1;
+                let mut cells = ev.cells;
+                cells.sort_unstable();
+                let count = repeats.entry(cells).or_insert(0usize);
+                *count += 1;
+                if *count > 1 {
+                    merge_junction(t, ev.vertices[0], ev.vertices[1]).map_err(|_| {
+                        FireError::T1Cycling {
+                            cells,
+                            count: *count,
+                            iteration: report.fire_iterations,
+                        }
+                    })?;
+                    report.four_fold_merges += 1;
+                    repeats.remove(&cells);
+                    // vertex indices changed: later events are stale
+                    break;
+                }
+            }
+        }
+        report.polish_t1_transitions += done;
+        match outcome {
+            Ok(n) if done == 0 => {
+                report.newton = Some(n);
+                return Ok(report);
+            }
+            Ok(_) => {}
+            Err(e) => {
+                last_error = Some(RelaxError::Newton {
+                    fire_force: max_force,
+                    fire_iterations: report.fire_iterations,
+                    source: e,
+                })
+            }
+        }
     }
+    // the last round ended with T1s after a converged polish
+    Err(last_error.unwrap_or_else(|| {
+        let mut f = vec![[0.0; 2]; t.n_vertices()];
+        energy_and_forces(t, &mut Workspace::new(), &mut f);
+        let max_force = f.iter().map(|v| v[0].hypot(v[1])).fold(0.0, f64::max) / force_unit(t);
+        RelaxError::Fire(FireError::NotConverged {
+            iterations: report.fire_iterations,
+            max_force,
+            ftol: params.fire.ftol,
+        })
+    }))
 }
