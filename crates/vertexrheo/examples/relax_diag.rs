@@ -3,6 +3,13 @@
 //! degrees and the Hessian spectrum at the stalled state.
 //!
 //! `cargo run --release --example relax_diag -- [p0] [seed] [N] [L] [max_iter]`
+//!
+//! Runs FIRE with T1s (`max_iter`, default 300 000) and, if it stalls, the
+//! Newton polish alone (`RANK_TOL`, `NEWTON_ITER` override its parameters);
+//! `PROBE=1` adds a finite-difference check of the Hessian and the energy
+//! along Newton steps with three zero-mode cutoffs. With `RELAX=1` it runs
+//! `solvers::relax` as `study::compute::build_tissue` does and prints one
+//! line (time, energy, max force, shortest junction, report).
 
 use std::ops::ControlFlow;
 use vertexrheo::model::{energy_and_forces, force_unit, hessian, ModelParams, Workspace};

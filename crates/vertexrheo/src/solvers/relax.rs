@@ -133,22 +133,18 @@ pub fn relax(params: &RelaxParams, t: &mut Tissue) -> Result<RelaxReport, RelaxE
         };
         report.fire_iterations += iterations;
         let outcome = polish(&newton, t);
-        let (steps, converged) = match &outcome {
-            Ok(n) => (n.iterations, true),
+        report.newton_steps += match &outcome {
+            Ok(n) => n.iterations,
             Err(NewtonError::NotConverged { iterations, .. })
-            | Err(NewtonError::ShortJunction { iterations, .. }) => (*iterations, false),
-            Err(_) => (0, false),
-        };
-        report.newton_steps += steps;
-        if !converged {
-            if let Err(NewtonError::TooLarge(_) | NewtonError::Eigen) = outcome {
+            | Err(NewtonError::ShortJunction { iterations, .. }) => *iterations,
+            Err(NewtonError::TooLarge(_) | NewtonError::Eigen) => {
                 return Err(RelaxError::Newton {
                     fire_force: max_force,
                     fire_iterations: report.fire_iterations,
                     source: outcome.unwrap_err(),
-                });
+                })
             }
-        }
+        };
         // T1s that are due (a junction the polish shrank), as FIRE does
         // before accepting convergence; a junction whose four cells the
         // polish has already had to exchange in an earlier round collapses
