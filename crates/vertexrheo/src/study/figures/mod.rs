@@ -317,44 +317,69 @@ fn point_figure(input: &FigureInput, spec: &PlotSpec) -> Option<Figure> {
                 .map(|t| t.name.as_str())
                 .filter(|n| selected(spec, n))
                 .collect();
-            // colour by family, marker by constant (open circles for
-            // stress-free rescaled families)
-            for (fi, fam) in families.iter().enumerate() {
+            // one curve per family and phase (solid and fluid members of
+            // mixed ensembles are fitted apart, with different models):
+            // colour by (family, phase), marker by constant, open circles
+            // for stress-free rescaled families
+            use crate::rheology::Phase;
+            for fam in &families {
                 let stress_free = study
                     .tissues
                     .iter()
                     .any(|t| t.name == *fam && t.stress_free);
-                for (ni, name) in names.iter().enumerate() {
-                    let marker = match (ni, stress_free) {
-                        (_, true) => Marker::OpenCircle,
-                        (0, false) => Marker::Circle,
-                        (1, false) => Marker::Square,
-                        _ => Marker::Triangle,
+                let mine: Vec<&&EnsembleFit> =
+                    sel.iter().filter(|f| f.ensemble.family == *fam).collect();
+                let phases: Vec<Option<Phase>> = [
+                    Some(Phase::Solid),
+                    Some(Phase::Fluid),
+                    Some(Phase::Unstable),
+                    None,
+                ]
+                .into_iter()
+                .filter(|ph| mine.iter().any(|f| f.ensemble.phase == *ph))
+                .collect();
+                for ph in &phases {
+                    let group: Vec<&&&EnsembleFit> =
+                        mine.iter().filter(|f| f.ensemble.phase == *ph).collect();
+                    let suffix = if phases.len() > 1 {
+                        format!(" ({})", ph.map(phase_name).unwrap_or("?"))
+                    } else {
+                        String::new()
                     };
-                    let mut x = Vec::new();
-                    let mut y = Vec::new();
-                    let mut err = Vec::new();
-                    for f in sel.iter().filter(|f| f.ensemble.family == *fam) {
-                        let Some(ft) = &f.fit else { continue };
-                        let v = ft.parameters.get(*name).or(ft.timescales.get(*name));
-                        if let Some(v) = v {
-                            x.push(f.ensemble.p0);
-                            y.push(*v);
-                            err.push(ft.stderr.get(*name).copied().flatten().unwrap_or(0.0));
+                    let mut drawn = false;
+                    for (ni, name) in names.iter().enumerate() {
+                        let marker = match (ni, stress_free) {
+                            (_, true) => Marker::OpenCircle,
+                            (0, false) => Marker::Circle,
+                            (1, false) => Marker::Square,
+                            _ => Marker::Triangle,
+                        };
+                        let mut x = Vec::new();
+                        let mut y = Vec::new();
+                        let mut err = Vec::new();
+                        for f in &group {
+                            let Some(ft) = &f.fit else { continue };
+                            let v = ft.parameters.get(*name).or(ft.timescales.get(*name));
+                            if let Some(v) = v {
+                                x.push(f.ensemble.p0);
+                                y.push(*v);
+                                err.push(ft.stderr.get(*name).copied().flatten().unwrap_or(0.0));
+                            }
+                        }
+                        if !x.is_empty() {
+                            series.push(
+                                Series::new(
+                                    format!("{name} {fam}{suffix}"),
+                                    x,
+                                    y,
+                                    SeriesStyle::line_markers(colour, marker),
+                                )
+                                .with_err(err),
+                            );
+                            drawn = true;
                         }
                     }
-                    if !x.is_empty() {
-                        series.push(
-                            Series::new(
-                                format!("{name} {fam}"),
-                                x,
-                                y,
-                                SeriesStyle::line_markers(fi, marker),
-                            )
-                            .with_err(err),
-                        );
-                        colour = colour.max(fi + 1);
-                    }
+                    colour += usize::from(drawn);
                 }
             }
             if spec.kind == PlotKind::Springs {
