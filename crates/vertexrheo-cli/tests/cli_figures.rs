@@ -359,3 +359,148 @@ fn bad_collections_and_plot_options_are_one_line_errors() {
         assert!(err.contains("line") && err.contains("column"), "{err}");
     }
 }
+
+fn run_ok_in(args: &[&str], threads: &str) -> String {
+    let out = bin()
+        .args(args)
+        .env("RAYON_NUM_THREADS", threads)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(out.status.success(), "{args:?}: {err}");
+    err
+}
+
+#[test]
+fn identical_families_in_parallel_do_not_race_on_the_cache() {
+    // regression: threads writing the same cache address shared one
+    // temporary file name; renames failed and were recorded as point failures
+    let dir = tempfile::tempdir().unwrap();
+    let mut text =
+        String::from("name = \"twins\"\n[frequencies]\nmin = 1e-2\nmax = 1e1\npoints = 4\n");
+    for i in 0..6 {
+        text.push_str(&format!(
+            "[[tissues]]\nname = \"f{}\"\nkind = \"hex\"\nnx = 4\np0 = [3.6, 3.65]\n",
+            "x".repeat(i + 1)
+        ));
+    }
+    let s = write(dir.path(), "twins.toml", &text);
+    for round in 0..3 {
+        let res = dir.path().join(format!("r{round}"));
+        run_ok_in(
+            &[
+                "run",
+                s.to_str().unwrap(),
+                "--results",
+                res.to_str().unwrap(),
+                "-q",
+            ],
+            "4",
+        );
+        let report = std::fs::read_to_string(res.join("twins/report.md")).unwrap();
+        assert!(!report.contains("Failed points"), "{report}");
+    }
+}
+
+#[test]
+fn a_cached_point_without_its_tissue_is_recomputed() {
+    // regression: points were taken from the cache while their tissue was
+    // in neither the study nor the cache, so figures reading tissues failed
+    let dir = tempfile::tempdir().unwrap();
+    let base = "[frequencies]\nmin = 1e-2\nmax = 1e1\npoints = 4\n[[tissues]]\nname = \"h\"\nkind = \"hex\"\nnx = 4\np0 = [3.6]\n";
+    let a = write(
+        dir.path(),
+        "a.toml",
+        &format!("name = \"a\"\n{base}[analysis]\nmodes = [\"shear\"]\n"),
+    );
+    let a2 = write(
+        dir.path(),
+        "a2.toml",
+        &format!("name = \"a\"\n{base}[analysis]\nmodes = [\"shear\", \"bulk\"]\n"),
+    );
+    let b = write(
+        dir.path(),
+        "b.toml",
+        &format!(
+            "name = \"b\"\n{base}[analysis]\nmodes = [\"bulk\"]\n[[plots]]\nkind = \"snapshot\"\n"
+        ),
+    );
+    let res = dir.path().join("res");
+    let r = res.to_str().unwrap();
+    run_ok(&["run", a.to_str().unwrap(), "--results", r, "-q"]);
+    std::fs::remove_dir_all(res.join(".cache")).unwrap();
+    run_ok(&["run", a2.to_str().unwrap(), "--results", r, "-q"]);
+    run_ok(&["run", b.to_str().unwrap(), "--results", r, "-q"]);
+    assert!(res.join("b/tissues/h_p3.6000_s0.json").exists());
+    assert!(res.join("b/figures/01-snapshot-all-shear.png").exists());
+}
+
+#[test]
+fn collection_shards_merged_equal_one_run_and_merge_works_from_inside() {
+    // regression: the collection index held wall times and the last
+    // shard's counts, and `merge .` looked for members in the wrong folder
+    let dir = tempfile::tempdir().unwrap();
+    write(
+        dir.path(),
+        "a.toml",
+        &member("first", "fluid", "[3.9, 4.0]"),
+    );
+    write(dir.path(), "b.toml", &member("second", "minima", "[3.9]"));
+    let c = write(
+        dir.path(),
+        "all.toml",
+        "name = \"all\"\ninclude = [\"a.toml\", \"b.toml\"]\n",
+    );
+    let (one, many) = (dir.path().join("one"), dir.path().join("many"));
+    run_ok(&[
+        "run",
+        c.to_str().unwrap(),
+        "--results",
+        one.to_str().unwrap(),
+        "-q",
+    ]);
+    for k in ["1/2", "2/2"] {
+        run_ok(&[
+            "run",
+            c.to_str().unwrap(),
+            "--results",
+            many.to_str().unwrap(),
+            "--shard",
+            k,
+            "-q",
+        ]);
+    }
+    let out = bin()
+        .args(["merge", "."])
+        .current_dir(many.join("all"))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let (x, y) = (files(&one), files(&many));
+    assert_eq!(x.keys().collect::<Vec<_>>(), y.keys().collect::<Vec<_>>());
+    for (k, v) in &x {
+        assert!(v == &y[k], "{k} differs between one run and merged shards");
+    }
+}
+
+#[test]
+fn a_fit_that_cannot_be_made_is_a_note_not_a_failed_merge() {
+    // regression: a `fits` figure propagated the fit error and aborted the merge
+    let dir = tempfile::tempdir().unwrap();
+    let text = "name = \"few\"\n[frequencies]\nmin = 1e-2\nmax = 1e1\npoints = 3\n[[tissues]]\nname = \"h\"\nkind = \"hex\"\nnx = 4\np0 = [3.6]\n[analysis]\nmodes = [\"shear\"]\n[[plots]]\nkind = \"fits\"\nmodels = [\"maxwell:3\", \"sls\"]\n";
+    let s = write(dir.path(), "few.toml", text);
+    let res = dir.path().join("res");
+    run_ok(&[
+        "run",
+        s.to_str().unwrap(),
+        "--results",
+        res.to_str().unwrap(),
+        "-q",
+    ]);
+    let report = std::fs::read_to_string(res.join("few/report.md")).unwrap();
+    assert!(report.contains("maxwell:3: fit failed"), "{report}");
+}

@@ -93,38 +93,23 @@ pub fn run(a: &RunArgs) -> anyhow::Result<()> {
         .map(PathBuf::from)
         .unwrap_or_default();
     let members = collection::members(&study, &base)?;
-    let mut runs = Vec::new();
+    let mut failed = 0;
+    let mut total = 0.0;
     for m in &members {
         let (s, seconds) = run_one(a, &m.study, &m.text)?;
-        runs.push(collection::MemberRun {
-            name: m.study.name.clone(),
-            description: m.study.description.clone(),
-            path: m.path.clone(),
-            points: s.points,
-            computed: s.computed,
-            cached: s.cached,
-            failed: s.failed,
-            seconds,
-        });
+        failed += s.failed;
+        total += seconds;
     }
-    let store = Store::open(&a.results.join(&study.name))?;
-    store.write_text("study.toml", &text)?;
-    let names: Vec<&str> = runs.iter().map(|r| r.name.as_str()).collect();
-    store.write_text(
-        "studies.json",
-        &serde_json::to_string_pretty(&names).expect("names serialise"),
-    )?;
-    store.write_text("report.md", &collection::index(&study, &runs))?;
-    let total: f64 = runs.iter().map(|r| r.seconds).sum();
+    let listed: Vec<collection::Listed> = members.iter().map(|m| m.listed()).collect();
+    collection::write_index(&study, &text, &a.results, &listed)?;
     if !a.quiet {
         eprintln!(
             "{}: {} studies in {total:.1} s -> {}/report.md",
             study.name,
-            runs.len(),
+            members.len(),
             a.results.join(&study.name).display()
         );
     }
-    let failed: usize = runs.iter().map(|r| r.failed).sum();
     if failed > 0 {
         anyhow::bail!(
             "{failed} points failed in {} (recorded; listed in each study's report.md)",
@@ -189,17 +174,22 @@ pub fn merge(a: &MergeArgs) -> anyhow::Result<()> {
         merge_study(&study, &store)?;
         return Ok(());
     }
-    // a collection: merge each of its studies (listed by the run)
-    let list = a.dir.join("studies.json");
-    let names: Vec<String> = serde_json::from_str(
+    // a collection: merge each of its studies (listed by the run), then
+    // rewrite the index
+    let dir = std::fs::canonicalize(&a.dir)
+        .with_context(|| format!("cannot open {}", a.dir.display()))?;
+    let list = dir.join("studies.json");
+    let listed: Vec<collection::Listed> = serde_json::from_str(
         &std::fs::read_to_string(&list)
             .with_context(|| format!("cannot read {}", list.display()))?,
     )
-    .with_context(|| format!("{}: not a list of study names", list.display()))?;
-    let root = a.dir.parent().map(PathBuf::from).unwrap_or_default();
-    for name in names {
-        let dir = root.join(&name);
-        merge(&MergeArgs { dir })?;
+    .with_context(|| format!("{}: not a list of studies", list.display()))?;
+    let root = dir.parent().map(PathBuf::from).unwrap_or_default();
+    for m in &listed {
+        merge(&MergeArgs {
+            dir: root.join(&m.name),
+        })?;
     }
+    collection::write_index(&study, &text, &root, &listed)?;
     Ok(())
 }

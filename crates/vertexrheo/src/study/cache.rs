@@ -9,8 +9,16 @@
 //! (tissues), plus the mode, the
 //! analysis and the frequency grid (points). A hit is relabelled with the
 //! asking study's family, so a study's files do not depend on whether the
-//! cache was warm. Failed points are not cached. Delete `.cache/` to force
-//! recomputation.
+//! cache was warm. Failed points are not cached. The cache is best-effort:
+//! an unreadable or corrupt entry is a miss, a failed write is ignored (the
+//! study's own files are what counts). The address includes
+//! [`NUMERICS_VERSION`], bumped with every change of the code that changes
+//! numbers; delete `.cache/` to force recomputation anyway.
+
+/// Version of the numerics behind cached results: bump it whenever a
+/// change of the code changes any tissue or point (history: 1 = first
+/// cache; 2 = trust-region Newton polish in `solvers::relax`).
+pub const NUMERICS_VERSION: u32 = 2;
 
 use super::compute::PointResult;
 use super::points::{PointKey, TissueKey};
@@ -37,6 +45,7 @@ fn fnv1a(text: &str) -> String {
 #[derive(Serialize)]
 struct TissueAddress<'a> {
     version: &'a str,
+    numerics: u32,
     family: TissueFamily,
     p0: f64,
     seed: u64,
@@ -72,6 +81,7 @@ impl Cache {
         family.predeform = Vec::new();
         let a = TissueAddress {
             version: env!("CARGO_PKG_VERSION"),
+            numerics: NUMERICS_VERSION,
             family,
             p0: key.p0,
             seed: key.seed,
@@ -94,60 +104,48 @@ impl Cache {
         fnv1a(&serde_json::to_string(&p).expect("address serialises"))
     }
 
-    /// A cached tissue record, relabelled for `key`'s family.
-    pub fn tissue(
-        &self,
-        key: &TissueKey,
-        fam: &TissueFamily,
-    ) -> Result<Option<serde_json::Value>, IoError> {
+    /// A cached tissue record, relabelled for `key`'s family (`None` on a
+    /// miss or an unreadable entry).
+    pub fn tissue(&self, key: &TissueKey, fam: &TissueFamily) -> Option<serde_json::Value> {
         let mut v = self
             .store
-            .load::<serde_json::Value>("tissues", &Self::tissue_address(key, fam))?;
-        if let Some(p) = v.as_mut().and_then(|v| v.get_mut("provenance")) {
-            p["generator"] = serde_json::Value::String(format!("study:{}", key.family));
-        }
-        Ok(v)
+            .load::<serde_json::Value>("tissues", &Self::tissue_address(key, fam))
+            .ok()
+            .flatten()?;
+        let p = v.get_mut("provenance")?.as_object_mut()?;
+        p.insert(
+            "generator".into(),
+            serde_json::Value::String(format!("study:{}", key.family)),
+        );
+        Some(v)
     }
 
-    /// Cache a tissue record.
-    pub fn save_tissue(
-        &self,
-        key: &TissueKey,
-        fam: &TissueFamily,
-        record: &serde_json::Value,
-    ) -> Result<(), IoError> {
-        self.store
-            .save("tissues", &Self::tissue_address(key, fam), record)
-    }
-
-    /// A cached point, relabelled with `key`.
-    pub fn point(
-        &self,
-        study: &Study,
-        key: &PointKey,
-        fam: &TissueFamily,
-    ) -> Result<Option<PointResult>, IoError> {
-        let p = self
+    /// Cache a tissue record (best-effort: a failed write is ignored).
+    pub fn save_tissue(&self, key: &TissueKey, fam: &TissueFamily, record: &serde_json::Value) {
+        let _ = self
             .store
-            .load::<PointResult>("points", &Self::point_address(study, key, fam))?;
-        Ok(p.map(|mut p| {
-            p.key = key.clone();
-            p
-        }))
+            .save("tissues", &Self::tissue_address(key, fam), record);
     }
 
-    /// Cache a point (failed points are not cached).
-    pub fn save_point(
-        &self,
-        study: &Study,
-        fam: &TissueFamily,
-        p: &PointResult,
-    ) -> Result<(), IoError> {
-        if p.failure.is_some() {
-            return Ok(());
+    /// A cached point, relabelled with `key` (`None` on a miss or an
+    /// unreadable entry).
+    pub fn point(&self, study: &Study, key: &PointKey, fam: &TissueFamily) -> Option<PointResult> {
+        let mut p = self
+            .store
+            .load::<PointResult>("points", &Self::point_address(study, key, fam))
+            .ok()
+            .flatten()?;
+        p.key = key.clone();
+        Some(p)
+    }
+
+    /// Cache a point (failed points are not cached; best-effort).
+    pub fn save_point(&self, study: &Study, fam: &TissueFamily, p: &PointResult) {
+        if p.failure.is_none() {
+            let _ = self
+                .store
+                .save("points", &Self::point_address(study, &p.key, fam), p);
         }
-        self.store
-            .save("points", &Self::point_address(study, &p.key, fam), p)
     }
 }
 

@@ -83,6 +83,25 @@ pub fn run_study(
                     mode,
                 })
                 .collect();
+            // the tissue record: the study's own, else the cache's (copied:
+            // figures read the stored tissues); a tissue of the study's own
+            // store that the cache lacks is added to it
+            let tid = tkey.id();
+            let stored = match store.load::<serde_json::Value>("tissues", &tid)? {
+                Some(v) => {
+                    if cache.tissue(tkey, fam).is_none() {
+                        cache.save_tissue(tkey, fam, &v);
+                    }
+                    Some(v)
+                }
+                None => {
+                    let v = cache.tissue(tkey, fam);
+                    if let Some(v) = &v {
+                        store.save("tissues", &tid, v)?;
+                    }
+                    v
+                }
+            };
             let mut todo = Vec::new();
             for k in keys {
                 if let Some(p) = store.load::<PointResult>("points", &k.id())? {
@@ -91,7 +110,11 @@ pub fn run_study(
                     }
                     skipped.fetch_add(1, Ordering::Relaxed);
                     observer.point_done(&k, false);
-                } else if let Some(p) = cache.point(study, &k, fam)? {
+                    continue;
+                }
+                // a cached point is used only with its tissue at hand
+                let hit = stored.as_ref().and_then(|_| cache.point(study, &k, fam));
+                if let Some(p) = hit {
                     store.save("points", &k.id(), &p)?;
                     cached.fetch_add(1, Ordering::Relaxed);
                     computed.fetch_add(1, Ordering::Relaxed);
@@ -100,33 +123,23 @@ pub fn run_study(
                     todo.push(k);
                 }
             }
-            let tid = tkey.id();
-            let stored = match store.load::<serde_json::Value>("tissues", &tid)? {
-                Some(v) => Some(v),
-                None => {
-                    // from the cache (figures read the stored tissues, so it
-                    // is copied even when every point is cached too)
-                    let v = cache.tissue(tkey, fam)?;
-                    if let Some(v) = &v {
-                        store.save("tissues", &tid, v)?;
-                    }
-                    v
-                }
-            };
             if todo.is_empty() {
                 return Ok(());
             }
+            // building may fail (a recorded, permanent point failure); the
+            // store failing is an error of the run, never recorded
             let tissue = match stored {
                 Some(v) => tissue_from_record(&v, &tid),
-                None => build_tissue(tkey, fam).and_then(|(t, prov)| {
-                    let record = tissue_record(&t, &prov);
-                    store
-                        .save("tissues", &tid, &record)
-                        .and_then(|()| cache.save_tissue(tkey, fam, &record))
-                        .map_err(|e| e.to_string())?;
-                    observer.tissue_built(tkey);
-                    Ok(t)
-                }),
+                None => match build_tissue(tkey, fam) {
+                    Ok((t, prov)) => {
+                        let record = tissue_record(&t, &prov);
+                        store.save("tissues", &tid, &record)?;
+                        cache.save_tissue(tkey, fam, &record);
+                        observer.tissue_built(tkey);
+                        Ok(t)
+                    }
+                    Err(e) => Err(e),
+                },
             };
             let method = study.analysis.method;
             for k in todo {
@@ -139,7 +152,7 @@ pub fn run_study(
                     failed.fetch_add(1, Ordering::Relaxed);
                 }
                 store.save("points", &k.id(), &r)?;
-                cache.save_point(study, fam, &r)?;
+                cache.save_point(study, fam, &r);
                 computed.fetch_add(1, Ordering::Relaxed);
                 observer.point_done(&k, true);
             }

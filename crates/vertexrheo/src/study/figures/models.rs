@@ -29,6 +29,7 @@ pub(super) fn fits(input: &FigureInput, spec: &PlotSpec) -> Result<Option<Built>
             .fits
             .iter()
             .filter(|f| f.ensemble.mode == mode && f.ensemble.family == fam.name)
+            .filter(|f| spec.phase.is_none() || f.ensemble.phase == spec.phase)
         {
             let d = spec.p0.map_or(0.0, |p| (f.ensemble.p0 - p).abs());
             if best.as_ref().is_none_or(|(_, b)| d < *b) {
@@ -38,8 +39,18 @@ pub(super) fn fits(input: &FigureInput, spec: &PlotSpec) -> Result<Option<Built>
         let Some((ens, _)) = best else { continue };
         let omega = ens.ensemble.omega().to_vec();
         for m in &models {
-            let Some(fit) = fit_moduli(m, &omega, &ens.storage, &ens.loss)? else {
-                continue;
+            // a model that cannot be fitted (e.g. too few frequencies for
+            // its parameters) is a note, not the end of the merge
+            let fit = match fit_moduli(m, &omega, &ens.storage, &ens.loss) {
+                Ok(Some(f)) => f,
+                Ok(None) => continue,
+                Err(e) => {
+                    notes.push(format!(
+                        "`{}` p0 = {}, {m}: fit failed: {e}",
+                        ens.ensemble.family, ens.ensemble.p0
+                    ));
+                    continue;
+                }
             };
             let grid = super::fine_grid(&omega);
             let curve: Option<(Vec<f64>, Vec<f64>)> = grid

@@ -175,11 +175,21 @@ pub(super) fn overlay(input: &FigureInput, spec: &PlotSpec) -> Result<Option<Bui
                 af += aff[0].powi(2) + aff[1].powi(2);
             }
         }
+        let ratio = (na / af.max(f64::MIN_POSITIVE)).sqrt();
+        let phase = input
+            .points
+            .iter()
+            .find(|p| &p.key.tissue == key)
+            .and_then(|p| p.phase);
+        let warning = if phase == Some(crate::rheology::Phase::Unstable) || ratio > 1.0 {
+            " (WARNING: the reference is not a stable minimum, so this is not a linear response; relax it or choose another tissue)"
+        } else {
+            ""
+        };
         notes.push(format!(
-            "`{}` p0 = {}: non-affine / affine displacement (rms) = {:.4} under {}",
+            "`{}` p0 = {}: non-affine / affine displacement (rms) = {ratio:.4} under {}{warning}",
             fam.name,
             key.p0,
-            (na / af.max(f64::MIN_POSITIVE)).sqrt(),
             mode.name()
         ));
         let mut panel = frame(format!(
@@ -220,7 +230,12 @@ pub(super) fn procedure(input: &FigureInput, spec: &PlotSpec) -> Result<Option<B
     };
     let opts = crate::study::compute::disordered_options(key, fam);
     let seeds = crate::tiling::rsa_points(&opts).map_err(|e| e.to_string())?;
-    let voronoi = crate::tiling::disordered(&opts).map_err(|e| e.to_string())?;
+    let mut voronoi = crate::tiling::disordered(&opts).map_err(|e| e.to_string())?;
+    // as the study builds it: pre-deformed before relaxation
+    if let Some(pd) = key.predeform.as_deref() {
+        let pd = crate::geometry::Predeformation::parse(pd)?;
+        voronoi.deform(&pd.gradient()).map_err(|e| e.to_string())?;
+    }
     let relaxed = load_tissue(input.store, key)?;
     write_vtk(input, &format!("{}-voronoi.vtp", key.id()), &voronoi)?;
     write_vtk(input, &format!("{}.vtp", key.id()), &relaxed)?;
