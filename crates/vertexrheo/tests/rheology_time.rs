@@ -178,3 +178,64 @@ fn observed_samples_reproduce_the_block_estimates() {
         assert!((s.strain - 1e-7 * (w * s.time).sin()).abs() < 1e-12);
     }
 }
+
+fn short_run() -> TimeDomainParams {
+    TimeDomainParams {
+        max_cycles: 6,
+        rel_tol: f64::MIN_POSITIVE,
+        ..TimeDomainParams::default()
+    }
+}
+
+#[test]
+fn t1s_allowed_without_short_junctions_change_nothing() {
+    let t = hex(5, 3.6, 0.0, 0);
+    let with = oscillate(&t, StrainMode::Shear, 1.0, &short_run()).unwrap();
+    let without = oscillate(
+        &t,
+        StrainMode::Shear,
+        1.0,
+        &TimeDomainParams {
+            t1: None,
+            ..short_run()
+        },
+    )
+    .unwrap();
+    assert!(with.t1_events.is_empty());
+    assert_eq!(with.blocks, without.blocks);
+}
+
+#[test]
+fn a_short_junction_during_the_protocol_undergoes_a_t1() {
+    // one junction of a fluid hexagonal tiling squeezed to half the T1
+    // threshold: the dynamics shrink it further and the protocol exchanges
+    // the neighbours at a stress sample, then carries on with finite stresses
+    let mut t = hex(5, 3.9, 0.0, 0);
+    let threshold = vertexrheo::t1::T1Params::default().threshold;
+    let j = t.topology.junctions()[0];
+    let (ra, rb) = (t.positions[j.a as usize], t.positions[j.b as usize]);
+    let o = t.pbox.image(j.shift);
+    let d = [rb[0] + o[0] - ra[0], rb[1] + o[1] - ra[1]];
+    let l = (d[0] * d[0] + d[1] * d[1]).sqrt();
+    let mid = [ra[0] + 0.5 * d[0], ra[1] + 0.5 * d[1]];
+    let h = 0.25 * threshold / l;
+    t.positions[j.a as usize] = [mid[0] - h * d[0], mid[1] - h * d[1]];
+    t.positions[j.b as usize] = [mid[0] + h * d[0] - o[0], mid[1] + h * d[1] - o[1]];
+    let r = oscillate(&t, StrainMode::Shear, 1.0, &short_run()).unwrap();
+    let done: Vec<_> = r.t1_events.iter().filter(|e| e.performed()).collect();
+    assert_eq!(done.len(), 1, "{:?}", r.t1_events);
+    let ev = done[0];
+    assert!(ev.old_length < threshold && ev.new_length > threshold);
+    // at a stress sample of the run
+    let every = r.schedule.dt * r.schedule.steps_per_sample as f64;
+    let n = ev.time / every;
+    assert!((n - n.round()).abs() < 1e-9 && n >= 1.0, "{}", ev.time);
+    assert!(ev.time <= r.cycles as f64 * r.schedule.dt * r.schedule.steps_per_cycle as f64);
+    let mut cells = ev.cells.to_vec();
+    cells.dedup();
+    assert_eq!(cells.len(), 4);
+    assert!(r
+        .blocks
+        .iter()
+        .all(|b| b.storage.is_finite() && b.loss.is_finite()));
+}

@@ -94,6 +94,29 @@ impl OscillatoryEngine {
     }
 
     /// Number of vertices.
+    /// Length of the shortest junction of the current state at strain `e`
+    /// (`sqrt(A0)`), without building the tissue: the T1 check of the
+    /// protocol.
+    pub fn shortest_junction(&self, e: f64) -> f64 {
+        let f = self.mode.gradient(e);
+        let mut min2 = f64::INFINITY;
+        for c in 0..self.offsets.len() - 1 {
+            let (lo, hi) = (self.offsets[c], self.offsets[c + 1]);
+            let corner = |k: usize| {
+                let qr = self.q_ref[lo + k];
+                let wk = self.w[self.vertex[lo + k] as usize];
+                [qr[0] + wk[0], qr[1] + wk[1]]
+            };
+            let m = hi - lo;
+            for k in 0..m {
+                let (a, b) = (corner(k), corner((k + 1) % m));
+                let d = mat_vec(&f, [b[0] - a[0], b[1] - a[1]]);
+                min2 = min2.min(d[0] * d[0] + d[1] * d[1]);
+            }
+        }
+        min2.sqrt()
+    }
+
     pub fn n_vertices(&self) -> usize {
         self.w.len()
     }

@@ -18,7 +18,8 @@
 use super::blocks::{BlockEstimate, BlockFourier};
 use super::engine::OscillatoryEngine;
 use super::{RheologyError, C64};
-use crate::geometry::StrainMode;
+use crate::geometry::{inverse, StrainMode};
+use crate::t1::{t1_sweep, T1Event, T1Params};
 use crate::tissue::Tissue;
 use serde::{Deserialize, Serialize};
 
@@ -46,6 +47,13 @@ pub struct TimeDomainParams {
     /// Largest number of cycles (default 3000); reaching it is reported as
     /// `converged = false`, never silently.
     pub max_cycles: usize,
+    /// T1 transitions during the protocol (the paper allows them; default
+    /// the FIRE rule, threshold `0.01 sqrt(A0)`), checked at every stress
+    /// sample; `None` keeps the topology fixed. A T1 is performed on the
+    /// current (strained) state, which then becomes the engine's new
+    /// reference at the same strain; without short junctions the run is
+    /// unchanged.
+    pub t1: Option<T1Params>,
 }
 
 impl Default for TimeDomainParams {
@@ -58,6 +66,7 @@ impl Default for TimeDomainParams {
             cycles_per_block: 3,
             rel_tol: 1e-6,
             max_cycles: 3000,
+            t1: Some(T1Params::default()),
         }
     }
 }
@@ -142,6 +151,9 @@ pub struct TimeDomainResult {
     pub reference_stress: f64,
     /// Every block's estimate.
     pub blocks: Vec<BlockEstimate>,
+    /// T1 transitions attempted during the run (time in `gamma/(K A0)`,
+    /// vertices, cells, outcome).
+    pub t1_events: Vec<T1Event>,
 }
 
 impl TimeDomainResult {
@@ -207,8 +219,14 @@ pub fn oscillate_observed(
             p.rel_tol
         )));
     }
+    if let Some(t1) = &p.t1 {
+        t1.validate().map_err(RheologyError::BadParameter)?;
+    }
     let sched = schedule(omega, p.dt, p.samples_per_cycle)?;
     let mut engine = OscillatoryEngine::new(t, mode);
+    // the engine's reference state (replaced after a T1)
+    let mut reference = t.clone();
+    let mut t1_events = Vec::new();
     // reference-state stress, subtracted from every sample (the transform
     // over whole cycles would also remove it; subtracting keeps the summed
     // signal at the size of the response, ~A e0)
@@ -231,11 +249,20 @@ pub fn oscillate_observed(
                 if !s.is_finite() {
                     return Err(RheologyError::NonFinite(cycles));
                 }
+                let time = (cycles * nc + k) as f64 * sched.dt;
                 on_sample(Sample {
-                    time: (cycles * nc + k) as f64 * sched.dt,
+                    time,
                     strain: e,
                     stress: s,
                 });
+                if let Some(t1) = &p.t1 {
+                    if let Some(next) =
+                        t1_on_current_state(&reference, &engine, mode, e, t1, time, &mut t1_events)
+                    {
+                        engine = OscillatoryEngine::new(&next, mode);
+                        reference = next;
+                    }
+                }
                 if let Some(b) = fourier.push(phase, e, s) {
                     if b.rel_change.is_some_and(|c| c <= p.rel_tol) {
                         converged = true;
@@ -258,5 +285,40 @@ pub fn oscillate_observed(
         last_change: last.rel_change,
         reference_stress,
         blocks: fourier.blocks().to_vec(),
+        t1_events,
     })
+}
+
+/// T1s due in the current state `F(e) (R + w)` of the engine. If one was
+/// performed, returns the new reference state `F(e)^{-1}` of the changed
+/// tissue (so that the engine continues at the same strain).
+fn t1_on_current_state(
+    reference: &Tissue,
+    engine: &OscillatoryEngine,
+    mode: StrainMode,
+    e: f64,
+    params: &T1Params,
+    time: f64,
+    log: &mut Vec<T1Event>,
+) -> Option<Tissue> {
+    // cheap test first, on the engine's own state
+    if engine.shortest_junction(e) >= params.threshold {
+        return None;
+    }
+    let w = engine.nonaffine();
+    let mut current = reference.clone();
+    for (r, d) in current.positions.iter_mut().zip(w) {
+        r[0] += d[0];
+        r[1] += d[1];
+    }
+    let f = mode.gradient(e);
+    current.deform(&f).ok()?;
+    let events = t1_sweep(&mut current, params);
+    let performed = events.iter().any(|ev| ev.performed());
+    log.extend(events.into_iter().map(|ev| T1Event { time, ..ev }));
+    if !performed {
+        return None;
+    }
+    current.deform(&inverse(&f)?).ok()?;
+    Some(current)
 }
