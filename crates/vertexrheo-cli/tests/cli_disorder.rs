@@ -116,3 +116,50 @@ fn bad_options_are_one_line_errors() {
         "nonexistent",
     );
 }
+
+#[test]
+fn several_frames_render_to_a_pvd_series() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut inputs = Vec::new();
+    for seed in ["1", "2"] {
+        let t = dir.path().join(format!("t{seed}.json"));
+        let (code, _, err) = run(&[
+            "tissue",
+            "disordered",
+            "--cells",
+            "30",
+            "--box",
+            "5.809475",
+            "--seed",
+            seed,
+            "--p0",
+            "3.7",
+            "-o",
+            t.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 0, "{err}");
+        inputs.push(t.to_str().unwrap().to_string());
+    }
+    let pvd = dir.path().join("series.pvd");
+    let mut args = vec!["render"];
+    args.extend(inputs.iter().map(|s| s.as_str()));
+    args.extend(["-o", pvd.to_str().unwrap()]);
+    let (code, _, err) = run(&args);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&pvd).unwrap();
+    assert!(
+        text.contains("series_0000.vtp") && text.contains("series_0001.vtp"),
+        "{text}"
+    );
+    for i in 0..2 {
+        let vtp = std::fs::read_to_string(dir.path().join(format!("series_{i:04}.vtp"))).unwrap();
+        assert!(vtp.contains("NumberOfPolys=\"30\""));
+    }
+    // several inputs need a series output
+    let svg = dir.path().join("two.svg");
+    let mut args = vec!["render"];
+    args.extend(inputs.iter().map(|s| s.as_str()));
+    args.extend(["-o", svg.to_str().unwrap()]);
+    assert_one_line_error(&args, "need a .pvd output");
+    assert!(!svg.exists());
+}
