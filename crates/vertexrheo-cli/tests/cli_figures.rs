@@ -4,21 +4,10 @@
 
 mod common;
 
-use common::bin;
-use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
-
-fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p
-}
+use common::{assert_same_files, bin, write};
 
 fn run_ok(args: &[&str]) -> String {
-    let out = bin().args(args).output().unwrap();
-    let err = String::from_utf8_lossy(&out.stderr).into_owned();
-    assert!(out.status.success(), "{args:?}: {err}");
-    err
+    common::run_ok(args, None)
 }
 
 const FIGURES: &str = r#"
@@ -222,27 +211,6 @@ kind = "moduli"
     )
 }
 
-/// Every non-hidden file below `root`, by relative path.
-fn files(root: &Path) -> BTreeMap<String, Vec<u8>> {
-    let mut out = BTreeMap::new();
-    let mut stack = vec![root.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for e in std::fs::read_dir(&d).unwrap().flatten() {
-            let p = e.path();
-            if e.file_name().to_string_lossy().starts_with('.') {
-                continue;
-            }
-            if p.is_dir() {
-                stack.push(p);
-            } else {
-                let rel = p.strip_prefix(root).unwrap().display().to_string();
-                out.insert(rel, std::fs::read(&p).unwrap());
-            }
-        }
-    }
-    out
-}
-
 #[test]
 fn collection_runs_its_studies_and_shares_tissues_through_the_cache() {
     let dir = tempfile::tempdir().unwrap();
@@ -281,11 +249,7 @@ fn collection_runs_its_studies_and_shares_tissues_through_the_cache() {
         alone.to_str().unwrap(),
         "-q",
     ]);
-    let (x, y) = (files(&res.join("second")), files(&alone.join("second")));
-    assert_eq!(x.keys().collect::<Vec<_>>(), y.keys().collect::<Vec<_>>());
-    for (k, v) in &x {
-        assert!(v == &y[k], "{k} differs between a cached and a fresh run");
-    }
+    assert_same_files(&res.join("second"), &alone.join("second"));
     // merging the collection merges each of its studies
     std::fs::remove_file(res.join("second/report.md")).unwrap();
     run_ok(&["merge", res.join("all").to_str().unwrap()]);
@@ -360,17 +324,6 @@ fn bad_collections_and_plot_options_are_one_line_errors() {
     }
 }
 
-fn run_ok_in(args: &[&str], threads: &str) -> String {
-    let out = bin()
-        .args(args)
-        .env("RAYON_NUM_THREADS", threads)
-        .output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&out.stderr).into_owned();
-    assert!(out.status.success(), "{args:?}: {err}");
-    err
-}
-
 #[test]
 fn identical_families_in_parallel_do_not_race_on_the_cache() {
     // regression: threads writing the same cache address shared one
@@ -387,7 +340,7 @@ fn identical_families_in_parallel_do_not_race_on_the_cache() {
     let s = write(dir.path(), "twins.toml", &text);
     for round in 0..3 {
         let res = dir.path().join(format!("r{round}"));
-        run_ok_in(
+        common::run_ok(
             &[
                 "run",
                 s.to_str().unwrap(),
@@ -395,7 +348,7 @@ fn identical_families_in_parallel_do_not_race_on_the_cache() {
                 res.to_str().unwrap(),
                 "-q",
             ],
-            "4",
+            Some("4"),
         );
         let report = std::fs::read_to_string(res.join("twins/report.md")).unwrap();
         assert!(!report.contains("Failed points"), "{report}");
@@ -480,11 +433,7 @@ fn collection_shards_merged_equal_one_run_and_merge_works_from_inside() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let (x, y) = (files(&one), files(&many));
-    assert_eq!(x.keys().collect::<Vec<_>>(), y.keys().collect::<Vec<_>>());
-    for (k, v) in &x {
-        assert!(v == &y[k], "{k} differs between one run and merged shards");
-    }
+    assert_same_files(&one, &many);
 }
 
 #[test]
