@@ -120,6 +120,12 @@ impl Cache {
         Some(v)
     }
 
+    /// Whether a tissue is cached (without reading it).
+    pub fn has_tissue(&self, key: &TissueKey, fam: &TissueFamily) -> bool {
+        let id = Self::tissue_address(key, fam);
+        self.store.path("tissues", &format!("{id}.json")).exists()
+    }
+
     /// Cache a tissue record (best-effort: a failed write is ignored).
     pub fn save_tissue(&self, key: &TissueKey, fam: &TissueFamily, record: &serde_json::Value) {
         let _ = self

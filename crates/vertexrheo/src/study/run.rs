@@ -89,7 +89,7 @@ pub fn run_study(
             let tid = tkey.id();
             let stored = match store.load::<serde_json::Value>("tissues", &tid)? {
                 Some(v) => {
-                    if cache.tissue(tkey, fam).is_none() {
+                    if !cache.has_tissue(tkey, fam) {
                         cache.save_tissue(tkey, fam, &v);
                     }
                     Some(v)
