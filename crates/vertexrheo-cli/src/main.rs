@@ -3,11 +3,14 @@
 //! Every command prints JSON (or CSV) to stdout or writes it atomically to
 //! `-o FILE`. Errors are one line on stderr with a non-zero exit status.
 
+mod args;
 mod cmd;
 mod output;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use vertexrheo::resources::MemoryBudget;
 
 /// Mechanics and linear rheology of epithelial tissues in the 2D vertex model.
 ///
@@ -15,8 +18,20 @@ use std::process::ExitCode;
 #[derive(Debug, Parser)]
 #[command(name = "vertexrheo", version, about, long_about = None)]
 struct Cli {
+    /// Memory limit for a request (e.g. 16G, 500M); requests estimated to
+    /// need more are refused before they start. Default: 80% of this
+    /// machine's physical memory.
+    #[arg(long, global = true, value_parser = vertexrheo::resources::parse_size)]
+    memory_limit: Option<u64>,
     #[command(subcommand)]
     command: Commands,
+}
+
+static BUDGET: std::sync::OnceLock<MemoryBudget> = std::sync::OnceLock::new();
+
+/// The memory budget of this invocation (`--memory-limit`, or the machine's).
+pub fn budget() -> &'static MemoryBudget {
+    BUDGET.get_or_init(|| MemoryBudget::machine().with_hint("raise it with --memory-limit"))
 }
 
 #[derive(Debug, Subcommand)]
@@ -51,8 +66,48 @@ enum Commands {
     Bench(cmd::bench::BenchArgs),
 }
 
+/// The command-line definition, with negative numbers accepted as option
+/// values everywhere (`--omega-min -1` reaches the option's own check, which
+/// names the option and the rule, instead of clap's "unexpected argument").
+fn command() -> clap::Command {
+    fn negatives(c: clap::Command) -> clap::Command {
+        c.allow_negative_numbers(true).mut_subcommands(negatives)
+    }
+    negatives(Cli::command())
+}
+
+/// One clean line for an error: the chain of causes joined by `: `, each
+/// cause left out when the text so far already contains it (an I/O error
+/// that its wrapper prints is not printed twice), newlines folded.
+fn one_line(e: &anyhow::Error) -> String {
+    let mut line = String::new();
+    for cause in e.chain() {
+        let text = cause.to_string().replace('\n', " ");
+        let text = text.trim();
+        if text.is_empty() || line.contains(text) {
+            continue;
+        }
+        if !line.is_empty() {
+            line.push_str(": ");
+        }
+        line.push_str(text);
+    }
+    line
+}
+
+/// Whether the error is a write to a closed pipe (`vertexrheo ... | head`).
+fn is_broken_pipe(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        c.downcast_ref::<std::io::Error>()
+            .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+    })
+}
+
 fn main() -> ExitCode {
-    let cli = match Cli::try_parse() {
+    let parsed = command()
+        .try_get_matches()
+        .and_then(|m| Cli::from_arg_matches(&m));
+    let cli = match parsed {
         Ok(c) => c,
         Err(e) => {
             use clap::error::ErrorKind;
@@ -71,7 +126,74 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    let result = match &cli.command {
+    if let Some(limit) = cli.memory_limit {
+        let b =
+            MemoryBudget::bytes(limit, "--memory-limit").with_hint("raise it with --memory-limit");
+        let _ = BUDGET.set(b);
+    }
+    let result = output::check_outputs(cli.command.inputs(), cli.command.outputs())
+        .and_then(|()| dispatch(&cli.command));
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        // a closed pipe ends the output quietly, as Unix tools do
+        Err(e) if is_broken_pipe(&e) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {}", one_line(&e));
+            ExitCode::FAILURE
+        }
+    }
+}
+
+impl Commands {
+    /// The files a command reads.
+    fn inputs(&self) -> Vec<&Path> {
+        match self {
+            Commands::Relax(a) => vec![a.input.as_path()],
+            Commands::Measure(a) => vec![a.input.as_path()],
+            Commands::Fit(a) => vec![a.input.as_path()],
+            Commands::Slopes(a) => vec![a.input.as_path()],
+            Commands::Render(a) => paths(&a.inputs),
+            Commands::Sweep(a) => paths(&a.inputs),
+            Commands::Spectrum(a) => paths(&a.inputs),
+            Commands::Run(_)
+            | Commands::Merge(_)
+            | Commands::Tissue(_)
+            | Commands::Theory(_)
+            | Commands::Bench(_) => Vec::new(),
+        }
+    }
+
+    /// The files a command writes (none of them may be an input).
+    fn outputs(&self) -> Vec<Option<&Path>> {
+        match self {
+            Commands::Relax(a) => vec![a.output.as_deref()],
+            Commands::Measure(a) => vec![a.output.as_deref()],
+            Commands::Fit(a) => vec![a.output.as_deref(), a.collapse.as_deref()],
+            Commands::Slopes(a) => vec![a.output.as_deref()],
+            Commands::Render(a) => vec![Some(a.output.as_path())],
+            Commands::Sweep(a) => vec![
+                a.output.as_deref(),
+                a.blocks.as_deref(),
+                a.members.as_deref(),
+            ],
+            Commands::Spectrum(a) => vec![a.output.as_deref()],
+            Commands::Theory(a) => vec![a.output.as_deref()],
+            Commands::Bench(a) => vec![a.output.as_deref()],
+            Commands::Tissue(cmd::tissue::TissueCommand::Hex(a)) => vec![a.output.as_deref()],
+            Commands::Tissue(cmd::tissue::TissueCommand::Disordered(a)) => {
+                vec![a.output.as_deref()]
+            }
+            Commands::Run(_) | Commands::Merge(_) => Vec::new(),
+        }
+    }
+}
+
+fn paths(v: &[PathBuf]) -> Vec<&Path> {
+    v.iter().map(PathBuf::as_path).collect()
+}
+
+fn dispatch(command: &Commands) -> anyhow::Result<()> {
+    match command {
         Commands::Run(a) => cmd::run::run(a),
         Commands::Merge(a) => cmd::run::merge(a),
         Commands::Tissue(c) => cmd::tissue::run(c),
@@ -84,12 +206,5 @@ fn main() -> ExitCode {
         Commands::Sweep(a) => cmd::sweep::run(a),
         Commands::Spectrum(a) => cmd::spectrum::run(a),
         Commands::Bench(a) => cmd::bench::run(a),
-    };
-    match result {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: {}", format!("{e:#}").replace('\n', " "));
-            ExitCode::FAILURE
-        }
     }
 }

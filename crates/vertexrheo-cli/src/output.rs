@@ -41,3 +41,47 @@ pub fn write_with(
     vertexrheo::io::write_atomic(path, &buf)
         .with_context(|| format!("cannot write {}", path.display()))
 }
+
+/// The path with its folder made canonical (the file itself need not
+/// exist), so `./a.json`, `a.json` and `dir/../a.json` compare equal.
+fn canonical(path: &Path) -> Option<std::path::PathBuf> {
+    if let Ok(p) = path.canonicalize() {
+        return Some(p);
+    }
+    let name = path.file_name()?;
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    Some(dir.canonicalize().ok()?.join(name))
+}
+
+/// Refuse, before anything runs, an output path that is one of the inputs
+/// or another output of the same command (compared as canonical paths).
+pub fn check_outputs<'a>(
+    inputs: impl IntoIterator<Item = &'a Path>,
+    outputs: impl IntoIterator<Item = Option<&'a Path>>,
+) -> anyhow::Result<()> {
+    let inputs: Vec<(&Path, Option<std::path::PathBuf>)> =
+        inputs.into_iter().map(|p| (p, canonical(p))).collect();
+    let mut seen: Vec<(&Path, std::path::PathBuf)> = Vec::new();
+    for out in outputs.into_iter().flatten() {
+        let Some(c) = canonical(out) else { continue };
+        if let Some((i, _)) = inputs.iter().find(|(_, ci)| ci.as_ref() == Some(&c)) {
+            anyhow::bail!(
+                "output {} is the input file {}: choose another output path",
+                out.display(),
+                i.display()
+            );
+        }
+        if let Some((o, _)) = seen.iter().find(|(_, co)| *co == c) {
+            anyhow::bail!(
+                "outputs {} and {} are the same file: choose distinct output paths",
+                o.display(),
+                out.display()
+            );
+        }
+        seen.push((out, c));
+    }
+    Ok(())
+}

@@ -18,6 +18,7 @@ pub mod measure;
 pub mod model;
 pub mod plot;
 pub mod render;
+pub mod resources;
 pub mod rheology;
 pub mod solvers;
 pub mod study;

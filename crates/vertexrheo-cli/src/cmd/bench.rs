@@ -16,7 +16,7 @@ use vertexrheo::tiling::{hexagonal, HexOptions};
 #[derive(Debug, Args)]
 pub struct BenchArgs {
     /// Cells per row of the hexagonal tiling (15: 240 cells, 51: 2652).
-    #[arg(long, default_value_t = 15)]
+    #[arg(long, default_value_t = 15, value_parser = crate::args::count)]
     pub nx: usize,
     /// Linear-response path.
     #[arg(long, value_enum, default_value_t = PathArg::Auto)]

@@ -5,6 +5,7 @@ use anyhow::Context;
 use clap::{Args, ValueEnum};
 use std::path::PathBuf;
 use vertexrheo::io::read_tissue;
+use vertexrheo::resources;
 use vertexrheo::study::compute::build_tissue;
 use vertexrheo::study::{TilingKind, TissueFamily, TissueKey};
 use vertexrheo::tissue::Tissue;
@@ -29,19 +30,19 @@ pub struct GenerateArgs {
     #[arg(long, value_enum, default_value_t = TilingArg::Disordered)]
     pub tiling: TilingArg,
     /// Target shape index of generated members.
-    #[arg(long, default_value_t = 3.8)]
+    #[arg(long, default_value_t = 3.8, value_parser = crate::args::positive)]
     pub p0: f64,
     /// Hex: cells per row.
-    #[arg(long, default_value_t = 15)]
+    #[arg(long, default_value_t = 15, value_parser = crate::args::count)]
     pub nx: usize,
     /// Hex: perturbation sigma (sqrt(A0)).
-    #[arg(long, default_value_t = 1.5e-4)]
+    #[arg(long, default_value_t = 1.5e-4, value_parser = crate::args::non_negative)]
     pub perturb: f64,
     /// Disordered: number of cells.
-    #[arg(long, default_value_t = 200)]
+    #[arg(long, default_value_t = 200, value_parser = crate::args::count)]
     pub cells: usize,
     /// Disordered: box side L (input units; A0 = L^2/N).
-    #[arg(long = "box", default_value_t = 15.0)]
+    #[arg(long = "box", default_value_t = 15.0, value_parser = crate::args::positive)]
     pub side: f64,
 }
 
@@ -68,11 +69,36 @@ pub fn parse_seeds(s: &str) -> anyhow::Result<Vec<u64>> {
         .collect()
 }
 
-/// The members: `(label, tissue)`.
-pub fn members(inputs: &[PathBuf], g: &GenerateArgs) -> anyhow::Result<Vec<(String, Tissue)>> {
+impl GenerateArgs {
+    /// Cells of one generated member.
+    pub fn cells(&self) -> u64 {
+        match self.tiling {
+            TilingArg::Hex => resources::hex_cells(self.nx),
+            TilingArg::Disordered => self.cells as u64,
+        }
+    }
+}
+
+/// The members: `(label, tissue)`. What they need in memory is checked
+/// against the budget first: `per_member(dofs, members)` estimates the
+/// analysis of members with `dofs` degrees of freedom. Generated members
+/// are checked before they are built, files once they are read.
+pub fn members(
+    inputs: &[PathBuf],
+    g: &GenerateArgs,
+    per_member: impl Fn(u64, u64) -> resources::Estimate,
+) -> anyhow::Result<Vec<(String, Tissue)>> {
     match &g.seeds {
         Some(s) => {
             anyhow::ensure!(inputs.is_empty(), "give tissue files or --seeds, not both");
+            let seeds = parse_seeds(s)?;
+            let what = match g.tiling {
+                TilingArg::Hex => "a hexagonal tiling",
+                TilingArg::Disordered => "a disordered tiling",
+            };
+            crate::budget().check(&resources::tissue(g.cells(), what))?;
+            let dofs = resources::dofs_of_cells(g.cells());
+            crate::budget().check(&per_member(dofs, seeds.len() as u64))?;
             let fam = TissueFamily {
                 name: "cli".into(),
                 kind: match g.tiling {
@@ -91,7 +117,7 @@ pub fn members(inputs: &[PathBuf], g: &GenerateArgs) -> anyhow::Result<Vec<(Stri
                 relax: Some(true),
                 gamma: None,
             };
-            parse_seeds(s)?
+            seeds
                 .into_iter()
                 .map(|seed| {
                     let key = TissueKey {
@@ -108,10 +134,13 @@ pub fn members(inputs: &[PathBuf], g: &GenerateArgs) -> anyhow::Result<Vec<(Stri
         }
         None => {
             anyhow::ensure!(!inputs.is_empty(), "no tissue file given (or use --seeds)");
-            inputs
+            let members = inputs
                 .iter()
                 .map(|p| Ok((p.display().to_string(), read_tissue(p)?.0)))
-                .collect()
+                .collect::<anyhow::Result<Vec<_>>>()?;
+            let dofs = members.iter().map(|(_, t)| 2 * t.n_vertices() as u64).max();
+            crate::budget().check(&per_member(dofs.unwrap_or(0), members.len() as u64))?;
+            Ok(members)
         }
     }
 }

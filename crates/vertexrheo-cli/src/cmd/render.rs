@@ -19,10 +19,10 @@ pub struct RenderArgs {
     #[arg(short, long)]
     pub output: PathBuf,
     /// Pixels per sqrt(A0) (SVG and PNG).
-    #[arg(long, default_value_t = 40.0)]
+    #[arg(long, default_value_t = 40.0, value_parser = crate::args::positive)]
     pub scale: f64,
     /// Junction line width in sqrt(A0) (SVG and PNG).
-    #[arg(long, default_value_t = 0.04)]
+    #[arg(long, default_value_t = 0.04, value_parser = crate::args::positive)]
     pub line_width: f64,
 }
 

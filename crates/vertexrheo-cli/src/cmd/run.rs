@@ -122,6 +122,11 @@ pub fn run(a: &RunArgs) -> anyhow::Result<()> {
 /// Run one (non-collection) study; returns its summary and wall time.
 fn run_one(a: &RunArgs, study: &Study, text: &str) -> anyhow::Result<(RunSummary, f64)> {
     let shard = a.shard.unwrap_or(Shard::ALL);
+    // refuse what cannot fit before the results folder is made
+    crate::budget().check(&vertexrheo::study::size::estimate(
+        study,
+        rayon::current_num_threads(),
+    ))?;
     let bar = if a.quiet || !std::io::stderr().is_terminal() {
         ProgressBar::hidden()
     } else {

@@ -25,7 +25,7 @@ pub struct SpectrumArgs {
     #[arg(long, value_enum, default_value_t = ModeArg::Shear)]
     pub mode: ModeArg,
     /// Zero-mode tolerance relative to the largest eigenvalue.
-    #[arg(long, default_value_t = 1e-8)]
+    #[arg(long, default_value_t = 1e-8, value_parser = crate::args::positive)]
     pub zero_tolerance: f64,
     /// Output JSON (stdout if absent).
     #[arg(short, long)]
@@ -34,7 +34,9 @@ pub struct SpectrumArgs {
 
 /// Compute and write the spectrum.
 pub fn run(a: &SpectrumArgs) -> anyhow::Result<()> {
-    let members = members(&a.inputs, &a.generate)?;
+    let members = members(&a.inputs, &a.generate, |dofs, _| {
+        vertexrheo::resources::dense_spectrum(dofs)
+    })?;
     let opts = SpectrumOptions {
         zero_tolerance: a.zero_tolerance,
         ..SpectrumOptions::default()

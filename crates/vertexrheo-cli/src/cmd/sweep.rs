@@ -25,6 +25,7 @@ use std::fmt::Write as _;
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use vertexrheo::geometry::StrainMode;
+use vertexrheo::resources;
 use vertexrheo::rheology::{
     log_frequencies, oscillate, require_force_free, sweep_linear, sweep_linear_discrete,
     LinearMethod, LinearOptions, Spectrum, SpectrumOptions, TimeDomainParams, FORCE_TOLERANCE,
@@ -107,21 +108,21 @@ pub struct SweepArgs {
     #[arg(long, value_enum, default_value_t = MethodArg::Linear)]
     pub method: MethodArg,
     /// Lowest frequency (K A0 / gamma).
-    #[arg(long)]
+    #[arg(long, value_parser = crate::args::positive)]
     pub omega_min: f64,
     /// Highest frequency (K A0 / gamma).
-    #[arg(long)]
+    #[arg(long, value_parser = crate::args::positive)]
     pub omega_max: f64,
     /// Number of log-spaced frequencies.
-    #[arg(long, default_value_t = 25)]
+    #[arg(long, default_value_t = 25, value_parser = crate::args::count)]
     pub points: usize,
     /// Strain amplitude e0 of the time-domain protocol.
-    #[arg(long, default_value_t = 1e-7)]
+    #[arg(long, default_value_t = 1e-7, value_parser = crate::args::positive)]
     pub amplitude: f64,
     /// Largest time step (gamma/(K A0)); default the paper's 0.00866, or
     /// 0.000866 above omega = 29.02. Rounded down per frequency so that a
     /// period is a multiple of 25 steps.
-    #[arg(long)]
+    #[arg(long, value_parser = crate::args::positive)]
     pub dt: Option<f64>,
     /// Linear method: the exact steady state of the discrete time-stepping
     /// scheme (with the time-domain protocol's step) instead of continuous time.
@@ -132,10 +133,10 @@ pub struct SweepArgs {
     pub path: PathArg,
     /// Steady-state tolerance of the time-domain protocol (relative change
     /// of G* between successive 3-cycle blocks).
-    #[arg(long, default_value_t = 1e-6)]
+    #[arg(long, default_value_t = 1e-6, value_parser = crate::args::positive)]
     pub tol: f64,
     /// Largest number of cycles per frequency of the time-domain protocol.
-    #[arg(long, default_value_t = 3000)]
+    #[arg(long, default_value_t = 3000, value_parser = crate::args::count)]
     pub max_cycles: usize,
     /// Write every block estimate of the time-domain protocol to this CSV.
     #[arg(long)]
@@ -151,7 +152,15 @@ fn opt(x: Option<f64>) -> String {
 
 /// Run a sweep: one tissue, or an ensemble.
 pub fn run(a: &SweepArgs) -> anyhow::Result<()> {
-    let members = members(&a.inputs, &a.generate)?;
+    let method = match a.method {
+        MethodArg::Linear => a.path.into(),
+        // the engine holds a few arrays per vertex, as the Krylov path
+        MethodArg::Time => LinearMethod::Krylov,
+    };
+    let threads = rayon::current_num_threads() as u64;
+    let members = members(&a.inputs, &a.generate, |dofs, n| {
+        resources::linear_sweep(method, dofs, a.points as u64, n, threads)
+    })?;
     if members.len() == 1 && a.generate.seeds.is_none() {
         let (csv, blocks, _) = sweep_one(&members[0].1, a)?;
         if let (Some(p), Some(b)) = (&a.blocks, blocks) {

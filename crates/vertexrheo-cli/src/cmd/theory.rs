@@ -12,20 +12,20 @@ use vertexrheo::theory::theory_report;
 #[command(allow_negative_numbers = true)]
 pub struct TheoryArgs {
     /// Target shape index p0.
-    #[arg(long)]
+    #[arg(long, value_parser = crate::args::positive)]
     pub p0: f64,
     /// Pre-deformation uniaxial:A, biaxial:A or pure-shear:A; p_c and the
     /// affine shear modulus are then those of the pre-deformed tiling.
     #[arg(long, value_parser = Predeformation::parse)]
     pub predeform: Option<Predeformation>,
     /// Perimeter modulus Gamma in K A0 (default 1/(2 sqrt 3)).
-    #[arg(long)]
+    #[arg(long, value_parser = crate::args::positive)]
     pub gamma: Option<f64>,
     /// Area modulus K (default 1).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, value_parser = crate::args::positive)]
     pub k: f64,
     /// Preferred area A0 (default 1).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, value_parser = crate::args::positive)]
     pub a0: f64,
     /// Output file (JSON to stdout if absent).
     #[arg(short, long)]

@@ -7,6 +7,7 @@ use std::path::PathBuf;
 use vertexrheo::geometry::Predeformation;
 use vertexrheo::io::{tissue_to_json, Provenance};
 use vertexrheo::model::ModelParams;
+use vertexrheo::resources;
 use vertexrheo::solvers::{fire, FireParams};
 use vertexrheo::t1::T1Params;
 use vertexrheo::tiling::{disordered, hexagonal, DisorderedOptions, HexOptions};
@@ -59,6 +60,7 @@ pub struct DisorderedArgs {
 }
 
 fn run_disordered(a: &DisorderedArgs) -> anyhow::Result<()> {
+    crate::budget().check(&resources::tissue(a.cells as u64, "a disordered tiling"))?;
     let mut model = ModelParams::default().with_p0(a.p0);
     if let Some(g) = a.gamma {
         model.gamma = g;
@@ -135,6 +137,10 @@ pub fn run(c: &TissueCommand) -> anyhow::Result<()> {
     match c {
         TissueCommand::Disordered(a) => run_disordered(a),
         TissueCommand::Hex(a) => {
+            crate::budget().check(&resources::tissue(
+                resources::hex_cells(a.nx),
+                "a hexagonal tiling",
+            ))?;
             let mut model = ModelParams::default().with_p0(a.p0);
             if let Some(g) = a.gamma {
                 model.gamma = g;

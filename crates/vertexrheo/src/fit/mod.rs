@@ -21,6 +21,7 @@
 //! * [`collapse`]: rescaled moduli of the paper's collapse figures.
 //! * [`slopes`]: local exponents `d ln G / d ln omega`.
 
+pub mod choice;
 pub mod collapse;
 pub mod csv;
 mod guess;
@@ -30,6 +31,7 @@ mod result;
 pub mod select;
 pub mod slopes;
 
+pub use choice::{FitChoice, ParseFitChoiceError};
 pub use collapse::{collapse, write_collapse_csv, CollapseElement, CollapseOptions, CollapsePoint};
 pub use csv::{parse_moduli_csv, read_moduli_csv, CsvError, CsvProblem, ModuliData};
 pub use models::{

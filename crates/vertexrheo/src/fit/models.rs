@@ -243,6 +243,18 @@ impl FromStr for ModelSpec {
     }
 }
 
+impl fmt::Display for ModelSpec {
+    /// The canonical name, which parses back to the same request.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            ModelSpec::Fixed(m) => write!(f, "{m}"),
+            ModelSpec::MaxwellAuto { spring: true } => write!(f, "maxwell:auto"),
+            ModelSpec::MaxwellAuto { spring: false } => write!(f, "maxwell-fluid:auto"),
+            ModelSpec::Auto => write!(f, "auto"),
+        }
+    }
+}
+
 impl fmt::Display for Model {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {

@@ -2,7 +2,7 @@
 
 use super::points::{PointKey, TissueKey};
 use super::schema::{Analysis, Method, Study, TilingKind, TissueFamily};
-use crate::fit::{fit, FitResult, ModelSpec, ModuliData};
+use crate::fit::{fit, FitChoice, FitResult, ModuliData};
 use crate::geometry::{Predeformation, StrainMode};
 use crate::io::{tissue_from_json, tissue_to_json, Provenance};
 use crate::model::ModelParams;
@@ -47,16 +47,16 @@ impl FitSummary {
     }
 }
 
-/// Fit `model` (`spring`, `none`, or any `fit --model` name) to moduli.
+/// Fit `model` to moduli (`None` for [`FitChoice::None`]).
 pub fn fit_moduli(
-    model: &str,
+    model: &FitChoice,
     omega: &[f64],
     storage: &[f64],
     loss: &[f64],
 ) -> Result<Option<FitSummary>, String> {
-    match model {
-        "none" => Ok(None),
-        "spring" => {
+    match *model {
+        FitChoice::None => Ok(None),
+        FitChoice::Spring => {
             let n = storage.len().max(1) as f64;
             let mean = storage.iter().sum::<f64>() / n;
             let sd = (storage.iter().map(|s| (s - mean).powi(2)).sum::<f64>() / n).sqrt();
@@ -69,8 +69,7 @@ pub fn fit_moduli(
                     / mean.abs().max(f64::MIN_POSITIVE)),
             }))
         }
-        name => {
-            let spec: ModelSpec = name.parse().map_err(|e| format!("{e}"))?;
+        FitChoice::Model(spec) => {
             let data = ModuliData {
                 omega: omega.to_vec(),
                 storage: storage.to_vec(),
@@ -274,7 +273,7 @@ pub fn compute_point(study: &Study, key: &PointKey, t: &Tissue) -> Result<PointR
     let phase = spectrum.as_ref().map(|s| s.phase);
     let model = match phase {
         Some(Phase::Fluid) => a.fit_fluid.get(key.mode),
-        Some(Phase::Unstable) => "none",
+        Some(Phase::Unstable) => &FitChoice::None,
         _ => a.fit_solid.get(key.mode),
     };
     let (fit, fit_error) = match fit_moduli(model, &omegas, &storage, &loss) {

@@ -61,7 +61,7 @@ pub fn fit_ensembles<'a>(study: &Study, pts: &'a [PointResult]) -> Vec<EnsembleF
             let l = e.loss();
             let model = match e.phase {
                 Some(Phase::Fluid) => study.analysis.fit_fluid.get(e.mode),
-                Some(Phase::Unstable) => "none",
+                Some(Phase::Unstable) => &crate::fit::FitChoice::None,
                 _ => study.analysis.fit_solid.get(e.mode),
             };
             let (fit, fit_error) = match fit_moduli(model, e.omega(), &s.mean, &l.mean) {

@@ -15,6 +15,7 @@ pub mod points;
 pub mod report;
 pub mod run;
 pub mod schema;
+pub mod size;
 pub mod store;
 
 pub use points::{PointKey, Shard, TissueKey};

@@ -32,6 +32,7 @@
 //! ```
 //! Unknown keys and bad values are rejected with line and column.
 
+use crate::fit::{FitChoice, Model, ModelSpec};
 use crate::geometry::{Predeformation, StrainMode};
 use serde::{Deserialize, Serialize};
 
@@ -74,7 +75,8 @@ pub struct FrequencyGrid {
     /// Highest frequency (default 1e3).
     #[serde(deserialize_with = "positive")]
     pub max: f64,
-    /// Number of points (default 40).
+    /// Number of points (default 40, at least 1).
+    #[serde(deserialize_with = "at_least_one")]
     pub points: usize,
 }
 
@@ -137,6 +139,51 @@ fn positive_opt<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<f64>, D
     }
 }
 
+/// Deserialize a count of at least one.
+fn at_least_one<'de, D: serde::Deserializer<'de>>(d: D) -> Result<usize, D::Error> {
+    let n = usize::deserialize(d)?;
+    if n == 0 {
+        return Err(serde::de::Error::custom("0 must be >= 1"));
+    }
+    Ok(n)
+}
+
+/// Deserialize an optional whole number of at least `min`.
+fn min_opt<'de, D: serde::Deserializer<'de>>(
+    d: D,
+    min: usize,
+    what: &str,
+) -> Result<Option<usize>, D::Error> {
+    let v: Option<usize> = Option::deserialize(d)?;
+    match v {
+        Some(n) if n < min => Err(serde::de::Error::custom(format!(
+            "{n} is too small: {what} must be >= {min}"
+        ))),
+        _ => Ok(v),
+    }
+}
+
+/// Hex cells per row: a periodic hexagonal tiling needs at least 2.
+fn nx_opt<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<usize>, D::Error> {
+    min_opt(d, 2, "nx")
+}
+
+/// Disordered cells: a periodic Voronoi tiling needs at least 3.
+fn cells_opt<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<usize>, D::Error> {
+    min_opt(d, 3, "cells")
+}
+
+/// Deserialize an optional finite number `>= 0`.
+fn non_negative_opt<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+    let v: Option<f64> = Option::deserialize(d)?;
+    match v {
+        Some(x) if !(x.is_finite() && x >= 0.0) => Err(serde::de::Error::custom(format!(
+            "{x} must be finite and >= 0"
+        ))),
+        _ => Ok(v),
+    }
+}
+
 /// Deserialize an optional number of cycles (at least two blocks of 3).
 fn cycles_opt<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<usize>, D::Error> {
     let v: Option<usize> = Option::deserialize(d)?;
@@ -185,23 +232,23 @@ pub struct TissueFamily {
     /// Pre-deformations (`uniaxial:A`, `biaxial:A`, `pure-shear:A`); none if empty.
     #[serde(default, deserialize_with = "predeform_list")]
     pub predeform: Vec<String>,
-    /// Hex: cells per row (default 15).
-    #[serde(default)]
+    /// Hex: cells per row (default 15, at least 2).
+    #[serde(default, deserialize_with = "nx_opt")]
     pub nx: Option<usize>,
     /// Hex: standard deviation of the vertex perturbation (default 0).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "non_negative_opt")]
     pub perturb: Option<f64>,
     /// Hex: rescale to zero residual pressure (default false).
     #[serde(default)]
     pub stress_free: bool,
-    /// Disordered: number of cells (default 200).
-    #[serde(default)]
+    /// Disordered: number of cells (default 200, at least 3).
+    #[serde(default, deserialize_with = "cells_opt")]
     pub cells: Option<usize>,
     /// Disordered: box side in input units (default 15).
     #[serde(default, rename = "box", deserialize_with = "positive_opt")]
     pub side: Option<f64>,
     /// Disordered: RSA exclusion distance (default 0.5 L/sqrt(N)).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "non_negative_opt")]
     pub exclusion: Option<f64>,
     /// Relax with FIRE before probing (default: true for disordered and
     /// perturbed tilings, false for exact hexagonal ones).
@@ -243,31 +290,31 @@ impl Default for Analysis {
             modes: vec![StrainMode::Shear, StrainMode::Bulk],
             method: Method::Linear,
             fit_solid: ModeModels {
-                shear: "sls".into(),
-                bulk: "spring".into(),
+                shear: FitChoice::Model(ModelSpec::Fixed(Model::Sls)),
+                bulk: FitChoice::Spring,
             },
             fit_fluid: ModeModels {
-                shear: "burgers".into(),
-                bulk: "sls".into(),
+                shear: FitChoice::Model(ModelSpec::Fixed(Model::Burgers)),
+                bulk: FitChoice::Model(ModelSpec::Fixed(Model::Sls)),
             },
         }
     }
 }
 
-/// A model name per strain mode: any `fit --model` name, `spring` (a
-/// frequency-independent modulus) or `none`.
+/// A model per strain mode: any `fit --model` name, `spring` (a
+/// frequency-independent modulus) or `none`, parsed when the file is read.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ModeModels {
     /// For shear.
-    pub shear: String,
+    pub shear: FitChoice,
     /// For bulk.
-    pub bulk: String,
+    pub bulk: FitChoice,
 }
 
 impl ModeModels {
     /// The model for `mode`.
-    pub fn get(&self, mode: StrainMode) -> &str {
+    pub fn get(&self, mode: StrainMode) -> &FitChoice {
         match mode {
             StrainMode::Shear => &self.shear,
             StrainMode::Bulk => &self.bulk,

@@ -56,6 +56,9 @@ impl Default for HexOptions {
     }
 }
 
+/// Most cells of a tiling: two vertices per cell must fit `u32` indices.
+pub const MAX_CELLS: u64 = (u32::MAX / 2) as u64;
+
 /// Number of rows used for `nx` cells per row.
 pub fn rows_for(nx: usize) -> usize {
     if nx % 2 == 1 {
@@ -81,6 +84,14 @@ pub fn hexagonal(opts: &HexOptions) -> Result<Tissue, TilingError> {
         )));
     }
     let nx = opts.nx;
+    // vertex indices are u32: refuse before allocating (the memory budget
+    // of `crate::resources` is checked by the front ends before this)
+    if crate::resources::hex_cells(nx) > MAX_CELLS {
+        return Err(TilingError::BadOption(format!(
+            "Nx = {nx} gives {} cells, more than the {MAX_CELLS} a tissue can index",
+            crate::resources::hex_cells(nx)
+        )));
+    }
     let ny = rows_for(nx);
     let s = (2.0 * opts.model.a0 / (3.0 * 3f64.sqrt())).sqrt();
     let w = 3f64.sqrt() * s;

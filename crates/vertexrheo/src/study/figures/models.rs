@@ -41,7 +41,8 @@ pub(super) fn fits(input: &FigureInput, spec: &PlotSpec) -> Result<Option<Built>
         for m in &models {
             // a model that cannot be fitted (e.g. too few frequencies for
             // its parameters) is a note, not the end of the merge
-            let fit = match fit_moduli(m, &omega, &ens.storage, &ens.loss) {
+            let choice: crate::fit::FitChoice = m.parse().map_err(|e| format!("{e}"))?;
+            let fit = match fit_moduli(&choice, &omega, &ens.storage, &ens.loss) {
                 Ok(Some(f)) => f,
                 Ok(None) => continue,
                 Err(e) => {
