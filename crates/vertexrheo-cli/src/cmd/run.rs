@@ -1,5 +1,6 @@
-//! `vertexrheo run [study.toml] [--shard K/N]`: run a study; without a file,
-//! the built-in quick-start study. `vertexrheo merge results/<study>`.
+//! `vertexrheo run [study.toml] [--shard K/N] [--fresh]`: run a study;
+//! without a file, the built-in quick-start study. `vertexrheo merge
+//! results/<study>`.
 
 use anyhow::Context;
 use clap::Args;
@@ -7,8 +8,8 @@ use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use vertexrheo::study::{
-    collection, merge_study, run_study, PointKey, RunSummary, Shard, Store, Study, StudyObserver,
-    TissueKey,
+    check_results, clear_stale_results, collection, merge_study, run_study, PointKey, RunSummary,
+    Shard, Store, Study, StudyObserver, TissueKey,
 };
 
 /// Options of `run`.
@@ -28,6 +29,13 @@ pub struct RunArgs {
     /// Log every finished tissue and point to stderr.
     #[arg(long, short)]
     pub verbose: bool,
+    /// First remove the study's stored tissues and points that were
+    /// computed from another definition (or are no longer part of it) and
+    /// its merged outputs, then run (for a collection: of each of its
+    /// studies). Without it, a run stops at such a result before writing
+    /// anything. The shared cache is kept.
+    #[arg(long)]
+    pub fresh: bool,
 }
 
 /// Options of `merge`.
@@ -75,6 +83,7 @@ pub fn run(a: &RunArgs) -> anyhow::Result<()> {
     };
     let study = Study::from_toml(&text, &origin)?;
     if study.include.is_empty() {
+        fresh(a, &study)?;
         let (summary, _) = run_one(a, &study, &text)?;
         if summary.failed > 0 {
             anyhow::bail!(
@@ -93,6 +102,14 @@ pub fn run(a: &RunArgs) -> anyhow::Result<()> {
         .map(PathBuf::from)
         .unwrap_or_default();
     let members = collection::members(&study, &base)?;
+    // every member is checked before any is run, so a collection with one
+    // edited study writes nothing
+    for m in &members {
+        fresh(a, &m.study)?;
+    }
+    for m in &members {
+        check_results(&m.study, &a.results)?;
+    }
     let mut failed = 0;
     let mut total = 0.0;
     for m in &members {
@@ -115,6 +132,21 @@ pub fn run(a: &RunArgs) -> anyhow::Result<()> {
             "{failed} points failed in {} (recorded; listed in each study's report.md)",
             study.name
         );
+    }
+    Ok(())
+}
+
+/// With `--fresh`: remove what of the study's stored results does not
+/// match it, and its merged outputs.
+fn fresh(a: &RunArgs, study: &Study) -> anyhow::Result<()> {
+    if a.fresh {
+        let removed = clear_stale_results(study, &a.results)?;
+        if !a.quiet && removed > 0 {
+            eprintln!(
+                "{}: --fresh removed {removed} stored tissue and point files that do not match the study",
+                study.name
+            );
+        }
     }
     Ok(())
 }

@@ -3,7 +3,7 @@
 mod atomic;
 pub mod tissue_file;
 
-pub use atomic::write_atomic;
+pub use atomic::{is_temporary_name, remove_stale_temporaries, write_atomic, STALE_TEMPORARY_AGE};
 pub use tissue_file::{
     read_tissue, tissue_from_json, tissue_to_json, write_tissue, Provenance, TissueFile,
 };

@@ -115,6 +115,13 @@ pub struct PointResult {
     /// leaves it out of the ensembles and lists it in the report.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub failure: Option<String>,
+    /// What the point was computed from (see [`super::definition`]);
+    /// absent in files written before definitions were stored.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub definition: Option<serde_json::Value>,
+    /// The digest of `definition`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub digest: Option<String>,
 }
 
 impl PointResult {
@@ -134,7 +141,23 @@ impl PointResult {
             fit_error: None,
             dos: None,
             failure: Some(message),
+            definition: None,
+            digest: None,
         }
+    }
+
+    /// The stored definition and digest.
+    pub fn stamp(&self) -> super::definition::Stamp {
+        super::definition::Stamp {
+            definition: self.definition.clone(),
+            digest: self.digest.clone(),
+        }
+    }
+
+    /// Record the definition the point was computed from.
+    pub fn set_stamp(&mut self, def: &super::definition::Definition) {
+        self.definition = Some(def.value.clone());
+        self.digest = Some(def.digest.clone());
     }
 }
 
@@ -299,6 +322,8 @@ pub fn compute_point(study: &Study, key: &PointKey, t: &Tissue) -> Result<PointR
         fit_error,
         dos,
         failure: None,
+        definition: None,
+        digest: None,
     })
 }
 

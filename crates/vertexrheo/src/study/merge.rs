@@ -3,11 +3,13 @@
 //! merge of shards equals a single run byte for byte.
 
 use super::compute::{fit_moduli, FitSummary, PointResult};
+use super::definition::{point_definition, read_tissue_stamp, tissue_definition};
 use super::ensemble::{ensembles, phase_name, Ensemble};
-use super::points::points;
+use super::points::{tissues, PointKey};
 use super::schema::Study;
 use super::store::Store;
 use super::StudyRunError;
+use super::{CheckedBy, DefinitionError, Item};
 use crate::rheology::Phase;
 use std::collections::BTreeSet;
 use std::fmt::Write;
@@ -31,21 +33,51 @@ pub struct EnsembleFit<'a> {
     pub fit_error: Option<String>,
 }
 
-/// Load every point of the study; error if any is missing.
+/// Check the definitions of the study's stored tissues (an absent tissue is
+/// no error: a point whose tissue could not be built is a recorded failure).
+pub fn check_tissues(study: &Study, store: &Store) -> Result<(), StudyRunError> {
+    for (k, fam) in tissues(study) {
+        let id = k.id();
+        if let Some(stamp) = read_tissue_stamp(store, &id)? {
+            tissue_definition(&k, fam).check(&stamp).map_err(|m| {
+                DefinitionError::boxed(store, Item::Tissue, &id, m, CheckedBy::Merge)
+            })?;
+        }
+    }
+    Ok(())
+}
+
+/// Load every point of the study; error if any is missing or was computed
+/// from another definition than the study asks.
 pub fn load_points(study: &Study, store: &Store) -> Result<Vec<PointResult>, StudyRunError> {
-    let keys = points(study);
-    let mut out = Vec::with_capacity(keys.len());
+    let mut out = Vec::new();
     let mut missing = Vec::new();
-    for k in &keys {
-        match store.load::<PointResult>("points", &k.id())? {
-            Some(p) => out.push(p),
-            None => missing.push(k.id()),
+    let mut total = 0;
+    for (t, fam) in tissues(study) {
+        for &mode in &study.analysis.modes {
+            let k = PointKey {
+                tissue: t.clone(),
+                mode,
+            };
+            total += 1;
+            let id = k.id();
+            match store.load::<PointResult>("points", &id)? {
+                Some(p) => {
+                    point_definition(study, &k, fam)
+                        .check(&p.stamp())
+                        .map_err(|m| {
+                            DefinitionError::boxed(store, Item::Point, &id, m, CheckedBy::Merge)
+                        })?;
+                    out.push(p)
+                }
+                None => missing.push(id),
+            }
         }
     }
     if !missing.is_empty() {
         return Err(StudyRunError::Incomplete {
             missing: missing.len(),
-            total: keys.len(),
+            total,
             first: missing[0].clone(),
         });
     }

@@ -8,6 +8,7 @@
 pub mod cache;
 pub mod collection;
 pub mod compute;
+pub mod definition;
 pub mod ensemble;
 pub mod figures;
 pub mod merge;
@@ -17,8 +18,9 @@ pub mod run;
 pub mod schema;
 pub mod store;
 
+pub use definition::{Definition, Mismatch};
 pub use points::{PointKey, Shard, TissueKey};
-pub use run::{run_study, RunSummary, StudyObserver};
+pub use run::{check_results, clear_stale_results, run_study, RunSummary, StudyObserver};
 pub use schema::{
     Analysis, FrequencyGrid, Method, PlotKind, PlotSpec, Study, StudyError, TilingKind,
     TissueFamily,
@@ -58,14 +60,112 @@ pub enum StudyRunError {
     /// A figure.
     #[error("{0}")]
     Figure(String),
+    /// A stored tissue or point was computed from another definition than
+    /// the study asks.
+    #[error(transparent)]
+    Definition(#[from] Box<DefinitionError>),
+}
+
+/// Which kind of stored result.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Item {
+    /// A tissue file (`tissues/`).
+    Tissue,
+    /// A point file (`points/`).
+    Point,
+}
+
+/// Which check found a mismatch.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CheckedBy {
+    /// A run, against the study it was given.
+    Run,
+    /// A merge, against the folder's `study.toml`.
+    Merge,
+}
+
+/// A stored result whose definition is not the one asked for (see
+/// [`definition`]): one line naming the folder, the item and the first
+/// differing field with its stored and asked values.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{dir}: {} {id} {}", item_name(.item), mismatch_text(.mismatch, .by))]
+pub struct DefinitionError {
+    /// The study's results folder.
+    pub dir: String,
+    /// Tissue or point.
+    pub item: Item,
+    /// Its id (file stem).
+    pub id: String,
+    /// How it differs.
+    pub mismatch: Mismatch,
+    /// Run or merge.
+    pub by: CheckedBy,
+}
+
+fn item_name(i: &Item) -> &'static str {
+    match i {
+        Item::Tissue => "tissue",
+        Item::Point => "point",
+    }
+}
+
+fn mismatch_text(m: &Mismatch, by: &CheckedBy) -> String {
+    let by = *by;
+    let advice = match by {
+        CheckedBy::Run => "rerun with --fresh to recompute, or use another --results folder",
+        CheckedBy::Merge => "rerun the study's shards with --fresh",
+    };
+    match (m, by) {
+        (Mismatch::Field(d), CheckedBy::Run) => format!(
+            "was computed with {} = {}, the study now asks {}; {advice}",
+            d.path, d.stored, d.asked
+        ),
+        (Mismatch::Field(d), CheckedBy::Merge) => format!(
+            "was computed with {} = {}, but study.toml asks {}; results of different versions of a study are not merged ({advice})",
+            d.path, d.stored, d.asked
+        ),
+        (Mismatch::Missing, _) => format!(
+            "predates definition checks (its file stores no definition, so what it was computed from is unknown); {advice}"
+        ),
+        (Mismatch::Digest, _) => {
+            format!("stores a digest that does not match its stored definition; {advice}")
+        }
+    }
+}
+
+impl DefinitionError {
+    /// The boxed error of a run or merge.
+    pub fn boxed(
+        store: &Store,
+        item: Item,
+        id: &str,
+        mismatch: Mismatch,
+        by: CheckedBy,
+    ) -> StudyRunError {
+        StudyRunError::Definition(Box::new(DefinitionError {
+            dir: store.root().display().to_string(),
+            item,
+            id: id.to_string(),
+            mismatch,
+            by,
+        }))
+    }
 }
 
 /// Merge all points of a study in `store` into `data/`, `figures/` and
 /// `report.md`. faer runs single-threaded, so fits and figures do not
 /// depend on the thread count.
+///
+/// Every stored tissue and point of the study must have been computed from
+/// the definition the study asks (else a [`DefinitionError`] and nothing is
+/// written), so results of two versions of a study are never mixed. Then
+/// stale temporary files of interrupted writes are removed (see
+/// [`store`]).
 pub fn merge_study(study: &Study, store: &Store) -> Result<(), StudyRunError> {
     faer::set_global_parallelism(faer::Par::Seq);
+    merge::check_tissues(study, store)?;
     let pts = merge::load_points(study, store)?;
+    store.remove_stale_temporaries()?;
     let fits = merge::fit_ensembles(study, &pts);
     let phases = merge::phase_table(study, &pts);
     for fam in &study.tissues {

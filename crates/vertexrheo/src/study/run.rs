@@ -1,14 +1,20 @@
-//! Running a study: compute the points of a shard (skipping finished ones),
+//! Running a study: check the stored results against the study's
+//! definitions, compute the points of a shard (skipping finished ones),
 //! then, for a whole run, merge.
 
 use super::cache::Cache;
 use super::compute::{build_tissue, compute_point, tissue_from_record, tissue_record, PointResult};
-
+use super::definition::{
+    point_definition, read_point_stamp, read_tissue_stamp, stamp_tissue, tissue_definition,
+    tissue_stamp, Definition,
+};
 use super::points::{points, tissues, PointKey, Shard, TissueKey};
 use super::schema::Study;
 use super::store::Store;
-use super::StudyRunError;
+use super::{CheckedBy, DefinitionError, Item, StudyRunError};
+use crate::io::IoError;
 use rayon::prelude::*;
+use std::collections::HashMap;
 use std::path::Path;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -44,10 +50,134 @@ pub struct RunSummary {
     pub merged: bool,
 }
 
+/// Check every stored tissue and point of `study` in
+/// `results_root/<name>/` (of every shard, not only one's own) against the
+/// definition the study asks; writes nothing. The first item that differs
+/// (or has no stored definition) is a [`DefinitionError`] naming it and the
+/// first differing field. A missing folder or item is no error.
+pub fn check_results(study: &Study, results_root: &Path) -> Result<(), StudyRunError> {
+    let store = Store::at(&results_root.join(&study.name));
+    if !store.root().exists() {
+        return Ok(());
+    }
+    for (tkey, fam) in tissues(study) {
+        let id = tkey.id();
+        if let Some(stamp) = read_tissue_stamp(&store, &id)? {
+            tissue_definition(&tkey, fam).check(&stamp).map_err(|m| {
+                DefinitionError::boxed(&store, Item::Tissue, &id, m, CheckedBy::Run)
+            })?;
+        }
+        for &mode in &study.analysis.modes {
+            let k = PointKey {
+                tissue: tkey.clone(),
+                mode,
+            };
+            let id = k.id();
+            if let Some(stamp) = read_point_stamp(&store, &id)? {
+                point_definition(study, &k, fam)
+                    .check(&stamp)
+                    .map_err(|m| {
+                        DefinitionError::boxed(&store, Item::Point, &id, m, CheckedBy::Run)
+                    })?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// What `run --fresh` removes before a run: from `results_root/<name>/`,
+/// every file of `tissues/` and `points/` that is not a tissue or point of
+/// the study stored with the definition the study asks (computed from
+/// another definition, without one, unreadable, or no longer part of the
+/// study), and the merged outputs (`data/`, `figures/`, `snapshots/`,
+/// `report.md`). Results that match are kept: recomputing them would give
+/// the same bytes, and so the shards of one job may all pass `--fresh`
+/// without removing each other's new results. The shared `.cache/` is not
+/// touched (its entries are checked on every hit). Hidden temporary files
+/// are left to [`Store::remove_stale_temporaries`]. Returns how many
+/// tissue and point files were removed.
+pub fn clear_stale_results(study: &Study, results_root: &Path) -> Result<usize, StudyRunError> {
+    let store = Store::at(&results_root.join(&study.name));
+    if !store.root().exists() {
+        return Ok(0);
+    }
+    let mut wanted: HashMap<(&str, String), Definition> = HashMap::new();
+    for (tkey, fam) in tissues(study) {
+        for &mode in &study.analysis.modes {
+            let k = PointKey {
+                tissue: tkey.clone(),
+                mode,
+            };
+            wanted.insert(("points", k.id()), point_definition(study, &k, fam));
+        }
+        wanted.insert(("tissues", tkey.id()), tissue_definition(&tkey, fam));
+    }
+    let io = |path: &Path, source| IoError::Io {
+        path: path.display().to_string(),
+        source,
+    };
+    let mut removed = 0;
+    for sub in ["tissues", "points"] {
+        let dir = store.root().join(sub);
+        let entries = match std::fs::read_dir(&dir) {
+            Ok(e) => e,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => continue,
+            Err(e) => return Err(io(&dir, e).into()),
+        };
+        for e in entries {
+            let e = e.map_err(|x| io(&dir, x))?;
+            let name = e.file_name().to_string_lossy().into_owned();
+            if name.starts_with('.') || !e.file_type().map_err(|x| io(&dir, x))?.is_file() {
+                continue;
+            }
+            let keep = name
+                .strip_suffix(".json")
+                .and_then(|id| wanted.get(&(sub, id.to_string())).map(|d| (id, d)))
+                .is_some_and(|(id, def)| {
+                    let stamp = if sub == "tissues" {
+                        read_tissue_stamp(&store, id)
+                    } else {
+                        read_point_stamp(&store, id)
+                    };
+                    matches!(stamp, Ok(Some(s)) if def.check(&s).is_ok())
+                });
+            if !keep {
+                match std::fs::remove_file(e.path()) {
+                    Ok(()) => removed += 1,
+                    Err(x) if x.kind() == std::io::ErrorKind::NotFound => {}
+                    Err(x) => return Err(io(&e.path(), x).into()),
+                }
+            }
+        }
+    }
+    for sub in ["data", "figures", "snapshots"] {
+        let d = store.root().join(sub);
+        match std::fs::remove_dir_all(&d) {
+            Ok(()) => {}
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+            Err(e) => return Err(io(&d, e).into()),
+        }
+    }
+    let report = store.root().join("report.md");
+    match std::fs::remove_file(&report) {
+        Ok(()) => {}
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+        Err(e) => return Err(io(&report, e).into()),
+    }
+    Ok(removed)
+}
+
 /// Run (the shard of) a study into `results_root/<name>/`. The study text
 /// is stored as `study.toml`. Points are computed in parallel (rayon over
 /// tissues); faer runs single-threaded inside each point, so results do
 /// not depend on the thread count.
+///
+/// First every stored tissue and point of the study (all shards') is
+/// checked with [`check_results`]: a result is reused only if it was
+/// computed from the definition the study asks, and on a mismatch the run
+/// stops before writing anything. Then stale temporary files of
+/// interrupted writes are removed from the study's folders and the cache
+/// (see [`super::store`]).
 pub fn run_study(
     study: &Study,
     study_text: &str,
@@ -56,8 +186,12 @@ pub fn run_study(
     observer: &dyn StudyObserver,
 ) -> Result<RunSummary, StudyRunError> {
     faer::set_global_parallelism(faer::Par::Seq);
+    check_results(study, results_root)?;
     let store = Store::open(&results_root.join(&study.name))?;
     let cache = Cache::open(results_root)?;
+    store.remove_stale_temporaries()?;
+    // the cache is best-effort, its cleaning too
+    let _ = cache.store().remove_stale_temporaries();
     store.write_text("study.toml", study_text)?;
     let all = tissues(study);
     let mine: Vec<&(TissueKey, &super::schema::TissueFamily)> = all
@@ -74,28 +208,38 @@ pub fn run_study(
     let cached = AtomicUsize::new(0);
     mine.par_iter()
         .map(|(tkey, fam)| -> Result<(), StudyRunError> {
-            let keys: Vec<PointKey> = study
+            let keys: Vec<(PointKey, Definition)> = study
                 .analysis
                 .modes
                 .iter()
-                .map(|&mode| PointKey {
-                    tissue: tkey.clone(),
-                    mode,
+                .map(|&mode| {
+                    let k = PointKey {
+                        tissue: tkey.clone(),
+                        mode,
+                    };
+                    let d = point_definition(study, &k, fam);
+                    (k, d)
                 })
                 .collect();
             // the tissue record: the study's own, else the cache's (copied:
             // figures read the stored tissues); a tissue of the study's own
-            // store that the cache lacks is added to it
+            // store that the cache lacks is added to it. Items were checked
+            // before the run; they are checked again as they are read, in
+            // case another process wrote them meanwhile.
             let tid = tkey.id();
+            let tdef = tissue_definition(tkey, fam);
             let stored = match store.load::<serde_json::Value>("tissues", &tid)? {
                 Some(v) => {
-                    if !cache.has_tissue(tkey, fam) {
-                        cache.save_tissue(tkey, fam, &v);
+                    tdef.check(&tissue_stamp(&v)).map_err(|m| {
+                        DefinitionError::boxed(&store, Item::Tissue, &tid, m, CheckedBy::Run)
+                    })?;
+                    if !cache.has_tissue(&tdef) {
+                        cache.save_tissue(&tdef, &v);
                     }
                     Some(v)
                 }
                 None => {
-                    let v = cache.tissue(tkey, fam);
+                    let v = cache.tissue(&tdef, &tkey.family);
                     if let Some(v) = &v {
                         store.save("tissues", &tid, v)?;
                     }
@@ -103,8 +247,12 @@ pub fn run_study(
                 }
             };
             let mut todo = Vec::new();
-            for k in keys {
-                if let Some(p) = store.load::<PointResult>("points", &k.id())? {
+            for (k, pdef) in keys {
+                let pid = k.id();
+                if let Some(p) = store.load::<PointResult>("points", &pid)? {
+                    pdef.check(&p.stamp()).map_err(|m| {
+                        DefinitionError::boxed(&store, Item::Point, &pid, m, CheckedBy::Run)
+                    })?;
                     if p.failure.is_some() {
                         failed.fetch_add(1, Ordering::Relaxed);
                     }
@@ -113,14 +261,14 @@ pub fn run_study(
                     continue;
                 }
                 // a cached point is used only with its tissue at hand
-                let hit = stored.as_ref().and_then(|_| cache.point(study, &k, fam));
+                let hit = stored.as_ref().and_then(|_| cache.point(&pdef, &k));
                 if let Some(p) = hit {
-                    store.save("points", &k.id(), &p)?;
+                    store.save("points", &pid, &p)?;
                     cached.fetch_add(1, Ordering::Relaxed);
                     computed.fetch_add(1, Ordering::Relaxed);
                     observer.point_done(&k, true);
                 } else {
-                    todo.push(k);
+                    todo.push((k, pdef));
                 }
             }
             if todo.is_empty() {
@@ -132,9 +280,10 @@ pub fn run_study(
                 Some(v) => tissue_from_record(&v, &tid),
                 None => match build_tissue(tkey, fam) {
                     Ok((t, prov)) => {
-                        let record = tissue_record(&t, &prov);
+                        let mut record = tissue_record(&t, &prov);
+                        stamp_tissue(&mut record, &tdef);
                         store.save("tissues", &tid, &record)?;
-                        cache.save_tissue(tkey, fam, &record);
+                        cache.save_tissue(&tdef, &record);
                         observer.tissue_built(tkey);
                         Ok(t)
                     }
@@ -142,17 +291,18 @@ pub fn run_study(
                 },
             };
             let method = study.analysis.method;
-            for k in todo {
-                let r = match &tissue {
+            for (k, pdef) in todo {
+                let mut r = match &tissue {
                     Ok(t) => compute_point(study, &k, t)
                         .unwrap_or_else(|m| PointResult::failed(&k, m, method)),
                     Err(m) => PointResult::failed(&k, format!("tissue {tid}: {m}"), method),
                 };
+                r.set_stamp(&pdef);
                 if r.failure.is_some() {
                     failed.fetch_add(1, Ordering::Relaxed);
                 }
                 store.save("points", &k.id(), &r)?;
-                cache.save_point(study, fam, &r);
+                cache.save_point(&pdef, &r);
                 computed.fetch_add(1, Ordering::Relaxed);
                 observer.point_done(&k, true);
             }

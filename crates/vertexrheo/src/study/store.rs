@@ -4,12 +4,20 @@
 //!
 //! Layout of `results/<study>/`: `study.toml` (the study file itself),
 //! `tissues/<tissue>.json`, `points/<point>.json`, then the merged outputs
-//! `data/`, `figures/` and `report.md`. A write cut short by a kill can leave
-//! a hidden `.<name>.tmp<pid>` file, never a partial result file; such
-//! files are ignored (not removed automatically: another shard sharing the
-//! folder may be writing one).
+//! `data/`, `figures/`, `snapshots/` and `report.md`. Every tissue and point
+//! file stores the [definition](super::definition) it was computed from; a
+//! run reuses a file only if that definition is the one the study asks, and
+//! otherwise stops before writing anything (see [`super::run`]).
+//!
+//! A write cut short by a kill can leave a hidden `.<name>.tmp<pid>-<seq>`
+//! file, never a partial result file. Such files are ignored, and removed
+//! by a run (before computing) and by a merge once they are older than
+//! [`crate::io::STALE_TEMPORARY_AGE`] (10 minutes): a write takes
+//! milliseconds, so an older temporary file belongs to no live write,
+//! while a younger one may be another shard's write in progress sharing
+//! the folder, and is kept.
 
-use crate::io::{write_atomic, IoError};
+use crate::io::{remove_stale_temporaries, write_atomic, IoError, STALE_TEMPORARY_AGE};
 use serde::{de::DeserializeOwned, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -32,6 +40,26 @@ impl Store {
         Ok(Store {
             root: root.to_path_buf(),
         })
+    }
+
+    /// The store at `root` without creating anything (for reading and
+    /// checking; writes need [`Store::open`]).
+    pub fn at(root: &Path) -> Self {
+        Store {
+            root: root.to_path_buf(),
+        }
+    }
+
+    /// Remove the stale temporary files of interrupted writes from the
+    /// store's folders (the root, `tissues/`, `points/`, `data/`,
+    /// `figures/`, `snapshots/`): those older than
+    /// [`STALE_TEMPORARY_AGE`]. Returns how many were removed.
+    pub fn remove_stale_temporaries(&self) -> Result<usize, IoError> {
+        let mut n = 0;
+        for sub in ["", "tissues", "points", "data", "figures", "snapshots"] {
+            n += remove_stale_temporaries(&self.root.join(sub), STALE_TEMPORARY_AGE)?;
+        }
+        Ok(n)
     }
 
     /// Root folder.
