@@ -2,8 +2,11 @@
 //! `results/<study>/` with resumable, shardable, atomically written points.
 //!
 //! Data flow: [`schema`] (the file) → [`points`] (expansion, shards) →
-//! [`compute`] (tissues and points, stored by [`store`]) → [`merge`]
-//! ([`ensemble`] statistics, fits, tables) → [`figures`] and [`report`].
+//! [`compute`] (tissues and points, stored by [`store`] with the
+//! [`definition`] each was computed from, shared through the [`cache`]) →
+//! [`merge`] ([`ensemble`] statistics, fits, tables) → [`figures`] and
+//! [`report`]. A stored result is reused, or merged, only if its
+//! definition is the one the study asks.
 
 pub mod cache;
 pub mod collection;

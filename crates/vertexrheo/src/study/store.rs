@@ -80,7 +80,9 @@ impl Store {
                 .map(Some)
                 .map_err(|e| IoError::Parse {
                     path: p.display().to_string(),
-                    message: format!("corrupt result file (delete it to recompute): {e}"),
+                    message: format!(
+                        "corrupt result file (rerun with --fresh, or delete it, to recompute): {e}"
+                    ),
                 }),
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
             Err(source) => Err(IoError::Io {
