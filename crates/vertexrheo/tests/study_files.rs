@@ -48,3 +48,48 @@ fn paper_collection_has_one_study_per_figure() {
     // every member draws at least one figure
     assert!(members.iter().all(|m| !m.study.plots.is_empty()));
 }
+
+/// The error of a study made of `body` under a valid name and one family.
+fn study_error(family_extra: &str, rest: &str) -> String {
+    let text = format!(
+        "name = \"s\"\n{rest}\n[[tissues]]\nname = \"f\"\nkind = \"hex\"\np0 = [3.6]\n{family_extra}\n"
+    );
+    vertexrheo::study::Study::from_toml(&text, "s.toml")
+        .unwrap_err()
+        .to_string()
+}
+
+#[test]
+fn misspelt_fit_model_is_a_parse_error_with_line_and_column() {
+    // regression: `burger` ran with the fits silently skipped (`model none`)
+    let e = study_error(
+        "",
+        "[analysis]\nfit_solid = { shear = \"burger\", bulk = \"spring\" }",
+    );
+    assert!(e.contains("unknown model `burger`"), "{e}");
+    assert!(e.contains("line 3"), "{e}");
+}
+
+#[test]
+fn zero_and_negative_sizes_are_parse_errors_with_line_and_column() {
+    // regression: nx = 0 and cells = 0 failed only at run time, as failed points
+    for (extra, phrase) in [
+        ("nx = 0", "nx must be >= 2"),
+        ("nx = 1", "nx must be >= 2"),
+        ("perturb = -1.0", "must be finite and >= 0"),
+    ] {
+        let e = study_error(extra, "");
+        assert!(e.contains(phrase) && e.contains("line 7"), "{extra}: {e}");
+    }
+    let text =
+        "name = \"s\"\n[[tissues]]\nname = \"f\"\nkind = \"disordered\"\np0 = [3.6]\ncells = 0\n";
+    let e = vertexrheo::study::Study::from_toml(text, "s.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("cells must be >= 3") && e.contains("line 6"),
+        "{e}"
+    );
+    let e = study_error("", "[frequencies]\npoints = 0");
+    assert!(e.contains("must be >= 1") && e.contains("line 3"), "{e}");
+}

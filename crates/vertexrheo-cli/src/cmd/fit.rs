@@ -27,8 +27,8 @@ pub struct FitArgs {
     pub input: PathBuf,
     /// Model: sls | burgers | maxwell:N (N elements + parallel spring E0) |
     /// maxwell-fluid:N (no spring) | maxwell:auto | fractional | auto.
-    #[arg(long, short = 'm', default_value = "auto")]
-    pub model: String,
+    #[arg(long, short = 'm', default_value = "auto", value_parser = |s: &str| s.parse::<ModelSpec>())]
+    pub model: ModelSpec,
     /// Write the JSON result here (atomically) instead of standard output.
     #[arg(long, short = 'o')]
     pub output: Option<PathBuf>,
@@ -45,7 +45,7 @@ pub struct FitArgs {
 
 /// Run `vertexrheo fit`.
 pub fn run(args: &FitArgs) -> Result<()> {
-    let spec: ModelSpec = args.model.parse()?;
+    let spec = args.model;
     let data = read_moduli_csv(&args.input)?;
     let res = fit(&data, spec).with_context(|| format!("{}: fit failed", args.input.display()))?;
     // Compute the collapse before writing anything, so that an error leaves no output.

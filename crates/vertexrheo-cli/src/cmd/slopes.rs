@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use vertexrheo::fit::{local_slopes, read_moduli_csv, write_slopes_csv};
 
 /// Local exponents d ln G'/d ln omega and d ln G''/d ln omega
-/// (CSV `omega,slope_storage,slope_loss`; NaN where a modulus is <= 0).
+/// (CSV `omega,slope_storage,slope_loss`; every modulus must be > 0).
 #[derive(Debug, Args)]
 pub struct SlopesArgs {
     /// Moduli CSV file (`omega,storage,loss[,...]`, `#` comments allowed).

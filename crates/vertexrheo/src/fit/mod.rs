@@ -59,11 +59,25 @@ pub enum FitError {
     NoSpring(String),
     #[error("need at least 2 frequencies, got {0}")]
     TooFewFrequencies(usize),
+    #[error("{channel} is <= 0 (or negligible) at every frequency: a log-residual fit needs positive moduli in both channels (fit a spring, or check the data)")]
+    UnusableChannel { channel: &'static str },
+    #[error("{channel} is <= 0 at omega = {omega:e} ({value:e}): the local exponent d ln G/d ln omega needs positive moduli")]
+    NonPositive {
+        channel: &'static str,
+        omega: f64,
+        value: f64,
+    },
 }
 
 /// Fit one fixed model to the data.
 pub fn fit_model(data: &ModuliData, model: Model) -> Result<FitResult, FitError> {
     let pts = lm::Points::new(data);
+    // a channel without one usable value would be dropped silently
+    for (is_loss, channel) in [(false, "G' (storage)"), (true, "G'' (loss)")] {
+        if !pts.loss.contains(&is_loss) {
+            return Err(FitError::UnusableChannel { channel });
+        }
+    }
     let n = model.n_params();
     if pts.len() <= n {
         return Err(FitError::TooFewPoints {
@@ -77,4 +91,30 @@ pub fn fit_model(data: &ModuliData, model: Model) -> Result<FitResult, FitError>
     let opt = lm::minimize(&model, &pts, &guesses)
         .ok_or_else(|| FitError::NoFiniteStart(model.to_string()))?;
     Ok(FitResult::from_optimum(model, data.len(), opt))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn data_with_a_channel_that_is_never_positive_is_not_fitted() {
+        // regression: all G' <= 0 gave a "converged" fit of G'' alone
+        let omega: Vec<f64> = (0..10).map(|i| 10f64.powi(i - 5)).collect();
+        let data = ModuliData {
+            storage: omega.iter().map(|_| -1e-3).collect(),
+            loss: omega.iter().map(|w| w / (1.0 + w * w)).collect(),
+            omega,
+        };
+        for spec in ["sls", "auto", "maxwell:auto"] {
+            let e = fit(&data, spec.parse().unwrap()).unwrap_err();
+            assert_eq!(
+                e,
+                FitError::UnusableChannel {
+                    channel: "G' (storage)"
+                },
+                "{spec}"
+            );
+        }
+    }
 }

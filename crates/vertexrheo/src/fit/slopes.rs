@@ -5,8 +5,9 @@
 //! `f'_i = [h-^2 f_{i+1} - h+^2 f_{i-1} + (h+^2 - h-^2) f_i] / (h- h+ (h- + h+))`
 //! with `h- = u_i - u_{i-1}`, `h+ = u_{i+1} - u_i` (exact for a power law and
 //! for quadratics in `u`); the end points use one-sided two-point differences.
-//! A slope that needs a value `<= 0` (its logarithm is undefined) is `NaN`,
-//! written as `NaN` in the CSV.
+//! Every modulus must be `> 0` (its logarithm is taken): data with a value
+//! `<= 0` are an error naming the channel and the frequency, never a `NaN`
+//! in the output.
 
 use super::{FitError, ModuliData};
 use std::io::Write;
@@ -51,6 +52,15 @@ pub fn local_slopes(data: &ModuliData) -> Result<Slopes, FitError> {
     if data.len() < 2 {
         return Err(FitError::TooFewFrequencies(data.len()));
     }
+    for (channel, values) in [("G' (storage)", &data.storage), ("G'' (loss)", &data.loss)] {
+        if let Some(i) = values.iter().position(|v| !(*v > 0.0)) {
+            return Err(FitError::NonPositive {
+                channel,
+                omega: data.omega[i],
+                value: values[i],
+            });
+        }
+    }
     let u: Vec<f64> = data.omega.iter().map(|w| w.ln()).collect();
     Ok(Slopes {
         omega: data.omega.clone(),
@@ -88,14 +98,22 @@ mod tests {
     }
 
     #[test]
-    fn non_positive_values_give_nan() {
+    fn non_positive_values_are_an_error_not_nan() {
+        // regression: a modulus <= 0 gave NaN slopes in the CSV
         let d = ModuliData {
             omega: vec![1.0, 2.0, 3.0],
             storage: vec![1.0, 0.0, 1.0],
             loss: vec![1.0, 2.0, 3.0],
         };
-        let s = local_slopes(&d).unwrap();
-        assert!(s.storage.iter().all(|v| v.is_nan()));
-        assert!(s.loss.iter().all(|v| v.is_finite()));
+        let e = local_slopes(&d).unwrap_err();
+        assert_eq!(
+            e,
+            FitError::NonPositive {
+                channel: "G' (storage)",
+                omega: 2.0,
+                value: 0.0
+            }
+        );
+        assert!(e.to_string().contains("omega = 2e0"), "{e}");
     }
 }
