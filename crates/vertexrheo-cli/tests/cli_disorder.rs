@@ -27,9 +27,9 @@ fn disordered_relax_render_pipeline() {
     let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&t).unwrap()).unwrap();
     assert_eq!(v["provenance"]["generator"], "disordered");
     let relax = &v["provenance"]["options"]["relax"];
-    assert_eq!(relax["termination"], "converged");
     assert!(relax["max_force"].as_f64().unwrap() <= 1e-12);
-    assert!(relax["t1_transitions"].as_u64().is_some());
+    assert_eq!(relax["t1_threshold"], 0.01);
+    assert!(relax["report"]["rounds"].as_u64().unwrap() >= 1);
     // measurement of the written file works
     let (code, out, err) = run(&["measure", ts]);
     assert_eq!(code, 0, "{err}");

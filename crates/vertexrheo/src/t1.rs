@@ -57,7 +57,7 @@ use serde::{Deserialize, Serialize};
 pub struct T1Params {
     /// Junctions shorter than this (in `sqrt(A0)`) are flipped (default 0.01).
     pub threshold: f64,
-    /// Length of the new junction in units of `threshold` (default 1.5; must
+    /// Length of the new junction in units of `threshold` (default 3; must
     /// be > 1 so that a new junction is not immediately a candidate again).
     pub new_length_factor: f64,
     /// In FIRE: run a T1 sweep every this many iterations (default 10), and

@@ -77,6 +77,18 @@ pub enum TopologyError {
     /// A vertex belongs to no cell.
     #[error("vertex {0} belongs to no cell")]
     OrphanVertex(u32),
+    /// A cell lists the same corner (vertex and image) twice: a zero-length
+    /// junction or a pinched loop. (The same vertex in two different images
+    /// is allowed: small periodic systems have such cells.)
+    #[error("cell {cell} lists vertex {vertex} (image {shift:?}) twice")]
+    RepeatedCorner {
+        /// Cell index.
+        cell: usize,
+        /// Repeated vertex.
+        vertex: u32,
+        /// Its image shift.
+        shift: [i32; 2],
+    },
 }
 
 /// Cell topology in compressed storage.
@@ -170,7 +182,8 @@ impl Topology {
         }
     }
 
-    /// Check that loops are proper and that every junction is shared by
+    /// Check that loops are proper (at least three corners, no corner
+    /// listed twice) and that every junction is shared by
     /// exactly two cells traversing it in opposite directions with
     /// consistent image shifts, and that every vertex is used.
     pub fn validate(&self) -> Result<(), TopologyError> {
@@ -179,6 +192,15 @@ impl Topology {
         for (ci, cell) in self.cells().enumerate() {
             if cell.len() < 3 {
                 return Err(TopologyError::DegenerateCell(ci, cell.len()));
+            }
+            for (k, a) in cell.iter().enumerate() {
+                if cell[k + 1..].contains(a) {
+                    return Err(TopologyError::RepeatedCorner {
+                        cell: ci,
+                        vertex: a.vertex,
+                        shift: a.shift,
+                    });
+                }
             }
             for (k, a) in cell.iter().enumerate() {
                 if a.vertex as usize >= self.n_vertices {

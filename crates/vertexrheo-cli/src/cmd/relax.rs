@@ -1,23 +1,91 @@
-//! `vertexrheo relax tissue.json -o relaxed.json`
+//! `vertexrheo relax tissue.json -o relaxed.json`, and the relaxation
+//! options shared with `tissue ... --relax`.
+//!
+//! Every relaxation is [`vertexrheo::solvers::relax`] (FIRE with T1
+//! transitions, then trust-region Newton polishing in rounds) with the
+//! defaults of [`RelaxParams::for_tiling`], the same as the studies'.
 
 use crate::output::{command_line, emit};
 use anyhow::Context;
-use clap::Args;
+use clap::{Args, ValueEnum};
 use std::path::PathBuf;
 use vertexrheo::io::{read_tissue, tissue_to_json};
-use vertexrheo::solvers::{fire, FireParams};
+use vertexrheo::solvers::{relax, RelaxParams, TilingClass};
+use vertexrheo::t1::T1Params;
+use vertexrheo::tissue::Tissue;
+
+/// T1 transitions during the relaxation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum T1Arg {
+    /// The library's rule: on, except for hexagonal tilings.
+    Auto,
+    /// On.
+    On,
+    /// Off (topology fixed).
+    Off,
+}
+
+/// Relaxation options (defaults from `RelaxParams` and `T1Params`).
+#[derive(Debug, Args)]
+pub struct RelaxOptions {
+    /// Force tolerance: largest vertex force relative to K A0^{3/2}.
+    #[arg(long, default_value_t = RelaxParams::default().fire.ftol)]
+    pub ftol: f64,
+    /// FIRE iteration limit of one round (rounds alternate FIRE and
+    /// Newton polishing, at most 12).
+    #[arg(long, default_value_t = RelaxParams::default().fire.max_iter)]
+    pub max_iter: usize,
+    /// T1 transitions: auto (on, except for hexagonal tilings), on or off.
+    #[arg(long, value_enum, default_value_t = T1Arg::Auto)]
+    pub t1: T1Arg,
+    /// T1 threshold in sqrt(A0) (junctions shorter than this are flipped).
+    #[arg(long, default_value_t = T1Params::default().threshold)]
+    pub t1_threshold: f64,
+    /// Length of a new junction after a T1, in units of the threshold.
+    #[arg(long, default_value_t = T1Params::default().new_length_factor)]
+    pub t1_new_length_factor: f64,
+    /// No trust-region Newton polishing (FIRE only).
+    #[arg(long)]
+    pub no_polish: bool,
+}
+
+impl RelaxOptions {
+    /// The relaxation parameters for a tiling of class `class`.
+    pub fn params(&self, class: TilingClass) -> RelaxParams {
+        let mut p = RelaxParams::for_tiling(class);
+        p.fire.ftol = self.ftol;
+        p.fire.max_iter = self.max_iter;
+        p.polish = !self.no_polish;
+        let t1 = T1Params {
+            threshold: self.t1_threshold,
+            new_length_factor: self.t1_new_length_factor,
+            ..T1Params::default()
+        };
+        p.fire.t1 = match self.t1 {
+            T1Arg::Auto => p.fire.t1.map(|_| t1),
+            T1Arg::On => Some(t1),
+            T1Arg::Off => None,
+        };
+        p
+    }
+
+    /// Relax `t` in place; the record for the provenance.
+    pub fn relax(&self, t: &mut Tissue, class: TilingClass) -> anyhow::Result<serde_json::Value> {
+        let params = self.params(class);
+        let report = relax(&params, t).context("relaxation failed")?;
+        Ok(params.record(&report, t))
+    }
+}
 
 /// Options of `relax`.
 #[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
 pub struct RelaxArgs {
     /// Input tissue file.
     pub input: PathBuf,
-    /// Force tolerance relative to K A0^{3/2}.
-    #[arg(long, default_value_t = 1e-12)]
-    pub ftol: f64,
-    /// Iteration limit.
-    #[arg(long, default_value_t = 2_000_000)]
-    pub max_iter: usize,
+    /// Relaxation options.
+    #[command(flatten)]
+    pub relax: RelaxOptions,
     /// Output file (JSON to stdout if absent).
     #[arg(short, long)]
     pub output: Option<PathBuf>,
@@ -26,17 +94,11 @@ pub struct RelaxArgs {
 /// Relax a tissue.
 pub fn run(a: &RelaxArgs) -> anyhow::Result<()> {
     let (mut t, mut prov) = read_tissue(&a.input)?;
-    let params = FireParams {
-        ftol: a.ftol,
-        max_iter: a.max_iter,
-        ..FireParams::default()
-    };
-    let report = fire::minimize(&params, &mut t, &mut ()).context("relaxation failed")?;
-    let history = serde_json::json!({
-        "relax": report,
-        "command": command_line(),
-        "input_generator": prov.generator,
-    });
+    let class = prov.tiling_class();
+    let mut history = a.relax.relax(&mut t, class)?;
+    history["command"] = command_line().into();
+    history["input_generator"] = prov.generator.clone().into();
+    history["tiling_class"] = serde_json::to_value(class)?;
     match &mut prov.options {
         serde_json::Value::Object(m) => {
             m.insert("relax".into(), history);

@@ -1,5 +1,6 @@
 //! `vertexrheo tissue hex ...`, `vertexrheo tissue disordered ...`
 
+use crate::cmd::relax::RelaxOptions;
 use crate::output::{command_line, emit};
 use anyhow::Context;
 use clap::{Args, Subcommand};
@@ -7,8 +8,7 @@ use std::path::PathBuf;
 use vertexrheo::geometry::Predeformation;
 use vertexrheo::io::{tissue_to_json, Provenance};
 use vertexrheo::model::ModelParams;
-use vertexrheo::solvers::{fire, FireParams};
-use vertexrheo::t1::T1Params;
+use vertexrheo::solvers::TilingClass;
 use vertexrheo::tiling::{disordered, hexagonal, DisorderedOptions, HexOptions};
 
 /// Tiling generators.
@@ -47,12 +47,13 @@ pub struct DisorderedArgs {
     /// Limit on rejected RSA candidates.
     #[arg(long, default_value_t = 1_000_000)]
     pub max_attempts: u64,
-    /// Relax with FIRE and T1 transitions (to max force 1e-12) after building.
+    /// Relax after building (as `vertexrheo relax`: FIRE with T1
+    /// transitions and Newton polishing, to max force 1e-12).
     #[arg(long)]
     pub relax: bool,
-    /// T1 threshold in sqrt(A0) used with --relax.
-    #[arg(long, default_value_t = 0.01)]
-    pub t1_threshold: f64,
+    /// Options of --relax.
+    #[command(flatten)]
+    pub relax_options: RelaxOptions,
     /// Output file (JSON to stdout if absent).
     #[arg(short, long)]
     pub output: Option<PathBuf>,
@@ -76,16 +77,7 @@ fn run_disordered(a: &DisorderedArgs) -> anyhow::Result<()> {
     options["exclusion_distance"] = serde_json::json!(opts.exclusion_distance());
     options["a0_input_units"] = serde_json::json!(a.side * a.side / a.cells as f64);
     if a.relax {
-        let params = FireParams {
-            t1: Some(T1Params {
-                threshold: a.t1_threshold,
-                ..T1Params::default()
-            }),
-            ..FireParams::default()
-        };
-        let report = fire::minimize(&params, &mut t, &mut ()).context("relaxation failed")?;
-        options["relax"] = serde_json::to_value(&report)?;
-        options["t1"] = serde_json::to_value(params.t1)?;
+        options["relax"] = a.relax_options.relax(&mut t, TilingClass::Disordered)?;
     }
     let prov = Provenance {
         generator: "disordered".into(),
@@ -93,6 +85,7 @@ fn run_disordered(a: &DisorderedArgs) -> anyhow::Result<()> {
         seed: Some(a.seed),
         version: env!("CARGO_PKG_VERSION").into(),
         options,
+        ..Provenance::default()
     };
     emit(a.output.as_deref(), &tissue_to_json(&t, &prov))
 }
@@ -122,9 +115,14 @@ pub struct HexArgs {
     /// Rescale the box to remove the residual hydrostatic stress.
     #[arg(long)]
     pub stress_free: bool,
-    /// Relax with FIRE (to max force 1e-12) after building.
+    /// Relax after building (as `vertexrheo relax`: FIRE and Newton
+    /// polishing to max force 1e-12; T1s off for the hexagonal tiling
+    /// unless --t1 on).
     #[arg(long)]
     pub relax: bool,
+    /// Options of --relax.
+    #[command(flatten)]
+    pub relax_options: RelaxOptions,
     /// Output file (JSON to stdout if absent).
     #[arg(short, long)]
     pub output: Option<PathBuf>,
@@ -150,9 +148,7 @@ pub fn run(c: &TissueCommand) -> anyhow::Result<()> {
             let mut t = hexagonal(&opts).context("cannot build the hexagonal tiling")?;
             let mut options = serde_json::to_value(&opts)?;
             if a.relax {
-                let report = fire::minimize(&FireParams::default(), &mut t, &mut ())
-                    .context("relaxation failed")?;
-                options["relax"] = serde_json::to_value(&report)?;
+                options["relax"] = a.relax_options.relax(&mut t, TilingClass::Hexagonal)?;
             }
             let prov = Provenance {
                 generator: "hex".into(),
@@ -160,6 +156,7 @@ pub fn run(c: &TissueCommand) -> anyhow::Result<()> {
                 seed: (a.perturb > 0.0).then_some(a.seed),
                 version: env!("CARGO_PKG_VERSION").into(),
                 options,
+                ..Provenance::default()
             };
             emit(a.output.as_deref(), &tissue_to_json(&t, &prov))
         }

@@ -6,6 +6,7 @@ pub mod tissue_file;
 pub use atomic::write_atomic;
 pub use tissue_file::{
     read_tissue, tissue_from_json, tissue_to_json, write_tissue, Provenance, TissueFile,
+    TissueFileError,
 };
 
 /// Errors of reading or writing files.
@@ -28,11 +29,11 @@ pub enum IoError {
         message: String,
     },
     /// The content parses but is not a valid tissue.
-    #[error("{path}: {message}")]
+    #[error("{path}: {reason}")]
     Invalid {
         /// File path.
         path: String,
         /// What is wrong.
-        message: String,
+        reason: TissueFileError,
     },
 }

@@ -13,9 +13,19 @@
 //! ```
 //! `parameters` is either `{"uniform": ModelParams}` (`p0` is the shape
 //! index) or `{"per_cell": {"k": [..], "a0": [..], "gamma": [..], "p0": [..]}}`
-//! (there `p0` holds preferred *perimeters* `P_C0`). Unknown fields are
-//! rejected. Floats are written in shortest round-trip form, so a file read
-//! and written again is identical.
+//! (there `p0` holds preferred *perimeters* `P_C0`). Unknown fields of the
+//! geometry and parameters are rejected; unknown `provenance` entries (from
+//! newer versions) are kept and written back, since the format `version`
+//! alone decides what is incompatible. Floats are written in shortest
+//! round-trip form, so a file read and written again is identical.
+//!
+//! Loading validates everything a computation relies on: the topology
+//! (every junction shared by two cells in opposite directions, no corner
+//! listed twice), the parameters (admitted ranges in
+//! [`crate::model::param_ranges`], per cell in the `per_cell` form) and the
+//! geometry ([`Tissue::check_geometry`]: finite vertices, no junction
+//! shorter than [`crate::tissue::MIN_JUNCTION_FRACTION`] `sqrt(A0)`,
+//! positive areas, finite perimeters, energy and forces).
 
 use super::IoError;
 use crate::geometry::PeriodicBox;
@@ -32,7 +42,6 @@ pub const VERSION: u32 = 1;
 
 /// Where a tissue came from.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
 pub struct Provenance {
     /// Generator name (`hex`, `disordered`, `relax`, ...).
     #[serde(default)]
@@ -49,6 +58,49 @@ pub struct Provenance {
     /// Generator options and further history (free-form JSON).
     #[serde(default, skip_serializing_if = "serde_json::Value::is_null")]
     pub options: serde_json::Value,
+    /// Entries this version does not know (written by newer versions),
+    /// kept so that they are written back unchanged.
+    #[serde(flatten)]
+    pub other: std::collections::BTreeMap<String, serde_json::Value>,
+}
+
+impl Provenance {
+    /// The tiling class of the relaxation defaults
+    /// ([`crate::solvers::relax::TilingClass`]): hexagonal when the
+    /// generator is `hex` or the generator options (or the study's
+    /// `options.tiling`) are those of a hexagonal tiling (they have `nx`),
+    /// else disordered.
+    pub fn tiling_class(&self) -> crate::solvers::TilingClass {
+        let o = &self.options;
+        if self.generator == "hex" || o.get("nx").is_some() || o["tiling"].get("nx").is_some() {
+            crate::solvers::TilingClass::Hexagonal
+        } else {
+            crate::solvers::TilingClass::Disordered
+        }
+    }
+}
+
+/// Why a parsed tissue file is not a valid tissue.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TissueFileError {
+    /// The `format` tag is wrong.
+    #[error("format is '{0}', expected '{FORMAT}'")]
+    Format(String),
+    /// The format version is not the one this build reads.
+    #[error("unsupported version {0} (this build reads {VERSION})")]
+    Version(u32),
+    /// The box matrix is unusable.
+    #[error("box matrix is degenerate, flipped or not finite")]
+    BadBox,
+    /// The topology is malformed.
+    #[error(transparent)]
+    Topology(#[from] crate::topology::TopologyError),
+    /// The parameters are out of range.
+    #[error(transparent)]
+    Params(#[from] crate::model::ParamError),
+    /// The tissue is inconsistent or its geometry degenerate.
+    #[error(transparent)]
+    Tissue(#[from] crate::tissue::TissueError),
 }
 
 /// Parameters as stored.
@@ -110,55 +162,28 @@ impl TissueFile {
     }
 
     /// Build and validate the tissue.
-    pub fn to_tissue(&self) -> Result<Tissue, String> {
+    pub fn to_tissue(&self) -> Result<Tissue, TissueFileError> {
         if self.format != FORMAT {
-            return Err(format!("format is '{}', expected '{FORMAT}'", self.format));
+            return Err(TissueFileError::Format(self.format.clone()));
         }
         if self.version != VERSION {
-            return Err(format!(
-                "unsupported version {} (this build reads {VERSION})",
-                self.version
-            ));
+            return Err(TissueFileError::Version(self.version));
         }
-        let pbox = PeriodicBox::new(self.box_matrix)
-            .ok_or("box matrix is degenerate, flipped or not finite")?;
+        let pbox = PeriodicBox::new(self.box_matrix).ok_or(TissueFileError::BadBox)?;
         let cells: Vec<Vec<Corner>> = self
             .cells
             .iter()
             .map(|c| c.iter().map(|&(v, x, y)| Corner::new(v, [x, y])).collect())
             .collect();
-        if let Some((i, c)) = cells
-            .iter()
-            .enumerate()
-            .find(|(_, c)| c.len() > crate::model::MAX_SIDES)
-        {
-            return Err(format!(
-                "cell {i} has {} sides (at most {})",
-                c.len(),
-                crate::model::MAX_SIDES
-            ));
-        }
-        let topology =
-            Topology::from_cells(self.vertices.len(), &cells).map_err(|e| e.to_string())?;
+        let topology = Topology::from_cells(self.vertices.len(), &cells)?;
         let params = match &self.parameters {
             StoredParams::Uniform(m) => {
-                m.validate().map_err(|e| e.to_string())?;
+                m.validate()?;
                 CellParams::uniform(cells.len(), m)
             }
             StoredParams::PerCell(p) => p.clone(),
         };
-        let t = Tissue::new(pbox, self.vertices.clone(), topology, params)
-            .map_err(|e| e.to_string())?;
-        let inverted = crate::model::CellMeasures::of(&t)
-            .area
-            .iter()
-            .position(|a| a.is_nan() || *a <= 0.0);
-        if let Some(c) = inverted {
-            return Err(format!(
-                "cell {c} has non-positive area (clockwise or inverted)"
-            ));
-        }
-        Ok(t)
+        Ok(Tissue::new(pbox, self.vertices.clone(), topology, params)?)
     }
 }
 
@@ -176,9 +201,9 @@ pub fn tissue_from_json(text: &str, origin: &str) -> Result<(Tissue, Provenance)
         path: origin.into(),
         message: format!("not a valid tissue file: {e}"),
     })?;
-    let t = file.to_tissue().map_err(|message| IoError::Invalid {
+    let t = file.to_tissue().map_err(|reason| IoError::Invalid {
         path: origin.into(),
-        message,
+        reason,
     })?;
     Ok((t, file.provenance))
 }

@@ -15,7 +15,9 @@ pub use energy::{
     energy, energy_and_forces, energy_forces_stress, evaluate, force_unit, Workspace,
 };
 pub use hessian::{affine_modulus, hessian, second_derivatives, Hessian, SecondDerivatives};
-pub use params::{require_positive, CellParams, ModelParams, ParamError, DEFAULT_GAMMA};
+pub use params::{
+    ranges as param_ranges, require_positive, CellParams, ModelParams, ParamError, DEFAULT_GAMMA,
+};
 pub use stress::{average_stress, cell_stresses, CellMeasures};
 
 /// Largest number of sides a cell may have (the kernels use fixed-size

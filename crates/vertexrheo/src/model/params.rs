@@ -32,16 +32,52 @@ impl Default for ModelParams {
     }
 }
 
+/// Admitted ranges of the parameters (checked when a tissue is built or
+/// loaded, for the `uniform` and the `per_cell` forms alike). The model is
+/// scale free, so these bounds only keep values far from anything physical
+/// (and from overflow of `K/2 (A - A0)^2` and its derivatives) out:
+///
+/// | parameter | admitted | unit |
+/// |---|---|---|
+/// | `K` | finite, `1e-6 <= K <= 1e6` | the file's stress unit |
+/// | `A0` | finite, `1e-6 <= A0 <= 1e6` | the file's length squared |
+/// | `Gamma` | finite, `0 <= Gamma <= 1e6` (`0`: no perimeter term) | `K A0` |
+/// | `p0` | finite, `0 < p0 <= 100` | dimensionless, `P0 / sqrt(A0)` |
+///
+/// In the per-cell form `p0` holds preferred perimeters `P_C0`, checked as
+/// `0 < P_C0 <= 100 sqrt(A_C0)`.
+pub mod ranges {
+    /// Smallest admitted `K` and `A0`.
+    pub const MIN_MODULUS: f64 = 1e-6;
+    /// Largest admitted `K`, `A0` and `Gamma`.
+    pub const MAX_MODULUS: f64 = 1e6;
+    /// Largest admitted shape index `p0`.
+    pub const MAX_P0: f64 = 100.0;
+}
+
 /// A non-physical parameter value.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{name} = {value} is not physical: {requirement}")]
+#[error("{name} = {}{} is not physical: {requirement}", short_number(*value), cell.map(|c| format!(" (cell {c})")).unwrap_or_default())]
 pub struct ParamError {
     /// Parameter name.
     pub name: &'static str,
     /// Its value.
     pub value: f64,
+    /// The cell, for per-cell parameters.
+    pub cell: Option<usize>,
     /// What it must satisfy.
     pub requirement: &'static str,
+}
+
+/// `value` for messages: plain between `1e-4` and `1e6` (and 0), else in
+/// exponent form (`1e300`, not three hundred digits).
+pub fn short_number(value: f64) -> String {
+    let a = value.abs();
+    if a == 0.0 || !a.is_finite() || (1e-4..1e6).contains(&a) {
+        format!("{value}")
+    } else {
+        format!("{value:e}")
+    }
 }
 
 /// Check that `value` is finite and strictly positive.
@@ -52,7 +88,37 @@ pub fn require_positive(name: &'static str, value: f64) -> Result<f64, ParamErro
         Err(ParamError {
             name,
             value,
+            cell: None,
             requirement: "must be finite and > 0",
+        })
+    }
+}
+
+/// Check one parameter value against [`ranges`]; `p0` is a shape index.
+fn check(name: &'static str, value: f64, cell: Option<usize>) -> Result<(), ParamError> {
+    use ranges::*;
+    let (ok, requirement) = match name {
+        "K" | "A0" => (
+            (MIN_MODULUS..=MAX_MODULUS).contains(&value),
+            "must be finite and in [1e-6, 1e6]",
+        ),
+        "Gamma" => (
+            (0.0..=MAX_MODULUS).contains(&value),
+            "must be finite and in [0, 1e6]",
+        ),
+        _ => (
+            value > 0.0 && value <= MAX_P0,
+            "must be finite and in (0, 100]",
+        ),
+    };
+    if ok {
+        Ok(())
+    } else {
+        Err(ParamError {
+            name,
+            value,
+            cell,
+            requirement,
         })
     }
 }
@@ -63,19 +129,12 @@ impl ModelParams {
         ModelParams { p0, ..self }
     }
 
-    /// Validate: `K, A0, p0 > 0`, `Gamma >= 0`, all finite.
+    /// Validate against the admitted [`ranges`].
     pub fn validate(&self) -> Result<(), ParamError> {
-        require_positive("K", self.k)?;
-        require_positive("A0", self.a0)?;
-        require_positive("p0", self.p0)?;
-        if !(self.gamma.is_finite() && self.gamma >= 0.0) {
-            return Err(ParamError {
-                name: "Gamma",
-                value: self.gamma,
-                requirement: "must be finite and >= 0",
-            });
-        }
-        Ok(())
+        check("K", self.k, None)?;
+        check("A0", self.a0, None)?;
+        check("Gamma", self.gamma, None)?;
+        check("p0", self.p0, None)
     }
 
     /// Preferred perimeter `P0 = p0 sqrt(A0)`.
@@ -143,7 +202,8 @@ impl CellParams {
         }
     }
 
-    /// Validate lengths and values.
+    /// Validate lengths and values against the admitted [`ranges`] (the
+    /// shape index of cell `C` is `P_C0 / sqrt(A_C0)`); errors name the cell.
     pub fn validate(&self, n_cells: usize) -> Result<(), ParamError> {
         for (name, v) in [
             ("K", &self.k),
@@ -155,22 +215,23 @@ impl CellParams {
                 return Err(ParamError {
                     name,
                     value: v.len() as f64,
+                    cell: None,
                     requirement: "needs one value per cell",
                 });
             }
-            for &x in v.iter() {
-                let ok = if name == "Gamma" {
-                    x.is_finite() && x >= 0.0
-                } else {
-                    x.is_finite() && x > 0.0
-                };
-                if !ok {
-                    return Err(ParamError {
-                        name,
-                        value: x,
-                        requirement: "must be finite and > 0 (Gamma >= 0)",
-                    });
-                }
+        }
+        for c in 0..n_cells {
+            check("K", self.k[c], Some(c))?;
+            check("A0", self.a0[c], Some(c))?;
+            check("Gamma", self.gamma[c], Some(c))?;
+            let p = self.p0[c];
+            if !(p > 0.0 && p <= ranges::MAX_P0 * self.a0[c].sqrt()) {
+                return Err(ParamError {
+                    name: "P0",
+                    value: p,
+                    cell: Some(c),
+                    requirement: "must be finite and in (0, 100 sqrt(A0)]",
+                });
             }
         }
         Ok(())

@@ -15,11 +15,24 @@
 //! junction: a stable four-fold vertex, which FIRE flips back and forth),
 //! the junction is merged into a four-fold vertex, as FIRE does after
 //! `t1.max_repeats` flips; [`FireError::T1Cycling`] if that is impossible.
+//!
+//! # One relaxation everywhere
+//!
+//! [`relax`] with [`RelaxParams::for_tiling`] is the relaxation of
+//! `vertexrheo relax`, `vertexrheo tissue ... --relax` and of the studies
+//! (`study::compute::build_tissue`), with the same defaults. The one default
+//! that depends on the tiling is a rule, [`TilingClass`]: T1 transitions
+//! ([`T1Params::default`]: threshold `0.01 sqrt(A0)`, new junction `3x`
+//! the threshold) are on for disordered (and any other) tilings and off for
+//! hexagonal tilings, whose states in the paper (the honeycomb, and the
+//! fluid local minima of perturbed honeycombs) are minima of the fixed
+//! honeycomb topology. [`RelaxParams::record`] is what goes into a tissue's
+//! provenance.
 
 use super::fire::{minimize, FireError, FireParams, FireReport};
 use super::newton::{polish, NewtonError, NewtonParams, NewtonReport};
 use crate::model::{energy_and_forces, force_unit, Workspace};
-use crate::t1::{merge_junction, t1_sweep};
+use crate::t1::{merge_junction, t1_sweep, T1Params};
 use crate::tissue::Tissue;
 use serde::{Deserialize, Serialize};
 
@@ -37,6 +50,57 @@ pub struct RelaxParams {
     pub polish_below: f64,
     /// Largest number of FIRE + Newton rounds (default 12).
     pub max_rounds: usize,
+    /// Newton polishing on (default `true`); off, the relaxation is one FIRE
+    /// run of `fire.max_iter` iterations.
+    pub polish: bool,
+}
+
+/// The tiling classes the relaxation defaults distinguish (see the module
+/// documentation).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TilingClass {
+    /// Hexagonal tilings (regular or perturbed): topology fixed, no T1s.
+    Hexagonal,
+    /// Disordered and any other tilings: T1 transitions on.
+    Disordered,
+}
+
+impl RelaxParams {
+    /// The defaults of every relaxation of a tiling of class `class`:
+    /// [`RelaxParams::default`] with `fire.t1 = Some(T1Params::default())`
+    /// except for [`TilingClass::Hexagonal`] (`None`).
+    pub fn for_tiling(class: TilingClass) -> Self {
+        let mut p = RelaxParams::default();
+        p.fire.t1 = match class {
+            TilingClass::Hexagonal => None,
+            TilingClass::Disordered => Some(T1Params::default()),
+        };
+        p
+    }
+
+    /// The record of a relaxation for a tissue's provenance: tolerance,
+    /// iteration limit per round, polish on/off, T1 threshold and
+    /// new-junction length (`sqrt(A0)`; `null` without T1s), the T1
+    /// parameters, the final largest force and the report.
+    pub fn record(&self, report: &RelaxReport, t: &Tissue) -> serde_json::Value {
+        serde_json::json!({
+            "ftol": self.fire.ftol,
+            "max_iter": self.fire.max_iter,
+            "polish": self.polish,
+            "t1_threshold": self.fire.t1.map(|t1| t1.threshold),
+            "new_junction_length": self.fire.t1.map(|t1| t1.threshold * t1.new_length_factor),
+            "t1": self.fire.t1,
+            "max_force": max_relative_force(t),
+            "report": report,
+        })
+    }
+}
+
+fn max_relative_force(t: &Tissue) -> f64 {
+    let mut f = vec![[0.0; 2]; t.n_vertices()];
+    energy_and_forces(t, &mut Workspace::new(), &mut f);
+    f.iter().map(|v| v[0].hypot(v[1])).fold(0.0, f64::max) / force_unit(t)
 }
 
 impl Default for RelaxParams {
@@ -49,6 +113,7 @@ impl Default for RelaxParams {
             newton: NewtonParams::default(),
             polish_below: 1e-6,
             max_rounds: 12,
+            polish: true,
         }
     }
 }
@@ -128,7 +193,7 @@ pub fn relax(params: &RelaxParams, t: &mut Tissue) -> Result<RelaxReport, RelaxE
                 iterations,
                 max_force,
                 ..
-            }) if max_force <= params.polish_below => (iterations, max_force),
+            }) if params.polish && max_force <= params.polish_below => (iterations, max_force),
             Err(e) => return Err(e.into()),
         };
         report.fire_iterations += iterations;
@@ -192,12 +257,9 @@ pub fn relax(params: &RelaxParams, t: &mut Tissue) -> Result<RelaxReport, RelaxE
     }
     // the last round ended with T1s after a converged polish
     Err(last_error.unwrap_or_else(|| {
-        let mut f = vec![[0.0; 2]; t.n_vertices()];
-        energy_and_forces(t, &mut Workspace::new(), &mut f);
-        let max_force = f.iter().map(|v| v[0].hypot(v[1])).fold(0.0, f64::max) / force_unit(t);
         RelaxError::Fire(FireError::NotConverged {
             iterations: report.fire_iterations,
-            max_force,
+            max_force: max_relative_force(t),
             ftol: params.fire.ftol,
         })
     }))

@@ -10,8 +10,7 @@ use crate::rheology::{
     log_frequencies, oscillate, require_force_free, resolve, sweep_linear, LinearMethod,
     LinearOptions, Phase, Spectrum, SpectrumOptions, TimeDomainParams,
 };
-use crate::solvers::{relax, RelaxParams};
-use crate::t1::T1Params;
+use crate::solvers::{relax, RelaxParams, TilingClass};
 use crate::tiling::{disordered, hexagonal, DisorderedOptions, HexOptions};
 use crate::tissue::Tissue;
 use serde::{Deserialize, Serialize};
@@ -171,7 +170,7 @@ pub fn build_tissue(key: &TissueKey, fam: &TissueFamily) -> Result<(Tissue, Prov
         .map(Predeformation::parse)
         .transpose()?;
     let model = model_params(fam, key.p0);
-    let (mut t, relax_default, t1, options) = match fam.kind {
+    let (mut t, relax_default, class, options) = match fam.kind {
         TilingKind::Hex => {
             let opts = HexOptions {
                 nx: fam.nx.unwrap_or(15),
@@ -183,7 +182,7 @@ pub fn build_tissue(key: &TissueKey, fam: &TissueFamily) -> Result<(Tissue, Prov
             };
             let t = hexagonal(&opts).map_err(|e| e.to_string())?;
             let v = serde_json::to_value(&opts).expect("options serialise");
-            (t, opts.perturb > 0.0, None, v)
+            (t, opts.perturb > 0.0, TilingClass::Hexagonal, v)
         }
         TilingKind::Disordered => {
             let opts = disordered_options(key, fam);
@@ -192,15 +191,14 @@ pub fn build_tissue(key: &TissueKey, fam: &TissueFamily) -> Result<(Tissue, Prov
                 t.deform(&pd.gradient()).map_err(|e| e.to_string())?;
             }
             let v = serde_json::to_value(&opts).expect("options serialise");
-            (t, true, Some(T1Params::default()), v)
+            (t, true, TilingClass::Disordered, v)
         }
     };
     let mut options = serde_json::json!({ "tiling": options });
     if fam.relax.unwrap_or(relax_default) {
-        let mut params = RelaxParams::default();
-        params.fire.t1 = t1;
+        let params = RelaxParams::for_tiling(class);
         let report = relax(&params, &mut t).map_err(|e| format!("relaxation: {e}"))?;
-        options["relax"] = serde_json::to_value(&report).expect("report serialises");
+        options["relax"] = params.record(&report, &t);
     }
     let prov = Provenance {
         generator: format!("study:{}", key.family),
@@ -208,6 +206,7 @@ pub fn build_tissue(key: &TissueKey, fam: &TissueFamily) -> Result<(Tissue, Prov
         seed: Some(key.seed),
         version: env!("CARGO_PKG_VERSION").into(),
         options,
+        ..Provenance::default()
     };
     Ok((t, prov))
 }

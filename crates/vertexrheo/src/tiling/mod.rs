@@ -19,10 +19,10 @@ pub enum TilingError {
     #[error("{0}")]
     BadOption(String),
     /// Bad model parameters.
-    #[error("{0}")]
+    #[error(transparent)]
     Params(#[from] crate::model::ParamError),
     /// The tissue could not be assembled.
-    #[error("{0}")]
+    #[error(transparent)]
     Tissue(#[from] crate::tissue::TissueError),
     /// No stress-free rescaling exists.
     #[error("no box rescaling removes the residual pressure: {0}")]
