@@ -181,3 +181,272 @@ fn theory_prints_closed_forms() {
         "must be positive",
     );
 }
+
+/// `args` with `-o OUT` appended fails with one stderr line containing
+/// `expected` (no panic, nothing on stdout) and writes no file.
+fn refused(args: &[&str], expected: &str) {
+    refused_named(args, expected, "out.json")
+}
+
+/// [`refused`] with the output file named `name`.
+fn refused_named(args: &[&str], expected: &str, name: &str) {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join(name);
+    let mut all = args.to_vec();
+    all.extend(["-o", out.to_str().unwrap()]);
+    assert_one_line_error(&all, expected);
+    assert!(!out.exists(), "{args:?} wrote its output");
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+}
+
+/// Every command that reads one tissue refuses `fixture` the same way.
+fn refused_everywhere(fixture_name: &str, expected: &str) {
+    let f = fixture(fixture_name);
+    refused(&["measure", &f], expected);
+    refused(&["relax", &f], expected);
+    refused(&["spectrum", &f], expected);
+    refused(
+        &[
+            "sweep",
+            &f,
+            "--omega-min",
+            "0.1",
+            "--omega-max",
+            "1",
+            "--points",
+            "2",
+        ],
+        expected,
+    );
+    refused_named(&["render", &f], expected, "out.svg");
+}
+
+#[test]
+fn cell_listing_a_vertex_twice_is_rejected_at_load() {
+    refused_everywhere(
+        "bad_vertex_listed_twice.json",
+        "cell 0 lists vertex 0 (image [0, 0]) twice",
+    );
+}
+
+#[test]
+fn zero_length_junction_is_rejected_at_load() {
+    refused_everywhere(
+        "bad_zero_length_junction.json",
+        "cell 0: junction 0 -> 1 has length 0e0 sqrt(A0), below the minimum 1e-9 (zero-length junction)",
+    );
+}
+
+#[test]
+fn huge_p0_is_rejected() {
+    refused_everywhere(
+        "bad_huge_p0.json",
+        "p0 = 1e300 is not physical: must be finite and in (0, 100]",
+    );
+    refused(
+        &["tissue", "hex", "--nx", "4", "--p0", "1e300"],
+        "p0 = 1e300 is not physical",
+    );
+    refused(
+        &[
+            "tissue",
+            "disordered",
+            "--cells",
+            "20",
+            "--box",
+            "5",
+            "--p0",
+            "1e300",
+        ],
+        "p0 = 1e300 is not physical",
+    );
+}
+
+#[test]
+fn per_cell_parameters_are_validated() {
+    refused_everywhere(
+        "bad_per_cell_k.json",
+        "K = -1 (cell 5) is not physical: must be finite and in [1e-6, 1e6]",
+    );
+    refused_everywhere(
+        "bad_per_cell_p0.json",
+        "P0 = 1e300 (cell 7) is not physical: must be finite and in (0, 100 sqrt(A0)]",
+    );
+}
+
+#[test]
+fn non_finite_geometry_is_rejected_at_load() {
+    refused_everywhere("bad_huge_coordinate.json", "bad_huge_coordinate.json: ");
+}
+
+#[test]
+fn sweep_of_unstable_honeycomb_is_refused() {
+    // the exact honeycomb above p_c = 3.722 is force-free but a saddle point
+    let dir = tempfile::tempdir().unwrap();
+    let t = dir.path().join("t.json");
+    let (code, _, err) = run(&[
+        "tissue",
+        "hex",
+        "--nx",
+        "6",
+        "--p0",
+        "4.0",
+        "-o",
+        t.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let t = t.to_str().unwrap();
+    let sweep = ["sweep", t, "--omega-min", "1e-3", "--omega-max", "1"];
+    let expected = "sweep: the state is unstable: the Hessian has a negative eigenvalue";
+    for extra in [
+        &["--points", "3"][..],
+        &["--points", "3", "--path", "dense"][..],
+        &["--points", "3", "--path", "sparse"][..],
+        &["--points", "3", "--path", "krylov"][..],
+        &["--points", "3", "--discrete"][..],
+        &["--points", "1", "--method", "time"][..],
+    ] {
+        let mut args = sweep.to_vec();
+        args.extend_from_slice(extra);
+        refused(&args, expected);
+        refused(&args, "pass --allow-unstable");
+    }
+    // the dense and the sparse check report the same eigenvalue
+    let eig = |path: &str| {
+        let (_, _, err) = run(&[&sweep[..], &["--path", path]].concat());
+        assert!(err.contains(expected), "{err}");
+        let s = err.split("eigenvalue ").nth(1).unwrap();
+        s.split(' ').next().unwrap().parse::<f64>().unwrap()
+    };
+    let (dense, sparse) = (eig("dense"), eig("sparse"));
+    assert!(
+        dense < 0.0 && (sparse - dense).abs() <= 1e-6 * dense.abs(),
+        "{dense} vs {sparse}"
+    );
+    // on request it is computed (and a stable honeycomb is never refused)
+    let (code, out, err) = run(&[&sweep[..], &["--points", "3", "--allow-unstable"]].concat());
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(rows(&out).len(), 3);
+}
+
+#[test]
+fn unknown_provenance_entries_round_trip() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("r.json");
+    let (code, _, err) = run(&[
+        "relax",
+        &fixture("good_extra_provenance.json"),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert_eq!(v["provenance"]["build"]["commit"], "0123abc");
+    assert_eq!(v["provenance"]["future_note"], "written by a newer version");
+    let (code, _, err) = run(&["measure", &fixture("good_extra_provenance.json")]);
+    assert_eq!(code, 0, "{err}");
+}
+
+#[test]
+fn cli_relax_uses_t1s_and_polish() {
+    // an unrelaxed disordered tiling near the transition needs T1s; `relax`
+    // must do what `tissue disordered --relax` and the studies do
+    let dir = tempfile::tempdir().unwrap();
+    let p = |n: &str| dir.path().join(n).to_str().unwrap().to_string();
+    let gen = [
+        "tissue",
+        "disordered",
+        "--cells",
+        "40",
+        "--box",
+        "6.7",
+        "--seed",
+        "4",
+        "--p0",
+        "3.8",
+    ];
+    let (code, _, err) = run(&[&gen[..], &["-o", &p("raw.json")]].concat());
+    assert_eq!(code, 0, "{err}");
+    let (code, _, err) = run(&["relax", &p("raw.json"), "-o", &p("relaxed.json")]);
+    assert_eq!(code, 0, "{err}");
+    let (code, _, err) = run(&[&gen[..], &["--relax", "-o", &p("direct.json")]].concat());
+    assert_eq!(code, 0, "{err}");
+    let read = |n: &str| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(p(n)).unwrap()).unwrap()
+    };
+    let (a, b) = (read("relaxed.json"), read("direct.json"));
+    assert_eq!(a["vertices"], b["vertices"]);
+    assert_eq!(a["cells"], b["cells"]);
+    for v in [&a, &b] {
+        let r = &v["provenance"]["options"]["relax"];
+        assert_eq!(r["t1_threshold"], 0.01);
+        assert_eq!(r["new_junction_length"], 0.03);
+        assert_eq!(r["polish"], true);
+        assert!(r["max_force"].as_f64().unwrap() <= 1e-12);
+    }
+    let r = &a["provenance"]["options"]["relax"];
+    assert_eq!(r["tiling_class"], "disordered");
+    let t1s = r["report"]["fire"]["t1_transitions"].as_u64().unwrap_or(0)
+        + r["report"]["polish_t1_transitions"].as_u64().unwrap();
+    assert!(t1s > 0, "{r}");
+    // T1s and polishing can be turned off, and the record says so (on the
+    // relaxed state: without T1s FIRE collapses a junction of this one)
+    let (code, _, err) = run(&[
+        "relax",
+        &p("relaxed.json"),
+        "--t1",
+        "off",
+        "--no-polish",
+        "-o",
+        &p("off.json"),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let r = &read("off.json")["provenance"]["options"]["relax"];
+    assert!(r["t1_threshold"].is_null() && r["polish"] == false, "{r}");
+    // a hexagonal tiling keeps its topology (the library's rule)
+    let (code, _, err) = run(&[
+        "tissue",
+        "hex",
+        "--nx",
+        "4",
+        "--perturb",
+        "0.01",
+        "--relax",
+        "-o",
+        &p("hex.json"),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let r = &read("hex.json")["provenance"]["options"]["relax"];
+    assert!(r["t1_threshold"].is_null(), "{r}");
+    refused(
+        &["relax", &p("raw.json"), "--t1-threshold", "-1"],
+        "T1 threshold -1",
+    );
+}
+
+#[test]
+fn non_finite_results_are_errors_not_rows() {
+    // a subnormal strain amplitude: the stress response underflows and the
+    // time-domain estimate is 0/0; it used to be a row (marked by the
+    // `converged` column), now it is an error and nothing is written
+    refused(
+        &[
+            "sweep",
+            &fixture("good_hex_nx3.json"),
+            "--method",
+            "time",
+            "--omega-min",
+            "1",
+            "--omega-max",
+            "1",
+            "--points",
+            "1",
+            "--amplitude",
+            "1e-320",
+            "--max-cycles",
+            "6",
+        ],
+        " at omega = 1e0 is NaN",
+    );
+}

@@ -82,4 +82,24 @@ impl Measurements {
             bulk_modulus_affine: affine_modulus(t, StrainMode::Bulk),
         }
     }
+
+    /// The first quantity that is not finite (NaN or infinite), by name.
+    pub fn first_non_finite(&self) -> Option<(&'static str, f64)> {
+        [
+            ("box area", self.box_area),
+            ("energy", self.energy),
+            ("mean area", self.area_mean),
+            ("mean perimeter", self.perimeter_mean),
+            ("mean shape index", self.shape_index_mean),
+            ("stress xx", self.stress.xx),
+            ("stress xy", self.stress.xy),
+            ("stress yy", self.stress.yy),
+            ("pressure", self.pressure),
+            ("max force", self.max_force),
+            ("affine shear modulus", self.shear_modulus_affine),
+            ("affine bulk modulus", self.bulk_modulus_affine),
+        ]
+        .into_iter()
+        .find(|(_, v)| !v.is_finite())
+    }
 }

@@ -19,5 +19,9 @@ pub struct MeasureArgs {
 /// Measure a tissue.
 pub fn run(a: &MeasureArgs) -> anyhow::Result<()> {
     let (t, _) = read_tissue(&a.input)?;
-    emit(a.output.as_deref(), &json(&Measurements::of(&t))?)
+    let m = Measurements::of(&t);
+    if let Some((quantity, value)) = m.first_non_finite() {
+        anyhow::bail!("measure: {quantity} is {value}");
+    }
+    emit(a.output.as_deref(), &json(&m)?)
 }

@@ -6,6 +6,7 @@
 
 use crate::cmd::ensemble::{members, GenerateArgs};
 use crate::cmd::sweep::ModeArg;
+use crate::cmd::{check_all_finite, check_finite};
 use crate::output::{emit, json};
 use anyhow::Context;
 use clap::Args;
@@ -45,6 +46,7 @@ pub fn run(a: &SpectrumArgs) -> anyhow::Result<()> {
         for (label, t) in &members {
             require_force_free(t, FORCE_TOLERANCE).with_context(|| label.clone())?;
             let s = Spectrum::compute(t, a.mode.into(), &opts)?;
+            check_summary(&s).with_context(|| label.clone())?;
             match s.phase {
                 Phase::Solid => solid += 1,
                 Phase::Fluid => fluid += 1,
@@ -75,8 +77,18 @@ pub fn run(a: &SpectrumArgs) -> anyhow::Result<()> {
     let t = t.clone();
     require_force_free(&t, FORCE_TOLERANCE)?;
     let s = Spectrum::compute(&t, a.mode.into(), &opts)?;
+    check_summary(&s)?;
     let (omega, cumulative) = s.dos();
     let (tau, weight): (Vec<f64>, Vec<f64>) = s.relaxation_spectrum().into_iter().unzip();
+    check_all_finite("spectrum", &s.eigenvalues, |i| format!("eigenvalue {i}"))?;
+    check_all_finite("spectrum", &omega, |i| {
+        format!("density-of-states frequency {i}")
+    })?;
+    check_all_finite("spectrum", &cumulative, |i| {
+        format!("density of states {i}")
+    })?;
+    check_all_finite("spectrum", &tau, |i| format!("relaxation time {i}"))?;
+    check_all_finite("spectrum", &weight, |i| format!("relaxation weight {i}"))?;
     let v = serde_json::json!({
         "mode": s.mode,
         "cells": t.n_cells(),
@@ -98,4 +110,22 @@ pub fn run(a: &SpectrumArgs) -> anyhow::Result<()> {
         "units": "eigenvalues K A0; omega sqrt(K A0); tau gamma/(K A0); weight and moduli K A0",
     });
     emit(a.output.as_deref(), &json(&v)?)
+}
+
+/// The scalar results of a spectrum are finite.
+fn check_summary(s: &Spectrum) -> anyhow::Result<()> {
+    for (name, v) in [
+        ("affine modulus", s.affine_modulus),
+        ("equilibrium modulus", s.equilibrium_modulus()),
+        ("zero-mode tolerance", s.zero_mode_tolerance),
+        ("zero-mode coupling", s.zero_mode_coupling),
+        ("translation residual", s.translation_residual),
+        (
+            "smallest non-trivial eigenvalue",
+            s.lambda_min_nontrivial.unwrap_or(0.0),
+        ),
+    ] {
+        check_finite("spectrum", v, || name.to_string())?;
+    }
+    Ok(())
 }

@@ -15,6 +15,7 @@
 //! `G*` between the last two blocks). `--blocks` writes every block's
 //! estimate: `omega,block,storage,loss,rel_change`.
 
+use crate::cmd::check_all_finite;
 use crate::cmd::ensemble::{members, GenerateArgs};
 use crate::output::emit;
 use anyhow::Context;
@@ -26,8 +27,9 @@ use std::io::IsTerminal;
 use std::path::PathBuf;
 use vertexrheo::geometry::StrainMode;
 use vertexrheo::rheology::{
-    log_frequencies, oscillate, require_force_free, sweep_linear, sweep_linear_discrete,
-    LinearMethod, LinearOptions, Spectrum, SpectrumOptions, TimeDomainParams, FORCE_TOLERANCE,
+    log_frequencies, oscillate, require_force_free, require_stable, sweep_linear,
+    sweep_linear_discrete, LinearMethod, LinearOptions, Spectrum, SpectrumOptions,
+    StabilityOptions, TimeDomainParams, FORCE_TOLERANCE,
 };
 use vertexrheo::study::ensemble::mean_sem;
 
@@ -140,6 +142,10 @@ pub struct SweepArgs {
     /// Write every block estimate of the time-domain protocol to this CSV.
     #[arg(long)]
     pub blocks: Option<PathBuf>,
+    /// Compute the moduli of an unstable state (a negative Hessian
+    /// eigenvalue: a saddle point) instead of refusing it.
+    #[arg(long)]
+    pub allow_unstable: bool,
     /// Output CSV (stdout if absent).
     #[arg(short, long)]
     pub output: Option<PathBuf>,
@@ -192,6 +198,15 @@ pub fn run(a: &SweepArgs) -> anyhow::Result<()> {
             .collect();
         let st = mean_sem(&sel.iter().map(|m| m.2.as_slice()).collect::<Vec<_>>());
         let lo = mean_sem(&sel.iter().map(|m| m.3.as_slice()).collect::<Vec<_>>());
+        let w = &sel[0].1;
+        for (name, v) in [
+            ("mean storage modulus", &st.mean),
+            ("mean loss modulus", &lo.mean),
+            ("storage modulus SEM", &st.sem),
+            ("loss modulus SEM", &lo.sem),
+        ] {
+            check_all_finite("sweep", v, |i| format!("{name} at omega = {:e}", w[i]))?;
+        }
         for i in 0..sel[0].1.len() {
             writeln!(
                 csv,
@@ -233,6 +248,19 @@ fn sweep_one(
     require_force_free(&t, FORCE_TOLERANCE)?;
     let mode: StrainMode = a.mode.into();
     let omegas = log_frequencies(a.omega_min, a.omega_max, a.points)?;
+    if !a.allow_unstable {
+        // the check of the linear back end in use (dense spectrum, or a
+        // sparse Cholesky of the shifted Hessian); the time domain on an
+        // unstable state is refused the same way
+        let backend: LinearMethod = match a.method {
+            MethodArg::Linear => a.path.into(),
+            MethodArg::Time => LinearMethod::Auto,
+        };
+        let sd = vertexrheo::model::second_derivatives(&t, mode);
+        require_stable(&sd, backend, &StabilityOptions::default()).map_err(|e| {
+            anyhow::anyhow!("sweep: {e}; pass --allow-unstable to compute its moduli anyway")
+        })?;
+    }
     let mut moduli: Moduli = (Vec::new(), Vec::new(), Vec::new());
     let mut blocks_out = None;
     let mut csv = String::from("omega,storage,loss,method,dt,cycles,converged,last_change\n");
@@ -307,6 +335,17 @@ fn sweep_one(
             pb.finish_and_clear();
             let mut blocks = String::from("omega,block,storage,loss,rel_change\n");
             for r in &results {
+                let at = |q: &str| format!("{q} at omega = {:e}", r.omega);
+                crate::cmd::check_finite("sweep", r.storage, || at("storage modulus"))?;
+                crate::cmd::check_finite("sweep", r.loss, || at("loss modulus"))?;
+                crate::cmd::check_finite("sweep", r.schedule.dt, || at("time step"))?;
+                if let Some(c) = r.last_change {
+                    crate::cmd::check_finite("sweep", c, || at("last relative change"))?;
+                }
+                for b in &r.blocks {
+                    crate::cmd::check_finite("sweep", b.storage, || at("block storage modulus"))?;
+                    crate::cmd::check_finite("sweep", b.loss, || at("block loss modulus"))?;
+                }
                 moduli.0.push(r.omega);
                 moduli.1.push(r.storage);
                 moduli.2.push(r.loss);
@@ -344,5 +383,11 @@ fn sweep_one(
             blocks_out = Some(blocks);
         }
     }
+    check_all_finite("sweep", &moduli.1, |i| {
+        format!("storage modulus at omega = {:e}", moduli.0[i])
+    })?;
+    check_all_finite("sweep", &moduli.2, |i| {
+        format!("loss modulus at omega = {:e}", moduli.0[i])
+    })?;
     Ok((csv, blocks_out, moduli))
 }

@@ -33,6 +33,7 @@ pub mod krylov;
 pub mod linear;
 pub mod sparse;
 pub mod spectrum;
+pub mod stability;
 pub mod time_domain;
 
 pub use blocks::{BlockEstimate, BlockFourier};
@@ -44,6 +45,7 @@ pub use linear::{
 };
 pub use sparse::SparseResponse;
 pub use spectrum::{Phase, Spectrum, SpectrumOptions};
+pub use stability::{require_stable, stability, Stability, StabilityMethod, StabilityOptions};
 pub use time_domain::{
     oscillate, oscillate_observed, schedule, Sample, Schedule, TimeDomainParams, TimeDomainResult,
 };
@@ -95,6 +97,14 @@ pub enum RheologyError {
     /// The dynamics left the linear regime or produced non-finite values.
     #[error("time-domain integration produced a non-finite stress at cycle {0}")]
     NonFinite(usize),
+    /// The state is a saddle point ([`stability`]).
+    #[error("the state is unstable: the Hessian has a negative eigenvalue {lambda_min:.6e} K A0 (below -{tolerance:.1e}), a saddle point, not a minimum")]
+    Unstable {
+        /// The most negative eigenvalue (estimate on the sparse path).
+        lambda_min: f64,
+        /// Absolute tolerance of the check.
+        tolerance: f64,
+    },
 }
 
 pub use crate::model::force_unit;

@@ -207,6 +207,16 @@ impl Spectrum {
                 opts.friction
             )));
         }
+        for (name, v) in [
+            ("zero-mode tolerance", opts.zero_tolerance),
+            ("coupling tolerance", opts.coupling_tolerance),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(RheologyError::BadParameter(format!(
+                    "{name} {v} must be finite and >= 0"
+                )));
+            }
+        }
         let h = &sd.hessian;
         if h.n < 4 {
             return Err(RheologyError::BadParameter(
