@@ -28,7 +28,7 @@ use std::path::PathBuf;
 use vertexrheo::geometry::StrainMode;
 use vertexrheo::rheology::{
     log_frequencies, oscillate, require_force_free, require_stable, sweep_linear,
-    sweep_linear_discrete, LinearMethod, LinearOptions, Spectrum, SpectrumOptions,
+    sweep_linear_discrete, LinearMethod, LinearOptions, RheologyError, Spectrum, SpectrumOptions,
     StabilityOptions, TimeDomainParams, FORCE_TOLERANCE,
 };
 use vertexrheo::study::ensemble::mean_sem;
@@ -248,18 +248,18 @@ fn sweep_one(
     require_force_free(&t, FORCE_TOLERANCE)?;
     let mode: StrainMode = a.mode.into();
     let omegas = log_frequencies(a.omega_min, a.omega_max, a.points)?;
-    if !a.allow_unstable {
-        // the check of the linear back end in use (dense spectrum, or a
-        // sparse Cholesky of the shifted Hessian); the time domain on an
-        // unstable state is refused the same way
-        let backend: LinearMethod = match a.method {
-            MethodArg::Linear => a.path.into(),
-            MethodArg::Time => LinearMethod::Auto,
-        };
-        let sd = vertexrheo::model::second_derivatives(&t, mode);
-        require_stable(&sd, backend, &StabilityOptions::default()).map_err(|e| {
+    // unstable states are refused: the linear paths check with their own
+    // back end (`LinearOptions::require_stable`), the time domain with the
+    // check of the automatic linear path
+    let unstable = |e: RheologyError| match e {
+        RheologyError::Unstable { .. } => {
             anyhow::anyhow!("sweep: {e}; pass --allow-unstable to compute its moduli anyway")
-        })?;
+        }
+        e => e.into(),
+    };
+    if a.method == MethodArg::Time && !a.allow_unstable {
+        let sd = vertexrheo::model::second_derivatives(&t, mode);
+        require_stable(&sd, LinearMethod::Auto, &StabilityOptions::default()).map_err(unstable)?;
     }
     let mut moduli: Moduli = (Vec::new(), Vec::new(), Vec::new());
     let mut blocks_out = None;
@@ -272,15 +272,16 @@ fn sweep_one(
             let opts = LinearOptions {
                 method: a.path.into(),
                 dt: None,
+                require_stable: !a.allow_unstable,
                 ..LinearOptions::default()
             };
             let sweep = if a.discrete {
-                sweep_linear_discrete(&t, mode, &omegas, a.dt, &opts)?
+                sweep_linear_discrete(&t, mode, &omegas, a.dt, &opts).map_err(unstable)?
             } else {
                 if a.dt.is_some() {
                     anyhow::bail!("--dt with --method linear needs --discrete");
                 }
-                sweep_linear(&t, mode, &omegas, &opts)?
+                sweep_linear(&t, mode, &omegas, &opts).map_err(unstable)?
             };
             let name = match sweep.method {
                 LinearMethod::Sparse => "linear-sparse",
@@ -345,6 +346,9 @@ fn sweep_one(
                 for b in &r.blocks {
                     crate::cmd::check_finite("sweep", b.storage, || at("block storage modulus"))?;
                     crate::cmd::check_finite("sweep", b.loss, || at("block loss modulus"))?;
+                    if let Some(c) = b.rel_change {
+                        crate::cmd::check_finite("sweep", c, || at("block relative change"))?;
+                    }
                 }
                 moduli.0.push(r.omega);
                 moduli.1.push(r.storage);

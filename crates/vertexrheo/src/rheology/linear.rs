@@ -21,7 +21,8 @@
 
 use super::krylov::{KrylovOptions, KrylovResponse};
 use super::sparse::SparseResponse;
-use super::spectrum::{Spectrum, SpectrumOptions};
+use super::spectrum::{Phase, Spectrum, SpectrumOptions};
+use super::stability::{require_stable, StabilityOptions};
 use super::{RheologyError, C64};
 use crate::geometry::StrainMode;
 use crate::model::second_derivatives;
@@ -78,6 +79,12 @@ pub struct LinearOptions {
     pub spectrum: SpectrumOptions,
     /// Options of the Krylov path.
     pub krylov: KrylovOptions,
+    /// Refuse a saddle point with [`RheologyError::Unstable`] (default
+    /// `false`): the dense path reads the phase off the spectrum it computes
+    /// anyway, the sparse and Krylov paths run the sparse check of
+    /// [`super::stability`] first (relative tolerance
+    /// `spectrum.zero_tolerance` on every path).
+    pub require_stable: bool,
 }
 
 impl Default for LinearOptions {
@@ -88,6 +95,7 @@ impl Default for LinearOptions {
             dt: None,
             spectrum: SpectrumOptions::default(),
             krylov: KrylovOptions::default(),
+            require_stable: false,
         }
     }
 }
@@ -167,6 +175,13 @@ fn sweep_impl(
 ) -> Result<LinearSweep, RheologyError> {
     let sd = second_derivatives(t, mode);
     let mut method = resolve(opts.method, sd.hessian.n);
+    if opts.require_stable && method != LinearMethod::Dense {
+        let so = StabilityOptions {
+            zero_tolerance: opts.spectrum.zero_tolerance,
+            ..StabilityOptions::default()
+        };
+        require_stable(&sd, method, &so)?;
+    }
     let point = |omega: f64, g: C64| LinearPoint {
         omega,
         storage: g.re,
@@ -202,6 +217,12 @@ fn sweep_impl(
                 ..opts.spectrum
             };
             let spec = Spectrum::from_second_derivatives(&sd, &so)?;
+            if opts.require_stable && spec.phase == Phase::Unstable {
+                return Err(RheologyError::Unstable {
+                    lambda_min: spec.modes[0].lambda,
+                    tolerance: spec.zero_mode_tolerance,
+                });
+            }
             omegas
                 .iter()
                 .map(|&w| {
