@@ -421,7 +421,17 @@ fn cli_relax_uses_t1s_and_polish() {
     assert!(r["t1_threshold"].is_null(), "{r}");
     refused(
         &["relax", &p("raw.json"), "--t1-threshold", "-1"],
-        "T1 threshold -1",
+        "invalid relaxation option: T1 threshold -1 must be > 0",
+    );
+    // checked even where T1s are off by the rule
+    refused(
+        &[
+            "relax",
+            &fixture("good_hex_nx3.json"),
+            "--t1-threshold",
+            "-1",
+        ],
+        "invalid relaxation option: T1 threshold -1 must be > 0",
     );
 }
 

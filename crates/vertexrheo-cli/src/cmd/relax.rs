@@ -50,8 +50,9 @@ pub struct RelaxOptions {
 }
 
 impl RelaxOptions {
-    /// The relaxation parameters for a tiling of class `class`.
-    pub fn params(&self, class: TilingClass) -> RelaxParams {
+    /// The relaxation parameters for a tiling of class `class` (the T1
+    /// options are validated even when T1s end up off).
+    pub fn params(&self, class: TilingClass) -> anyhow::Result<RelaxParams> {
         let mut p = RelaxParams::for_tiling(class);
         p.fire.ftol = self.ftol;
         p.fire.max_iter = self.max_iter;
@@ -61,17 +62,19 @@ impl RelaxOptions {
             new_length_factor: self.t1_new_length_factor,
             ..T1Params::default()
         };
+        t1.validate()
+            .map_err(|e| anyhow::anyhow!("invalid relaxation option: {e}"))?;
         p.fire.t1 = match self.t1 {
             T1Arg::Auto => p.fire.t1.map(|_| t1),
             T1Arg::On => Some(t1),
             T1Arg::Off => None,
         };
-        p
+        Ok(p)
     }
 
     /// Relax `t` in place; the record for the provenance.
     pub fn relax(&self, t: &mut Tissue, class: TilingClass) -> anyhow::Result<serde_json::Value> {
-        let params = self.params(class);
+        let params = self.params(class)?;
         let report = relax(&params, t).context("relaxation failed")?;
         Ok(params.record(&report, t))
     }
