@@ -44,7 +44,8 @@ enum Commands {
     /// Build a tiling and write it as a tissue file.
     #[command(subcommand)]
     Tissue(cmd::tissue::TissueCommand),
-    /// Relax a tissue to a force-free state with FIRE.
+    /// Relax a tissue to a force-free state: FIRE with T1 transitions, then
+    /// trust-region Newton polishing (the relaxation of the studies).
     Relax(cmd::relax::RelaxArgs),
     /// Print measurements of a tissue as JSON.
     Measure(cmd::measure::MeasureArgs),

@@ -160,7 +160,16 @@ fn a_negative_option_value_names_the_option() {
         "invalid value '-1' for '--omega-min <OMEGA_MIN>': must be finite and > 0",
     );
     assert_one_line_error(
-        &["sweep", &t, "--omega-min", "0.1", "--omega-max", "1", "--points", "0"],
+        &[
+            "sweep",
+            &t,
+            "--omega-min",
+            "0.1",
+            "--omega-max",
+            "1",
+            "--points",
+            "0",
+        ],
         "invalid value '0' for '--points <POINTS>': must be >= 1",
     );
     assert_one_line_error(

@@ -20,7 +20,7 @@
 //! physical memory (`MemTotal` of `/proc/meminfo`; 8 GiB where that cannot
 //! be read); a front end may set another limit.
 
-use crate::rheology::{LinearMethod, DENSE_MAX_DOFS};
+use crate::rheology::LinearMethod;
 
 /// Estimated bytes per cell of a tissue (positions, topology, derived
 /// measures and its JSON text).
@@ -162,7 +162,10 @@ pub fn human(bytes: u64) -> String {
 /// Parse a size such as `32G`, `500MB`, `2.5GiB`, `1e9` (bytes).
 pub fn parse_size(s: &str) -> Result<u64, String> {
     let t = s.trim();
-    let split = t.find(|c: char| c.is_ascii_alphabetic()).unwrap_or(t.len());
+    // the unit is the trailing run of letters (so `1e9` has none)
+    let split = t
+        .rfind(|c: char| !c.is_ascii_alphabetic())
+        .map_or(0, |i| i + 1);
     let (num, unit) = t.split_at(split);
     let x: f64 = num
         .trim()
@@ -247,11 +250,6 @@ pub fn linear_sweep(
             "a sweep of {points} frequencies over {members} tissue(s) of {dofs} degrees of freedom"
         ),
     }
-}
-
-/// Whether a linear sweep of `dofs` takes the dense path by default.
-pub fn dense_by_default(dofs: u64) -> bool {
-    dofs <= DENSE_MAX_DOFS as u64
 }
 
 #[cfg(test)]
