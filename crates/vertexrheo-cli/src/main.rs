@@ -104,9 +104,52 @@ fn is_broken_pipe(e: &anyhow::Error) -> bool {
     })
 }
 
+/// clap's error as one line: the message and what it lists (e.g. the
+/// missing arguments), without the usage and help hints.
+fn clap_one_line(text: &str) -> String {
+    let parts: Vec<&str> = text
+        .lines()
+        .map(str::trim)
+        .take_while(|l| !l.starts_with("Usage:") && !l.starts_with("For more information"))
+        .filter(|l| !l.is_empty() && !l.starts_with("tip:"))
+        .collect();
+    if parts.is_empty() {
+        "error: invalid arguments".into()
+    } else {
+        parts.join(" ")
+    }
+}
+
+/// `--option -1e-7` as `--option=-1e-7`: clap reads only some negative
+/// numbers (`-1`, `-0.5`) as values, so a long option followed by any
+/// negative number (`-1e-7`, `-.5`, `-inf`, `-nan`) is joined to it and
+/// reaches the option's own check, which names the option and the rule.
+fn attach_negative_values(
+    args: impl IntoIterator<Item = std::ffi::OsString>,
+) -> Vec<std::ffi::OsString> {
+    let mut out: Vec<std::ffi::OsString> = Vec::new();
+    for a in args {
+        let text = a.to_string_lossy();
+        let negative = text.len() > 1
+            && text.starts_with('-')
+            && text[1..].trim().parse::<f64>().is_ok()
+            && !text[1..].starts_with(['+', '-']);
+        if let Some(prev) = out.last_mut() {
+            let p = prev.to_string_lossy();
+            if negative && p.starts_with("--") && p.len() > 2 && !p.contains('=') {
+                let joined = format!("{p}={text}");
+                *prev = joined.into();
+                continue;
+            }
+        }
+        out.push(a);
+    }
+    out
+}
+
 fn main() -> ExitCode {
     let parsed = command()
-        .try_get_matches()
+        .try_get_matches_from(attach_negative_values(std::env::args_os()))
         .and_then(|m| Cli::from_arg_matches(&m));
     let cli = match parsed {
         Ok(c) => c,
@@ -121,9 +164,7 @@ fn main() -> ExitCode {
                 let _ = e.print();
                 return ExitCode::SUCCESS;
             }
-            let text = e.to_string();
-            let first = text.lines().next().unwrap_or("invalid arguments");
-            eprintln!("{first}");
+            eprintln!("{}", clap_one_line(&e.to_string()));
             return ExitCode::from(2);
         }
     };

@@ -74,6 +74,21 @@ pub enum TopologyError {
         /// What is wrong.
         problem: &'static str,
     },
+    /// No cells at all.
+    #[error("the tissue has no cells")]
+    NoCells,
+    /// A corner's periodic image shift is out of range.
+    #[error(
+        "cell {cell}: vertex {vertex} has image shift {shift:?}, beyond +-{MAX_SHIFT} box periods"
+    )]
+    BadShift {
+        /// Cell index.
+        cell: usize,
+        /// Vertex.
+        vertex: u32,
+        /// Its image shift.
+        shift: [i32; 2],
+    },
     /// A vertex belongs to no cell.
     #[error("vertex {0} belongs to no cell")]
     OrphanVertex(u32),
@@ -91,6 +106,9 @@ pub enum TopologyError {
     },
 }
 
+/// Largest image shift of a corner, in box periods.
+pub const MAX_SHIFT: i32 = 1 << 16;
+
 /// Cell topology in compressed storage.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Topology {
@@ -106,6 +124,23 @@ fn rel(a: [i32; 2], b: [i32; 2]) -> [i32; 2] {
 impl Topology {
     /// Build from cell loops, validating the result.
     pub fn from_cells(n_vertices: usize, cells: &[Vec<Corner>]) -> Result<Self, TopologyError> {
+        if cells.is_empty() {
+            return Err(TopologyError::NoCells);
+        }
+        // shifts are small integers (a junction crosses at most a few box
+        // periods); bounding them keeps every shift difference in range
+        for (cell, c) in cells.iter().enumerate() {
+            if let Some(k) = c
+                .iter()
+                .find(|k| k.shift.iter().any(|s| s.abs() > MAX_SHIFT))
+            {
+                return Err(TopologyError::BadShift {
+                    cell,
+                    vertex: k.vertex,
+                    shift: k.shift,
+                });
+            }
+        }
         let mut offsets = Vec::with_capacity(cells.len() + 1);
         let mut corners = Vec::new();
         offsets.push(0);

@@ -46,6 +46,10 @@ pub struct GenerateArgs {
     pub side: f64,
 }
 
+/// Most members of a generated ensemble (each is built, relaxed and probed
+/// in turn; the memory of their results is checked against the budget too).
+pub const MAX_SEEDS: u64 = 1_000_000;
+
 /// Parse `A..B` or `A,B,C`.
 pub fn parse_seeds(s: &str) -> anyhow::Result<Vec<u64>> {
     if let Some((a, b)) = s.split_once("..") {
@@ -58,6 +62,11 @@ pub fn parse_seeds(s: &str) -> anyhow::Result<Vec<u64>> {
             .parse()
             .with_context(|| format!("seed range '{s}': bad end"))?;
         anyhow::ensure!(a <= b, "seed range '{s}' is empty");
+        let n = (b - a).saturating_add(1);
+        anyhow::ensure!(
+            n <= MAX_SEEDS,
+            "seed range '{s}' has {n} seeds, more than the {MAX_SEEDS} an ensemble takes"
+        );
         return Ok((a..=b).collect());
     }
     s.split(',')

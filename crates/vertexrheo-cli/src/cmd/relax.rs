@@ -29,20 +29,20 @@ pub enum T1Arg {
 #[derive(Debug, Args)]
 pub struct RelaxOptions {
     /// Force tolerance: largest vertex force relative to K A0^{3/2}.
-    #[arg(long, default_value_t = RelaxParams::default().fire.ftol)]
+    #[arg(long, default_value_t = RelaxParams::default().fire.ftol, value_parser = crate::args::positive)]
     pub ftol: f64,
     /// FIRE iteration limit of one round (rounds alternate FIRE and
     /// Newton polishing, at most 12).
-    #[arg(long, default_value_t = RelaxParams::default().fire.max_iter)]
+    #[arg(long, default_value_t = RelaxParams::default().fire.max_iter, value_parser = crate::args::count)]
     pub max_iter: usize,
     /// T1 transitions: auto (on, except for hexagonal tilings), on or off.
     #[arg(long, value_enum, default_value_t = T1Arg::Auto)]
     pub t1: T1Arg,
     /// T1 threshold in sqrt(A0) (junctions shorter than this are flipped).
-    #[arg(long, default_value_t = T1Params::default().threshold)]
+    #[arg(long, default_value_t = T1Params::default().threshold, value_parser = crate::args::positive)]
     pub t1_threshold: f64,
     /// Length of a new junction after a T1, in units of the threshold.
-    #[arg(long, default_value_t = T1Params::default().new_length_factor)]
+    #[arg(long, default_value_t = T1Params::default().new_length_factor, value_parser = crate::args::positive)]
     pub t1_new_length_factor: f64,
     /// No trust-region Newton polishing (FIRE only).
     #[arg(long)]

@@ -28,25 +28,25 @@ pub enum TissueCommand {
 #[command(allow_negative_numbers = true)]
 pub struct DisorderedArgs {
     /// Number of cells N (>= 3).
-    #[arg(long, default_value_t = 200)]
+    #[arg(long, default_value_t = DisorderedOptions::default().cells, value_parser = crate::args::count)]
     pub cells: usize,
     /// Box side L in input units (A0 = L^2/N).
-    #[arg(long = "box", default_value_t = 15.0)]
+    #[arg(long = "box", default_value_t = DisorderedOptions::default().side, value_parser = crate::args::positive)]
     pub side: f64,
     /// Seed of the random sequential addition (ChaCha8).
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
     /// Target shape index p0 = P0/sqrt(A0).
-    #[arg(long, default_value_t = 3.6)]
+    #[arg(long, default_value_t = ModelParams::default().p0, value_parser = crate::args::positive)]
     pub p0: f64,
     /// Perimeter modulus Gamma in K A0 (default 1/(2 sqrt 3)).
-    #[arg(long)]
+    #[arg(long, value_parser = crate::args::positive)]
     pub gamma: Option<f64>,
     /// RSA exclusion distance in input units (default 0.5 L/sqrt(N)).
-    #[arg(long)]
+    #[arg(long, value_parser = crate::args::non_negative)]
     pub exclusion: Option<f64>,
     /// Limit on rejected RSA candidates.
-    #[arg(long, default_value_t = 1_000_000)]
+    #[arg(long, default_value_t = DisorderedOptions::default().max_attempts)]
     pub max_attempts: u64,
     /// Relax after building (as `vertexrheo relax`: FIRE with T1
     /// transitions and Newton polishing, to max force 1e-12).
@@ -97,16 +97,16 @@ fn run_disordered(a: &DisorderedArgs) -> anyhow::Result<()> {
 #[command(allow_negative_numbers = true)]
 pub struct HexArgs {
     /// Cells per row (15 -> 240 cells, 37 -> 1406, 51 -> 2652).
-    #[arg(long, default_value_t = 15)]
+    #[arg(long, default_value_t = HexOptions::default().nx, value_parser = crate::args::count)]
     pub nx: usize,
     /// Target shape index p0 = P0/sqrt(A0).
-    #[arg(long, default_value_t = 3.6)]
+    #[arg(long, default_value_t = ModelParams::default().p0, value_parser = crate::args::positive)]
     pub p0: f64,
     /// Perimeter modulus Gamma in K A0 (default 1/(2 sqrt 3)).
-    #[arg(long)]
+    #[arg(long, value_parser = crate::args::positive)]
     pub gamma: Option<f64>,
     /// Standard deviation of the Gaussian vertex perturbation, in sqrt(A0).
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = HexOptions::default().perturb, value_parser = crate::args::non_negative)]
     pub perturb: f64,
     /// Seed of the perturbation.
     #[arg(long, default_value_t = 0)]

@@ -114,6 +114,11 @@ pub enum Predeformation {
     PureShear(f64),
 }
 
+/// Smallest pre-deformation factor `a` accepted (a tenfold compression).
+pub const PREDEFORM_MIN: f64 = 0.1;
+/// Largest pre-deformation factor `a` accepted (a tenfold stretch).
+pub const PREDEFORM_MAX: f64 = 10.0;
+
 impl Predeformation {
     /// The factor `a`.
     pub fn factor(&self) -> f64 {
@@ -142,8 +147,10 @@ impl Predeformation {
             .trim()
             .parse()
             .map_err(|_| format!("pre-deformation factor '{a}' is not a number"))?;
-        if !(a.is_finite() && a > 0.0) {
-            return Err(format!("pre-deformation factor a = {a} must be positive"));
+        if !(a.is_finite() && (PREDEFORM_MIN..=PREDEFORM_MAX).contains(&a)) {
+            return Err(format!(
+                "pre-deformation factor a = {a} must be in [{PREDEFORM_MIN}, {PREDEFORM_MAX}] (1 is undeformed)"
+            ));
         }
         match kind.trim() {
             "uniaxial" => Ok(Predeformation::Uniaxial(a)),

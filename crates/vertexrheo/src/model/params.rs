@@ -55,18 +55,32 @@ pub mod ranges {
     pub const MAX_P0: f64 = 100.0;
 }
 
-/// A non-physical parameter value.
+/// A non-physical parameter value, or per-cell values that do not match
+/// the cells.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{name} = {}{} is not physical: {requirement}", short_number(*value), cell.map(|c| format!(" (cell {c})")).unwrap_or_default())]
-pub struct ParamError {
-    /// Parameter name.
-    pub name: &'static str,
-    /// Its value.
-    pub value: f64,
-    /// The cell, for per-cell parameters.
-    pub cell: Option<usize>,
-    /// What it must satisfy.
-    pub requirement: &'static str,
+pub enum ParamError {
+    /// A value outside its admitted range.
+    #[error("{name} = {}{} is not physical: {requirement}", short_number(*value), cell.map(|c| format!(" (cell {c})")).unwrap_or_default())]
+    Value {
+        /// Parameter name.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// The cell, for per-cell parameters.
+        cell: Option<usize>,
+        /// What it must satisfy.
+        requirement: &'static str,
+    },
+    /// A per-cell parameter list of the wrong length.
+    #[error("per-cell {name} has {len} values for {cells} cells (one value per cell is needed)")]
+    Length {
+        /// Parameter name.
+        name: &'static str,
+        /// Values given.
+        len: usize,
+        /// Cells.
+        cells: usize,
+    },
 }
 
 /// `value` for messages: plain between `1e-4` and `1e6` (and 0), else in
@@ -85,7 +99,7 @@ pub fn require_positive(name: &'static str, value: f64) -> Result<f64, ParamErro
     if value.is_finite() && value > 0.0 {
         Ok(value)
     } else {
-        Err(ParamError {
+        Err(ParamError::Value {
             name,
             value,
             cell: None,
@@ -114,7 +128,7 @@ fn check(name: &'static str, value: f64, cell: Option<usize>) -> Result<(), Para
     if ok {
         Ok(())
     } else {
-        Err(ParamError {
+        Err(ParamError::Value {
             name,
             value,
             cell,
@@ -212,11 +226,10 @@ impl CellParams {
             ("P0", &self.p0),
         ] {
             if v.len() != n_cells {
-                return Err(ParamError {
+                return Err(ParamError::Length {
                     name,
-                    value: v.len() as f64,
-                    cell: None,
-                    requirement: "needs one value per cell",
+                    len: v.len(),
+                    cells: n_cells,
                 });
             }
         }
@@ -226,7 +239,7 @@ impl CellParams {
             check("Gamma", self.gamma[c], Some(c))?;
             let p = self.p0[c];
             if !(p > 0.0 && p <= ranges::MAX_P0 * self.a0[c].sqrt()) {
-                return Err(ParamError {
+                return Err(ParamError::Value {
                     name: "P0",
                     value: p,
                     cell: Some(c),

@@ -167,6 +167,39 @@ fn model_params(fam: &TissueFamily, p0: f64) -> ModelParams {
     m
 }
 
+/// The tiling options of a hexagonal tissue of a study (without its
+/// pre-deformation, which is applied by the tiling when given).
+pub fn hex_options(key: &TissueKey, fam: &TissueFamily) -> HexOptions {
+    let d = HexOptions::default();
+    HexOptions {
+        nx: fam.nx.unwrap_or(d.nx),
+        model: model_params(fam, key.p0),
+        perturb: fam.perturb.unwrap_or(d.perturb),
+        seed: key.seed,
+        predeform: None,
+        stress_free: fam.stress_free,
+    }
+}
+
+/// Check the tiling options of every tissue of `fam` (all its `p0`, with
+/// its first seed), so that a value no tiling accepts is an error when the
+/// study is read, not a failed point.
+pub fn validate_family(fam: &TissueFamily) -> Result<(), crate::tiling::TilingError> {
+    for &p0 in &fam.p0 {
+        let key = TissueKey {
+            family: fam.name.clone(),
+            p0,
+            seed: fam.seeds.first().copied().unwrap_or(0),
+            predeform: None,
+        };
+        match fam.kind {
+            TilingKind::Hex => hex_options(&key, fam).validate()?,
+            TilingKind::Disordered => disordered_options(&key, fam).validate()?,
+        }
+    }
+    Ok(())
+}
+
 /// The tiling options of a disordered tissue of a study.
 pub fn disordered_options(key: &TissueKey, fam: &TissueFamily) -> DisorderedOptions {
     let mut opts = DisorderedOptions {
@@ -195,12 +228,9 @@ pub fn build_tissue(key: &TissueKey, fam: &TissueFamily) -> Result<(Tissue, Prov
     let (mut t, relax_default, class, options) = match fam.kind {
         TilingKind::Hex => {
             let opts = HexOptions {
-                nx: fam.nx.unwrap_or(15),
                 model,
-                perturb: fam.perturb.unwrap_or(0.0),
-                seed: key.seed,
                 predeform,
-                stress_free: fam.stress_free,
+                ..hex_options(key, fam)
             };
             let t = hexagonal(&opts).map_err(|e| e.to_string())?;
             let v = serde_json::to_value(&opts).expect("options serialise");

@@ -184,6 +184,36 @@ fn non_negative_opt<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<f64
     }
 }
 
+/// Deserialize an optional finite number in `[lo, hi]`.
+fn range_opt<'de, D: serde::Deserializer<'de>>(
+    d: D,
+    lo: f64,
+    hi: f64,
+    open_lo: bool,
+) -> Result<Option<f64>, D::Error> {
+    let v: Option<f64> = Option::deserialize(d)?;
+    match v {
+        Some(x) if !(x.is_finite() && x <= hi && (x > lo || (!open_lo && x == lo))) => {
+            let left = if open_lo { '(' } else { '[' };
+            Err(serde::de::Error::custom(format!(
+                "{x} must be finite and in {left}{lo}, {hi}]"
+            )))
+        }
+        _ => Ok(v),
+    }
+}
+
+/// The overlay's exaggerated strain: in (0, 2].
+fn overlay_strain_opt<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+    range_opt(d, 0.0, 2.0, true)
+}
+
+/// A protocol figure's frequency: in [1e-4, 1e4] (a cycle of at most
+/// about 7e6 time steps of the protocol).
+fn signal_omega_opt<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+    range_opt(d, 1e-4, 1e4, false)
+}
+
 /// Deserialize an optional number of cycles (at least two blocks of 3).
 fn cycles_opt<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<usize>, D::Error> {
     let v: Option<usize> = Option::deserialize(d)?;
@@ -412,11 +442,12 @@ pub struct PlotSpec {
     /// family's first).
     #[serde(default)]
     pub seed: Option<u64>,
-    /// Overlay: the strain shown (exaggerated; default 0.2).
-    #[serde(default, deserialize_with = "positive_opt")]
+    /// Overlay: the strain shown (exaggerated; default 0.2, in (0, 2]).
+    #[serde(default, deserialize_with = "overlay_strain_opt")]
     pub strain: Option<f64>,
-    /// Stress-signal, blocks: angular frequency (`K A0/gamma`, default 1).
-    #[serde(default, deserialize_with = "positive_opt")]
+    /// Stress-signal, blocks: angular frequency (`K A0/gamma`, default 1,
+    /// in [1e-4, 1e4]).
+    #[serde(default, deserialize_with = "signal_omega_opt")]
     pub omega: Option<f64>,
     /// Stress-signal: cycles simulated and shown (default 6, at least 6).
     #[serde(default, deserialize_with = "cycles_opt")]
@@ -533,6 +564,7 @@ impl Study {
             for pd in &t.predeform {
                 Predeformation::parse(pd).map_err(|e| format!("tissues '{}': {e}", t.name))?;
             }
+            super::compute::validate_family(t).map_err(|e| format!("tissues '{}': {e}", t.name))?;
             let hex_only = t.nx.is_some() || t.perturb.is_some() || t.stress_free;
             let dis_only = t.cells.is_some() || t.side.is_some() || t.exclusion.is_some();
             match t.kind {

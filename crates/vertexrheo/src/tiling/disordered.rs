@@ -50,6 +50,15 @@ pub struct DisorderedOptions {
     pub model: ModelParams,
 }
 
+/// Smallest and largest box side `L` accepted (input units).
+pub const MIN_SIDE: f64 = 1e-3;
+/// See [`MIN_SIDE`].
+pub const MAX_SIDE: f64 = 1e6;
+/// Largest exclusion distance, in `L/sqrt(N)`, at which random sequential
+/// addition of `N` discs can place them all: `sqrt(4 * 0.547 / pi)`, from the
+/// jamming coverage 0.547 of random sequential addition of discs.
+pub const RSA_JAMMING_DISTANCE: f64 = 0.834_5;
+
 impl Default for DisorderedOptions {
     fn default() -> Self {
         DisorderedOptions {
@@ -70,7 +79,8 @@ impl DisorderedOptions {
             .unwrap_or(0.5 * self.side / (self.cells.max(1) as f64).sqrt())
     }
 
-    fn validate(&self) -> Result<(), TilingError> {
+    /// Check the options (before anything is allocated).
+    pub fn validate(&self) -> Result<(), TilingError> {
         self.model.validate()?;
         if self.cells < 3 {
             return Err(TilingError::BadOption(format!(
@@ -84,9 +94,9 @@ impl DisorderedOptions {
                 self.cells
             )));
         }
-        if !(self.side.is_finite() && self.side > 0.0) {
+        if !(self.side.is_finite() && (MIN_SIDE..=MAX_SIDE).contains(&self.side)) {
             return Err(TilingError::BadOption(format!(
-                "box side L = {} must be finite and > 0",
+                "box side L = {} must be finite and in [{MIN_SIDE}, {MAX_SIDE}] (input units)",
                 self.side
             )));
         }
@@ -94,6 +104,13 @@ impl DisorderedOptions {
         if !(d.is_finite() && d >= 0.0) {
             return Err(TilingError::BadOption(format!(
                 "exclusion distance {d} must be finite and >= 0"
+            )));
+        }
+        let jam = RSA_JAMMING_DISTANCE * self.side / (self.cells as f64).sqrt();
+        if d > jam {
+            return Err(TilingError::BadOption(format!(
+                "exclusion distance {d} exceeds {jam:.4} = {RSA_JAMMING_DISTANCE:.4} L/sqrt(N): random sequential addition jams (disc coverage 0.547) before {} seeds fit",
+                self.cells
             )));
         }
         if d >= 0.5 * self.side {

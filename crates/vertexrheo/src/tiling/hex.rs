@@ -68,30 +68,43 @@ pub fn rows_for(nx: usize) -> usize {
     }
 }
 
+/// Largest vertex perturbation accepted, in `sqrt(A0)`: beyond a tenth of
+/// the cell size perturbed cells invert (the paper uses 1.5e-4).
+pub const MAX_PERTURB: f64 = 0.1;
+
+impl HexOptions {
+    /// Check the options (before anything is allocated).
+    pub fn validate(&self) -> Result<(), TilingError> {
+        self.model.validate()?;
+        if self.nx < 2 {
+            return Err(TilingError::BadOption(format!(
+                "Nx = {} is too small: a periodic hexagonal tiling needs Nx >= 2",
+                self.nx
+            )));
+        }
+        if !(self.perturb.is_finite() && (0.0..=MAX_PERTURB).contains(&self.perturb)) {
+            return Err(TilingError::BadOption(format!(
+                "perturbation sigma = {} must be finite and in [0, {MAX_PERTURB}] sqrt(A0)",
+                self.perturb
+            )));
+        }
+        // vertex indices are u32: refuse before allocating (the memory
+        // budget of `crate::resources` is checked by the front ends)
+        if crate::resources::hex_cells(self.nx) > MAX_CELLS {
+            return Err(TilingError::BadOption(format!(
+                "Nx = {} gives {} cells, more than the {MAX_CELLS} a tissue can index",
+                self.nx,
+                crate::resources::hex_cells(self.nx)
+            )));
+        }
+        Ok(())
+    }
+}
+
 /// Build a hexagonal tiling.
 pub fn hexagonal(opts: &HexOptions) -> Result<Tissue, TilingError> {
-    opts.model.validate()?;
-    if opts.nx < 2 {
-        return Err(TilingError::BadOption(format!(
-            "Nx = {} is too small: a periodic hexagonal tiling needs Nx >= 2",
-            opts.nx
-        )));
-    }
-    if !(opts.perturb.is_finite() && opts.perturb >= 0.0) {
-        return Err(TilingError::BadOption(format!(
-            "perturbation sigma = {} must be finite and >= 0",
-            opts.perturb
-        )));
-    }
+    opts.validate()?;
     let nx = opts.nx;
-    // vertex indices are u32: refuse before allocating (the memory budget
-    // of `crate::resources` is checked by the front ends before this)
-    if crate::resources::hex_cells(nx) > MAX_CELLS {
-        return Err(TilingError::BadOption(format!(
-            "Nx = {nx} gives {} cells, more than the {MAX_CELLS} a tissue can index",
-            crate::resources::hex_cells(nx)
-        )));
-    }
     let ny = rows_for(nx);
     let s = (2.0 * opts.model.a0 / (3.0 * 3f64.sqrt())).sqrt();
     let w = 3f64.sqrt() * s;
