@@ -132,7 +132,7 @@ impl Topology {
         for (cell, c) in cells.iter().enumerate() {
             if let Some(k) = c
                 .iter()
-                .find(|k| k.shift.iter().any(|s| s.abs() > MAX_SHIFT))
+                .find(|k| k.shift.iter().any(|s| s.unsigned_abs() > MAX_SHIFT as u32))
             {
                 return Err(TopologyError::BadShift {
                     cell,

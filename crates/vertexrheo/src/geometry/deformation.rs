@@ -149,7 +149,8 @@ impl Predeformation {
             .map_err(|_| format!("pre-deformation factor '{a}' is not a number"))?;
         if !(a.is_finite() && (PREDEFORM_MIN..=PREDEFORM_MAX).contains(&a)) {
             return Err(format!(
-                "pre-deformation factor a = {a} must be in [{PREDEFORM_MIN}, {PREDEFORM_MAX}] (1 is undeformed)"
+                "pre-deformation factor a = {} must be in [{PREDEFORM_MIN}, {PREDEFORM_MAX}] (1 is undeformed)",
+                crate::model::short_number(a)
             ));
         }
         match kind.trim() {

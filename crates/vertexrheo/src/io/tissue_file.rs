@@ -37,6 +37,8 @@ use std::path::Path;
 
 /// Format tag.
 pub const FORMAT: &str = "vertexrheo-tissue";
+/// Largest box entry accepted, in `sqrt(A0)` (a box of 1e12 cells).
+pub const MAX_BOX_ENTRY: f64 = 1e6;
 /// Current version.
 pub const VERSION: u32 = 1;
 
@@ -92,6 +94,9 @@ pub enum TissueFileError {
     /// The box matrix is unusable.
     #[error("box matrix is degenerate, flipped or not finite")]
     BadBox,
+    /// A box entry beyond [`MAX_BOX_ENTRY`].
+    #[error("box entry {} is beyond +-{MAX_BOX_ENTRY:e} sqrt(A0)", crate::model::short_number(*.0))]
+    BoxTooLarge(f64),
     /// The topology is malformed.
     #[error(transparent)]
     Topology(#[from] crate::topology::TopologyError),
@@ -168,6 +173,14 @@ impl TissueFile {
         }
         if self.version != VERSION {
             return Err(TissueFileError::Version(self.version));
+        }
+        if let Some(&x) = self
+            .box_matrix
+            .iter()
+            .flatten()
+            .find(|x| x.abs() > MAX_BOX_ENTRY)
+        {
+            return Err(TissueFileError::BoxTooLarge(x));
         }
         let pbox = PeriodicBox::new(self.box_matrix).ok_or(TissueFileError::BadBox)?;
         let cells: Vec<Vec<Corner>> = self

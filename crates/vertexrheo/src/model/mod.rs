@@ -16,7 +16,8 @@ pub use energy::{
 };
 pub use hessian::{affine_modulus, hessian, second_derivatives, Hessian, SecondDerivatives};
 pub use params::{
-    ranges as param_ranges, require_positive, CellParams, ModelParams, ParamError, DEFAULT_GAMMA,
+    ranges as param_ranges, require_positive, short_number, CellParams, ModelParams, ParamError,
+    DEFAULT_GAMMA,
 };
 pub use stress::{average_stress, cell_stresses, CellMeasures};
 

@@ -110,7 +110,8 @@ fn positive_list<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Vec<f64>, D::
     let v: Vec<f64> = Vec::deserialize(d)?;
     if let Some(x) = v.iter().find(|x| !(x.is_finite() && **x > 0.0)) {
         return Err(serde::de::Error::custom(format!(
-            "{x} must be finite and > 0"
+            "{} must be finite and > 0",
+            crate::model::short_number(*x)
         )));
     }
     Ok(v)
@@ -123,7 +124,8 @@ fn positive<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
         Ok(x)
     } else {
         Err(serde::de::Error::custom(format!(
-            "{x} must be finite and > 0"
+            "{} must be finite and > 0",
+            crate::model::short_number(x)
         )))
     }
 }
@@ -133,7 +135,8 @@ fn positive_opt<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<f64>, D
     let v: Option<f64> = Option::deserialize(d)?;
     match v {
         Some(x) if !(x.is_finite() && x > 0.0) => Err(serde::de::Error::custom(format!(
-            "{x} must be finite and > 0"
+            "{} must be finite and > 0",
+            crate::model::short_number(x)
         ))),
         _ => Ok(v),
     }
@@ -178,7 +181,8 @@ fn non_negative_opt<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<f64
     let v: Option<f64> = Option::deserialize(d)?;
     match v {
         Some(x) if !(x.is_finite() && x >= 0.0) => Err(serde::de::Error::custom(format!(
-            "{x} must be finite and >= 0"
+            "{} must be finite and >= 0",
+            crate::model::short_number(x)
         ))),
         _ => Ok(v),
     }
@@ -196,7 +200,8 @@ fn range_opt<'de, D: serde::Deserializer<'de>>(
         Some(x) if !(x.is_finite() && x <= hi && (x > lo || (!open_lo && x == lo))) => {
             let left = if open_lo { '(' } else { '[' };
             Err(serde::de::Error::custom(format!(
-                "{x} must be finite and in {left}{lo}, {hi}]"
+                "{} must be finite and in {left}{lo}, {hi}]",
+                crate::model::short_number(x)
             )))
         }
         _ => Ok(v),

@@ -50,6 +50,9 @@ pub struct DisorderedOptions {
     pub model: ModelParams,
 }
 
+/// Most cells of a disordered tiling.
+pub const MAX_CELLS: usize = 10_000_000;
+
 /// Smallest and largest box side `L` accepted (input units).
 pub const MIN_SIDE: f64 = 1e-3;
 /// See [`MIN_SIDE`].
@@ -88,16 +91,16 @@ impl DisorderedOptions {
                 self.cells
             )));
         }
-        if self.cells > 10_000_000 {
+        if self.cells > MAX_CELLS {
             return Err(TilingError::BadOption(format!(
-                "cells = {} is too many",
+                "cells = {} is more than the {MAX_CELLS} a disordered tiling takes",
                 self.cells
             )));
         }
         if !(self.side.is_finite() && (MIN_SIDE..=MAX_SIDE).contains(&self.side)) {
             return Err(TilingError::BadOption(format!(
                 "box side L = {} must be finite and in [{MIN_SIDE}, {MAX_SIDE}] (input units)",
-                self.side
+                crate::model::short_number(self.side)
             )));
         }
         let d = self.exclusion_distance();
@@ -109,7 +112,8 @@ impl DisorderedOptions {
         let jam = RSA_JAMMING_DISTANCE * self.side / (self.cells as f64).sqrt();
         if d > jam {
             return Err(TilingError::BadOption(format!(
-                "exclusion distance {d} exceeds {jam:.4} = {RSA_JAMMING_DISTANCE:.4} L/sqrt(N): random sequential addition jams (disc coverage 0.547) before {} seeds fit",
+                "exclusion distance {} exceeds {jam:.4} = {RSA_JAMMING_DISTANCE:.4} L/sqrt(N): random sequential addition jams (disc coverage 0.547) before {} seeds fit",
+                crate::model::short_number(d),
                 self.cells
             )));
         }

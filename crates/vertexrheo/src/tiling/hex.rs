@@ -85,7 +85,7 @@ impl HexOptions {
         if !(self.perturb.is_finite() && (0.0..=MAX_PERTURB).contains(&self.perturb)) {
             return Err(TilingError::BadOption(format!(
                 "perturbation sigma = {} must be finite and in [0, {MAX_PERTURB}] sqrt(A0)",
-                self.perturb
+                crate::model::short_number(self.perturb)
             )));
         }
         // vertex indices are u32: refuse before allocating (the memory
