@@ -6,8 +6,7 @@ use std::path::Path;
 /// Write `text` to `path` atomically, or to stdout when `path` is `None`.
 pub fn emit(path: Option<&Path>, text: &str) -> anyhow::Result<()> {
     match path {
-        Some(p) => vertexrheo::io::write_atomic(p, text.as_bytes())
-            .with_context(|| format!("cannot write {}", p.display())),
+        Some(p) => written(vertexrheo::io::write_atomic(p, text.as_bytes())),
         None => {
             use std::io::Write;
             let mut out = std::io::stdout().lock();
@@ -38,8 +37,17 @@ pub fn write_with(
 ) -> anyhow::Result<()> {
     let mut buf = Vec::new();
     fill(&mut buf).with_context(|| format!("cannot format {}", path.display()))?;
-    vertexrheo::io::write_atomic(path, &buf)
-        .with_context(|| format!("cannot write {}", path.display()))
+    written(vertexrheo::io::write_atomic(path, &buf))
+}
+
+/// A failed write as `cannot write PATH: REASON` (the path once).
+fn written(r: Result<(), vertexrheo::io::IoError>) -> anyhow::Result<()> {
+    r.map_err(|e| match e {
+        vertexrheo::io::IoError::Io { path, source } => {
+            anyhow::anyhow!("cannot write {path}: {source}")
+        }
+        other => other.into(),
+    })
 }
 
 /// The path with its folder made canonical (the file itself need not

@@ -5,8 +5,7 @@
 
 mod common;
 
-use common::{assert_one_line_error, assert_same_files, files, run_ok, write};
-use std::collections::BTreeMap;
+use common::{all_files, assert_one_line_error, assert_same_files, files, run_ok, write};
 use std::path::{Path, PathBuf};
 
 /// A small study: exact hexagonal tilings of `nx` cells per row at two
@@ -17,25 +16,6 @@ fn study(name: &str, nx: usize, points: usize, min: &str) -> String {
          [[tissues]]\nname = \"hex\"\nkind = \"hex\"\nnx = {nx}\np0 = [3.6, 3.65]\n\
          [analysis]\nmodes = [\"shear\"]\n"
     )
-}
-
-/// Every file below `root`, hidden ones (the cache, temporary files)
-/// included, by relative path.
-fn all_files(root: &Path) -> BTreeMap<String, Vec<u8>> {
-    let mut out = BTreeMap::new();
-    let mut stack = vec![root.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for e in std::fs::read_dir(&d).unwrap().flatten() {
-            let p = e.path();
-            if p.is_dir() {
-                stack.push(p);
-            } else {
-                let rel = p.strip_prefix(root).unwrap().display().to_string();
-                out.insert(rel, std::fs::read(&p).unwrap());
-            }
-        }
-    }
-    out
 }
 
 fn run_args<'a>(s: &'a Path, res: &'a Path, extra: &[&'a str]) -> Vec<&'a str> {

@@ -71,12 +71,22 @@ pub fn run_ok(args: &[&str], threads: Option<&str>) -> String {
 
 /// Every non-hidden file below `root`, by relative path.
 pub fn files(root: &Path) -> BTreeMap<String, Vec<u8>> {
+    walk(root, false)
+}
+
+/// Every file below `root`, hidden ones (the cache, temporary files)
+/// included, by relative path.
+pub fn all_files(root: &Path) -> BTreeMap<String, Vec<u8>> {
+    walk(root, true)
+}
+
+fn walk(root: &Path, hidden: bool) -> BTreeMap<String, Vec<u8>> {
     let mut out = BTreeMap::new();
     let mut stack = vec![root.to_path_buf()];
     while let Some(d) = stack.pop() {
         for e in std::fs::read_dir(&d).unwrap().flatten() {
             let p = e.path();
-            if e.file_name().to_string_lossy().starts_with('.') {
+            if !hidden && e.file_name().to_string_lossy().starts_with('.') {
                 continue;
             }
             if p.is_dir() {
