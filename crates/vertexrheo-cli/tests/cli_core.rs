@@ -89,16 +89,19 @@ fn bad_inputs_give_one_line_errors() {
     );
     assert_one_line_error(&["measure", &fixture("bad_negative_p0.json")], "p0 = -3.6");
     assert_one_line_error(&["measure", &fixture("bad_topology.json")], "vertex 99");
-    assert_one_line_error(&["tissue", "hex", "--p0", "0"], "p0 = 0");
+    assert_one_line_error(
+        &["tissue", "hex", "--p0", "0"],
+        "invalid value '0' for '--p0 <P0>': must be finite and > 0",
+    );
     assert_one_line_error(&["tissue", "hex", "--p0", "-1"], "p0");
     assert_one_line_error(&["tissue", "hex", "--nx", "1"], "Nx = 1");
     assert_one_line_error(
         &["tissue", "hex", "--predeform", "uniaxial:0"],
-        "must be positive",
+        "must be in [0.1, 10]",
     );
     assert_one_line_error(
         &["tissue", "hex", "--predeform", "uniaxial:-0.5"],
-        "must be positive",
+        "must be in [0.1, 10]",
     );
     assert_one_line_error(
         &["tissue", "hex", "--predeform", "twist:1"],
@@ -115,14 +118,14 @@ fn failed_relaxation_leaves_no_output_file() {
         "relax",
         &fixture("good_hex_nx3.json"),
         "--max-iter",
-        "0",
+        "1",
         "--ftol",
         "1e-300",
         "-o",
         out.to_str().unwrap(),
     ]);
     // the fixture is the regular hexagon (forces ~1e-16): with ftol 1e-300
-    // and no iterations it cannot converge
+    // and one iteration a round it cannot converge
     assert_ne!(code, 0);
     assert!(err.contains("did not converge"), "{err}");
     assert!(!out.exists());
@@ -178,7 +181,7 @@ fn theory_prints_closed_forms() {
     assert_one_line_error(&["theory", "--p0", "-2"], "p0");
     assert_one_line_error(
         &["theory", "--p0", "3.6", "--predeform", "biaxial:0"],
-        "must be positive",
+        "must be in [0.1, 10]",
     );
 }
 
@@ -421,7 +424,7 @@ fn cli_relax_uses_t1s_and_polish() {
     assert!(r["t1_threshold"].is_null(), "{r}");
     refused(
         &["relax", &p("raw.json"), "--t1-threshold", "-1"],
-        "invalid relaxation option: T1 threshold -1 must be > 0",
+        "invalid value '-1' for '--t1-threshold <T1_THRESHOLD>': must be finite and > 0",
     );
     // checked even where T1s are off by the rule
     refused(
@@ -431,7 +434,7 @@ fn cli_relax_uses_t1s_and_polish() {
             "--t1-threshold",
             "-1",
         ],
-        "invalid relaxation option: T1 threshold -1 must be > 0",
+        "invalid value '-1' for '--t1-threshold <T1_THRESHOLD>': must be finite and > 0",
     );
 }
 

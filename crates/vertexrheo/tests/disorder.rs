@@ -90,6 +90,13 @@ fn rsa_beyond_jamming_is_a_clear_error() {
         ..Default::default()
     };
     let e = disordered(&o).unwrap_err().to_string();
+    assert!(e.contains("random sequential addition jams"), "{e}");
+    // below the jamming limit, running out of attempts is its own error
+    let o = DisorderedOptions {
+        max_attempts: 1,
+        ..Default::default()
+    };
+    let e = disordered(&o).unwrap_err().to_string();
     assert!(e.contains("random sequential addition placed only"), "{e}");
     for bad in [
         DisorderedOptions {

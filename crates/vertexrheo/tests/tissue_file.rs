@@ -183,7 +183,7 @@ fn per_cell_parameters_are_validated() {
         .as_array_mut()
         .unwrap()
         .pop();
-    assert!(load_err(&v).contains("needs one value per cell"));
+    assert!(load_err(&v).contains("per-cell K has 11 values for 12 cells"));
 }
 
 #[test]

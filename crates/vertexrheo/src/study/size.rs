@@ -60,7 +60,7 @@ mod tests {
 
     #[test]
     fn a_huge_tiling_or_grid_is_estimated_beyond_any_machine() {
-        let big = study("[[tissues]]\nname = \"h\"\nkind = \"hex\"\np0 = [3.6]\nnx = 100000\n");
+        let big = study("[[tissues]]\nname = \"h\"\nkind = \"hex\"\np0 = [3.6]\nnx = 40000\n");
         assert!(estimate(&big, 2).bytes > 1 << 40);
         let grid = study(
             "[frequencies]\npoints = 1000000000\n[[tissues]]\nname = \"h\"\nkind = \"hex\"\np0 = [3.6]\nnx = 5\n",
