@@ -79,11 +79,11 @@ fn bad_options_are_one_line_errors() {
             "--max-attempts",
             "5000",
         ],
-        "random sequential addition placed only",
+        "random sequential addition jams",
     );
     assert_one_line_error(
         &["tissue", "disordered", "--exclusion", "-1"],
-        "exclusion distance",
+        "invalid value '-1' for '--exclusion <EXCLUSION>'",
     );
     assert_one_line_error(&["tissue", "disordered", "--p0", "-1"], "p0");
     assert_one_line_error(&["tissue", "disordered", "--cells", "x"], "invalid value");

@@ -307,7 +307,7 @@ fn bad_collections_and_plot_options_are_one_line_errors() {
         ),
         (
             "kind = \"overlay\"\nstrain = -0.1\n",
-            "must be finite and > 0",
+            "must be finite and in (0, 2]",
         ),
     ] {
         let text = format!("{base}[[plots]]\n{extra}");

@@ -77,7 +77,7 @@ fn oversized_study_is_refused_and_leaves_no_results_folder() {
     let dir = tempfile::tempdir().unwrap();
     let results = dir.path().join("results");
     for body in [
-        "[[tissues]]\nname = \"h\"\nkind = \"hex\"\np0 = [3.6]\nnx = 100000\n",
+        "[[tissues]]\nname = \"h\"\nkind = \"hex\"\np0 = [3.6]\nnx = 40000\n",
         "[frequencies]\npoints = 1000000000\n[[tissues]]\nname = \"h\"\nkind = \"hex\"\np0 = [3.6]\nnx = 4\n",
     ] {
         let s = write(dir.path(), "big.toml", &format!("name = \"big\"\n{body}"));

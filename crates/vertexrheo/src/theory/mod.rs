@@ -83,6 +83,10 @@ pub enum TheoryError {
         /// Offending value.
         value: f64,
     },
+    /// A parameter outside the model's admitted range
+    /// ([`crate::model::param_ranges`]).
+    #[error(transparent)]
+    Range(#[from] crate::model::ParamError),
 }
 
 /// Check that `value` is finite and strictly positive.
@@ -120,14 +124,18 @@ pub struct HexParams {
 }
 
 impl HexParams {
-    /// Validated parameters: all four must be finite and positive.
+    /// Validated parameters: all four finite and positive, within the
+    /// model's admitted ranges ([`crate::model::param_ranges`]).
     pub fn new(k: f64, a0: f64, gamma: f64, p0: f64) -> Result<Self, TheoryError> {
-        Ok(HexParams {
+        let p = HexParams {
             k: check_positive("k", k)?,
             a0: check_positive("a0", a0)?,
             gamma: check_positive("gamma", gamma)?,
             p0: check_positive("p0", p0)?,
-        })
+        };
+        // the model's admitted ranges, so closed forms stay finite
+        crate::model::ModelParams { k, a0, gamma, p0 }.validate()?;
+        Ok(p)
     }
 
     /// The paper's parameters: `K = A0 = 1`, `Gamma = 1/(2 sqrt 3)`
