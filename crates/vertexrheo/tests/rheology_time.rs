@@ -239,3 +239,150 @@ fn a_short_junction_during_the_protocol_undergoes_a_t1() {
         .iter()
         .all(|b| b.storage.is_finite() && b.loss.is_finite()));
 }
+
+/// Regression (issue 14): the paper's code samples the stress before the
+/// Euler update. With `sample = before` the protocol reaches the exact
+/// steady state of that ordering (prefactor 1 instead of `e^{i omega dt}`),
+/// which differs from the `after` value by far more than the tolerance.
+#[test]
+fn sampling_before_the_update_matches_its_discrete_response() {
+    let cases: [(Tissue, &[f64]); 2] = [
+        (hex(3, 3.6, 0.0, 0), &[0.1, 1.0, 3.0]),
+        (fluid(4, 3.8, 1e-2, 3), &[0.3, 1.0]),
+    ];
+    for (t, omegas) in cases {
+        let s = Spectrum::compute(&t, StrainMode::Shear, &SpectrumOptions::default()).unwrap();
+        for &w in omegas {
+            let mut by_order = Vec::new();
+            for order in [SampleOrder::Before, SampleOrder::After] {
+                let p = TimeDomainParams {
+                    sample: order,
+                    ..params()
+                };
+                let r = oscillate(&t, StrainMode::Shear, w, &p).unwrap();
+                assert!(r.converged && r.sample == order);
+                let exact = s.modulus_discrete(w, r.schedule.dt, order);
+                assert!(
+                    rel(r.modulus(), exact) < 1e-6,
+                    "{order:?} w={w}: {} vs {exact}",
+                    r.modulus()
+                );
+                by_order.push((r.modulus(), exact));
+            }
+            let (before, after) = (by_order[0].1, by_order[1].1);
+            assert!(
+                rel(before, after) > 1e-4,
+                "w={w}: orderings {before} vs {after}"
+            );
+            // and `before` is not an `after` run shifted by one step: the
+            // loss moduli differ by O(omega dt) of the non-affine part
+            assert!((before.im - after.im).abs() > 1e-3 * after.im);
+        }
+    }
+}
+
+/// The exact discrete responses of both orderings from the linear paths
+/// (dense and Krylov) agree with the modal formula.
+#[test]
+fn discrete_linear_sweep_gives_both_orderings() {
+    let t = fluid(4, 3.8, 1e-2, 3);
+    let s = Spectrum::compute(&t, StrainMode::Shear, &SpectrumOptions::default()).unwrap();
+    let ws = [0.1, 1.0, 10.0, 100.0];
+    for order in [SampleOrder::Before, SampleOrder::After] {
+        for method in [LinearMethod::Dense, LinearMethod::Krylov, LinearMethod::Sparse] {
+            let opts = LinearOptions {
+                method,
+                sample: order,
+                ..LinearOptions::default()
+            };
+            let sw = sweep_linear_discrete(&t, StrainMode::Shear, &ws, None, &opts).unwrap();
+            for p in &sw.points {
+                let dt = schedule(p.omega, None, 25).unwrap().dt;
+                let exact = s.modulus_discrete(p.omega, dt, order);
+                let g = C64::new(p.storage, p.loss);
+                assert!(rel(g, exact) < 1e-9, "{order:?} {method:?} {g} vs {exact}");
+            }
+        }
+    }
+    // `after` is the historical G*_dt
+    let dt = schedule(1.0, None, 25).unwrap().dt;
+    assert_eq!(
+        s.modulus_discrete(1.0, dt, SampleOrder::After),
+        s.modulus_dt(1.0, dt)
+    );
+}
+
+/// Regression (issue 14): with the default tolerance the successive-block
+/// test alone stopped after 6 cycles at `omega = 100` with `G''` 7.6e-4 off
+/// (a block is 0.19 time units, the coupled relaxation time 2.9). With the
+/// settling time the protocol reaches the exact discrete response at high
+/// frequency, in both orderings, with the default parameters.
+#[test]
+fn high_frequency_time_domain_reaches_the_exact_discrete_response() {
+    let t = hex(3, 3.6, 0.0, 0);
+    let s = Spectrum::compute(&t, StrainMode::Shear, &SpectrumOptions::default()).unwrap();
+    let tau = s.slowest_coupled_relaxation_time().unwrap();
+    for w in [100.0, 1e3] {
+        for order in [SampleOrder::Before, SampleOrder::After] {
+            let p = TimeDomainParams {
+                sample: order,
+                ..TimeDomainParams::default()
+            };
+            let r = oscillate(&t, StrainMode::Shear, w, &p).unwrap();
+            assert!(r.converged, "w={w}: {} cycles", r.cycles);
+            let exact = s.modulus_discrete(w, r.schedule.dt, order);
+            let g = r.modulus();
+            assert!(rel(g, exact) < 1e-6, "{order:?} w={w}: {g} vs {exact}");
+            assert!(
+                (g.im - exact.im).abs() < 1e-5 * exact.im,
+                "{order:?} w={w}: G'' {} vs {}",
+                g.im,
+                exact.im
+            );
+            // the protocol's own estimate of tau_c is the spectrum's
+            let used = r.relaxation_time.unwrap();
+            assert!((used - tau).abs() < 1e-6 * tau, "{used} vs {tau}");
+            assert!(r.settle_time > 10.0 * tau);
+            let period = 2.0 * std::f64::consts::PI / w;
+            assert!(r.cycles as f64 * period >= r.settle_time);
+        }
+        // the successive-block test alone stops early and is off
+        let old = TimeDomainParams {
+            settle_relaxation_times: Some(0.0),
+            ..TimeDomainParams::default()
+        };
+        let r = oscillate(&t, StrainMode::Shear, w, &old).unwrap();
+        let exact = s.modulus_discrete(w, r.schedule.dt, SampleOrder::After);
+        assert!(r.converged && r.cycles == 6, "{} cycles", r.cycles);
+        assert!(
+            (r.loss - exact.im).abs() > 1e-5 * exact.im,
+            "w={w}: G'' {} vs {}",
+            r.loss,
+            exact.im
+        );
+    }
+}
+
+/// The Lanczos estimate of the slowest coupled relaxation time against
+/// the dense spectrum: exact for the hexagonal solid (the strain couples to
+/// one degenerate eigenvalue), close for a fluid minimum; none for the
+/// affine bulk response of the hexagonal solid.
+#[test]
+fn slowest_coupled_relaxation_time_from_lanczos_and_spectrum() {
+    use vertexrheo::model::second_derivatives;
+    use vertexrheo::rheology::krylov::{slowest_coupled_rate, COUPLED_RATE_STEPS};
+    for (t, tol) in [(hex(5, 3.6, 0.0, 0), 1e-9), (fluid(4, 3.8, 1e-2, 3), 1e-2)] {
+        let s = Spectrum::compute(&t, StrainMode::Shear, &SpectrumOptions::default()).unwrap();
+        let exact = s.slowest_coupled_relaxation_time().unwrap();
+        let sd = second_derivatives(&t, StrainMode::Shear);
+        let est = 1.0 / slowest_coupled_rate(&sd, COUPLED_RATE_STEPS).unwrap();
+        assert!((est - exact).abs() <= tol * exact, "{est} vs {exact}");
+        // the slowest mode overall is far slower but not coupled (solid)
+        assert!(exact <= 1.0 / s.lambda_min_nontrivial.unwrap() + 1e-9);
+    }
+    let t = hex(3, 3.6, 0.0, 0);
+    let s = Spectrum::compute(&t, StrainMode::Bulk, &SpectrumOptions::default()).unwrap();
+    assert_eq!(s.slowest_coupled_relaxation_time(), None);
+    let sd = second_derivatives(&t, StrainMode::Bulk);
+    assert_eq!(slowest_coupled_rate(&sd, COUPLED_RATE_STEPS), None);
+}

@@ -11,9 +11,14 @@
 //! (`linear-dense`, `linear-sparse` or `time`), `dt` (time step used; empty
 //! for continuous-time linear response), `cycles` (time domain only),
 //! `converged` (time domain: two successive 3-cycle blocks agreed within
-//! `--tol`; always `true` for linear), `last_change` (relative change of
-//! `G*` between the last two blocks). `--blocks` writes every block's
-//! estimate: `omega,block,storage,loss,rel_change`.
+//! `--tol` and the last one started after the settling time, see
+//! `vertexrheo::rheology::time_domain`; always `true` for linear),
+//! `last_change` (relative change of `G*` between the last two blocks).
+//! `--blocks` writes every block's estimate:
+//! `omega,block,storage,loss,rel_change`. `--sample before|after`: when the
+//! time-domain protocol samples the stress within a step (before the Euler
+//! update as the paper's code, or after it, the default), and which
+//! discrete response `--method linear --discrete` gives.
 
 use crate::cmd::check_all_finite;
 use crate::cmd::ensemble::{members, GenerateArgs};
@@ -29,8 +34,8 @@ use vertexrheo::geometry::StrainMode;
 use vertexrheo::resources;
 use vertexrheo::rheology::{
     log_frequencies, oscillate, require_force_free, require_stable, sweep_linear,
-    sweep_linear_discrete, LinearMethod, LinearOptions, RheologyError, Spectrum, SpectrumOptions,
-    StabilityOptions, TimeDomainParams, FORCE_TOLERANCE,
+    sweep_linear_discrete, LinearMethod, LinearOptions, RheologyError, SampleOrder, Spectrum,
+    SpectrumOptions, StabilityOptions, TimeDomainParams, FORCE_TOLERANCE,
 };
 use vertexrheo::study::ensemble::mean_sem;
 
@@ -86,6 +91,41 @@ impl From<PathArg> for LinearMethod {
     }
 }
 
+/// Sampling order of the time-domain protocol.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum SampleArg {
+    /// The strained state before the Euler update (the paper's code).
+    Before,
+    /// The state after the Euler update.
+    After,
+}
+
+impl From<SampleArg> for SampleOrder {
+    fn from(s: SampleArg) -> Self {
+        match s {
+            SampleArg::Before => SampleOrder::Before,
+            SampleArg::After => SampleOrder::After,
+        }
+    }
+}
+
+impl From<SampleOrder> for SampleArg {
+    fn from(s: SampleOrder) -> Self {
+        match s {
+            SampleOrder::Before => SampleArg::Before,
+            SampleOrder::After => SampleArg::After,
+        }
+    }
+}
+
+fn default_sample() -> SampleArg {
+    TimeDomainParams::default().sample.into()
+}
+
+fn default_max_cycles() -> usize {
+    TimeDomainParams::default().max_cycles
+}
+
 /// Options of `sweep`.
 #[derive(Debug, Args)]
 pub struct SweepArgs {
@@ -133,12 +173,18 @@ pub struct SweepArgs {
     /// Linear-response path.
     #[arg(long, value_enum, default_value_t = PathArg::Auto)]
     pub path: PathArg,
+    /// When the stress is sampled within a time step: before the Euler
+    /// update (the paper's code) or after it. Time-domain protocol, and
+    /// the discrete response of `--method linear --discrete`.
+    #[arg(long, value_enum, default_value_t = default_sample())]
+    pub sample: SampleArg,
     /// Steady-state tolerance of the time-domain protocol (relative change
-    /// of G* between successive 3-cycle blocks).
+    /// of G* between successive 3-cycle blocks; it also sets the settling
+    /// time, ln(1/tol) slowest coupled relaxation times).
     #[arg(long, default_value_t = 1e-6, value_parser = crate::args::positive)]
     pub tol: f64,
     /// Largest number of cycles per frequency of the time-domain protocol.
-    #[arg(long, default_value_t = 3000, value_parser = crate::args::count)]
+    #[arg(long, default_value_t = default_max_cycles(), value_parser = crate::args::count)]
     pub max_cycles: usize,
     /// Write every block estimate of the time-domain protocol to this CSV.
     #[arg(long)]
@@ -281,6 +327,7 @@ fn sweep_one(
             let opts = LinearOptions {
                 method: a.path.into(),
                 dt: None,
+                sample: a.sample.into(),
                 require_stable: !a.allow_unstable,
                 ..LinearOptions::default()
             };
@@ -317,10 +364,22 @@ fn sweep_one(
             }
         }
         MethodArg::Time => {
+            // the slowest coupled relaxation time of the settling time:
+            // exact from the dense spectrum when it is affordable, else
+            // estimated by the protocol (Lanczos)
+            let relaxation_time =
+                if 2 * t.n_vertices() <= vertexrheo::rheology::linear::DENSE_MAX_DOFS {
+                    Spectrum::compute(&t, mode, &SpectrumOptions::default())?
+                        .slowest_coupled_relaxation_time()
+                } else {
+                    None
+                };
             let params = TimeDomainParams {
                 amplitude: a.amplitude,
                 dt: a.dt,
+                sample: a.sample.into(),
                 rel_tol: a.tol,
+                relaxation_time,
                 max_cycles: a.max_cycles,
                 ..TimeDomainParams::default()
             };

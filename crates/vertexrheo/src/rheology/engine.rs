@@ -136,6 +136,25 @@ impl OscillatoryEngine {
         }
     }
 
+    /// Apply the affine increment to strain `e_new`, sample the conjugate
+    /// stress of that state (before the displacement update, as the
+    /// paper's code does), then make the Euler step as
+    /// [`OscillatoryEngine::step`]. The forces and the stress come from the
+    /// same kernel pass, so the update is identical to `step`'s.
+    pub fn step_sampling_before(&mut self, e_new: f64, dt: f64, friction: f64) -> f64 {
+        self.strain = e_new;
+        let f = self.mode.gradient(e_new);
+        let s = self.kernel::<true>(&f);
+        let finv = inverse(&f).expect("the strain keeps the box non-degenerate");
+        let c = dt / friction;
+        for (w, fv) in self.w.iter_mut().zip(&self.forces) {
+            let d = mat_vec(&finv, *fv);
+            w[0] += c * d[0];
+            w[1] += c * d[1];
+        }
+        self.mode.conjugate_stress(&s)
+    }
+
     /// Conjugate stress of the mode in the current state (units `K A0`,
     /// tension positive, the virial `(1/V) dE/d(strain)`).
     pub fn stress(&mut self) -> f64 {

@@ -334,3 +334,95 @@ impl KrylovResponse {
         Ok(self.responses(&shifts)?.values)
     }
 }
+
+/// Lanczos steps of [`slowest_coupled_rate`] (default of the time-domain
+/// protocol's estimate of its slowest coupled relaxation time).
+pub const COUPLED_RATE_STEPS: usize = 60;
+
+/// Smallest relative weight `(w_j / lambda_j) / sum_i (w_i / lambda_i)` of
+/// a Ritz pair counted as coupled by [`slowest_coupled_rate`] (`w_j` the
+/// squared first component of its eigenvector: the share of `|Xi|^2` it
+/// represents, so `w_j / lambda_j` is its share of the relaxation
+/// strength).
+pub const COUPLED_WEIGHT_FLOOR: f64 = 1e-12;
+
+/// Estimate of the smallest eigenvalue of `H` among the modes coupled to
+/// the strain (`K A0`): the smallest Ritz value, with a relative weight of
+/// at least [`COUPLED_WEIGHT_FLOOR`], of `steps` Lanczos steps on `H`
+/// started from `P Xi` (fully reorthogonalised; an invariant subspace ends
+/// the recurrence early and makes the values exact; `Xi` below
+/// `1e-10 max|H_ij| sqrt(2 Nv)`, round-off of an affine response, counts
+/// as no coupling). Ritz values of
+/// non-trivial zero modes (`|lambda| <= 1e-8 lambda_max`, never coupled at
+/// a minimum) and negative ones are skipped. `None` when `Xi = 0` or no
+/// positive coupled Ritz value is found. The Krylov space of `Xi` holds
+/// exactly the modes that the strain excites and the stress reads, so the
+/// smallest Ritz value is the relaxation rate of the slowest transient of
+/// the oscillatory protocol. It is an upper bound of the exact value
+/// (Ritz values lie inside the spectrum) and converges to it first among
+/// the interior Ritz values when the lower end of the coupled spectrum is
+/// separated; pass the exact value from a dense [`super::Spectrum`] when
+/// one is at hand.
+pub fn slowest_coupled_rate(sd: &SecondDerivatives, steps: usize) -> Option<f64> {
+    let h = &sd.hessian;
+    let n = h.n;
+    let mut v = sd.xi.clone();
+    remove_translations(&mut v);
+    let b = dot(&v, &v).sqrt();
+    // Xi at round-off level (an affine response, e.g. the bulk mode of the
+    // hexagonal solid): no coupled mode. Xi ~ H x length, lengths ~ 1.
+    let hmax = h.values.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    if !(b.is_finite() && b > 1e-10 * hmax * (n as f64).sqrt()) || steps == 0 {
+        return None;
+    }
+    v.iter_mut().for_each(|x| *x /= b);
+    let mut basis: Vec<Vec<f64>> = vec![v];
+    let (mut alpha, mut beta) = (Vec::new(), Vec::new());
+    let mut u = vec![0.0; n];
+    let mut scale: f64 = 0.0;
+    for k in 0..steps.min(n) {
+        mul_into(h, &basis[k], &mut u);
+        remove_translations(&mut u);
+        let a = dot(&basis[k], &u);
+        alpha.push(a);
+        // full reorthogonalisation, twice (classical Gram-Schmidt)
+        for _ in 0..2 {
+            for q in &basis {
+                let c = dot(q, &u);
+                u.iter_mut().zip(q).for_each(|(x, y)| *x -= c * y);
+            }
+        }
+        let bk = dot(&u, &u).sqrt();
+        scale = scale.max(a.abs() + bk);
+        if k + 1 == steps.min(n) || !(bk > 1e-12 * scale) {
+            break;
+        }
+        beta.push(bk);
+        basis.push(u.iter().map(|x| x / bk).collect());
+    }
+    let m = alpha.len();
+    let t = faer::Mat::<f64>::from_fn(m, m, |i, j| {
+        if i == j {
+            alpha[i]
+        } else if i == j + 1 {
+            beta[j]
+        } else if j == i + 1 {
+            beta[i]
+        } else {
+            0.0
+        }
+    });
+    let evd = t.self_adjoint_eigen(faer::Side::Lower).ok()?;
+    let s = evd.S().column_vector();
+    let q = evd.U();
+    let lmax = (0..m).map(|j| s[j].abs()).fold(0.0f64, f64::max);
+    let ritz: Vec<(f64, f64)> = (0..m)
+        .map(|j| (s[j], q[(0, j)] * q[(0, j)]))
+        .filter(|&(l, _)| l > 1e-8 * lmax)
+        .collect();
+    let strength: f64 = ritz.iter().map(|&(l, w)| w / l).sum();
+    ritz.iter()
+        .filter(|&&(l, w)| w / l > COUPLED_WEIGHT_FLOOR * strength)
+        .map(|&(l, _)| l)
+        .reduce(f64::min)
+}

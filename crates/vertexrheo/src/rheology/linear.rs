@@ -11,18 +11,26 @@
 //!
 //! Per step the affine increment to `e_{n+1}` is applied first, then
 //! `r += (dt/gamma) F`; linearised in reference coordinates,
-//! `u_{n+1} = u_n + (dt/gamma)(-H u_n + Xi e_{n+1})`, and the stress is
-//! sampled after the step, `sigma_{n+1} = A e_{n+1} + dsigma/dr . u_{n+1}`.
-//! With `e_n = e0 e^{i omega n dt}` and `u_n = U e^{i omega n dt}`:
-//! `(gamma/dt)(e^{i omega dt} - 1) U + H U = Xi e0 e^{i omega dt}`, so
-//! `G*_dt(omega) = A + e^{i omega dt} dsigma/dr . (H + z I)^{-1} Xi` with
-//! `z = (gamma/dt)(e^{i omega dt} - 1)`, which tends to `G*` as
-//! `dt -> 0` with an `O(omega dt)` error.
+//! `u_{n+1} = u_n + (dt/gamma)(-H u_n + Xi e_{n+1})`. With
+//! `e_n = e0 e^{i omega n dt}` and `u_n = U e^{i omega n dt}`:
+//! `(gamma/dt)(e^{i omega dt} - 1) U + H U = Xi e0 e^{i omega dt}`, i.e.
+//! `u_n = e^{i omega dt} (H + z I)^{-1} Xi e_n` with
+//! `z = (gamma/dt)(e^{i omega dt} - 1)`. The sample of step `n + 1`
+//! belongs to `e_{n+1}` and is ([`SampleOrder`]):
+//! * `after` the step, `sigma = A e_{n+1} + dsigma/dr . u_{n+1}`:
+//!   `G*_dt = A + e^{i omega dt} dsigma/dr . (H + z I)^{-1} Xi`;
+//! * `before` it (the paper's code), `sigma = A e_{n+1} + dsigma/dr . u_n`:
+//!   `G*_dt = A + dsigma/dr . (H + z I)^{-1} Xi` (prefactor 1).
+//!
+//! Both tend to `G*` as `dt -> 0` with an `O(omega dt)` error; they
+//! differ from each other by the factor `e^{i omega dt}` on the
+//! non-affine part.
 
 use super::krylov::{KrylovOptions, KrylovResponse};
 use super::sparse::SparseResponse;
 use super::spectrum::{Phase, Spectrum, SpectrumOptions};
 use super::stability::{require_stable, StabilityOptions};
+use super::time_domain::SampleOrder;
 use super::{RheologyError, C64};
 use crate::geometry::StrainMode;
 use crate::model::second_derivatives;
@@ -43,6 +51,17 @@ pub fn discrete_euler_factors(omega: f64, dt: f64, friction: f64) -> (C64, C64) 
     let h = (0.5 * omega * dt).sin();
     let z = C64::new(-2.0 * h * h, s) * (friction / dt);
     (z, C64::new(c, s))
+}
+
+/// `(z, prefactor)` of the discrete Euler response for sampling order
+/// `order`: `z` as [`discrete_euler_factors`], prefactor `e^{i omega dt}`
+/// (`after`) or 1 (`before`).
+pub fn discrete_factors(omega: f64, dt: f64, friction: f64, order: SampleOrder) -> (C64, C64) {
+    let (z, p) = discrete_euler_factors(omega, dt, friction);
+    match order {
+        SampleOrder::After => (z, p),
+        SampleOrder::Before => (z, C64::new(1.0, 0.0)),
+    }
 }
 
 /// How to evaluate the linear response.
@@ -75,6 +94,9 @@ pub struct LinearOptions {
     pub friction: f64,
     /// `Some(dt)`: the discrete Euler response `G*_dt`; `None`: continuous.
     pub dt: Option<f64>,
+    /// Sampling order of the discrete response (default `after`; ignored
+    /// in continuous time).
+    pub sample: SampleOrder,
     /// Mode-analysis options of the dense path.
     pub spectrum: SpectrumOptions,
     /// Options of the Krylov path.
@@ -93,6 +115,7 @@ impl Default for LinearOptions {
             method: LinearMethod::Auto,
             friction: 1.0,
             dt: None,
+            sample: SampleOrder::After,
             spectrum: SpectrumOptions::default(),
             krylov: KrylovOptions::default(),
             require_stable: false,
@@ -149,8 +172,10 @@ pub fn sweep_linear(
 
 /// `G*_dt(omega)` of the discrete protocol with, at every frequency, the
 /// time step the time-domain protocol uses ([`super::schedule`] with
-/// `dt_max`, `None` for the paper's steps, and 25 samples a cycle): the
-/// exact steady state of [`super::oscillate`]. `opts.dt` is ignored.
+/// `dt_max`, `None` for the paper's steps, and 25 samples a cycle) and the
+/// sampling order `opts.sample`: the exact steady state of
+/// [`super::oscillate`] with the same `dt` and `sample`. `opts.dt` is
+/// ignored.
 pub fn sweep_linear_discrete(
     t: &Tissue,
     mode: StrainMode,
@@ -204,7 +229,10 @@ fn sweep_impl(
                 .par_iter()
                 .map(|&w| {
                     let g = match dt_of(w) {
-                        Some(dt) => solver.modulus_dt(w, dt)?,
+                        Some(dt) => {
+                            let (z, p) = discrete_factors(w, dt, opts.friction, opts.sample);
+                            solver.response(z, p)?
+                        }
                         None => solver.modulus(w)?,
                     };
                     Ok(point(w, g))
@@ -227,7 +255,10 @@ fn sweep_impl(
                 .iter()
                 .map(|&w| {
                     let g = match dt_of(w) {
-                        Some(dt) => spec.modulus_dt(w, dt),
+                        Some(dt) => {
+                            let (z, p) = discrete_factors(w, dt, opts.friction, opts.sample);
+                            spec.response(z, p)
+                        }
                         None => spec.modulus(w),
                     };
                     point(w, g)
@@ -248,7 +279,7 @@ fn krylov_points(
     let shifts: Vec<(C64, C64)> = omegas
         .iter()
         .map(|&w| match dt_of(w) {
-            Some(dt) => discrete_euler_factors(w, dt, opts.friction),
+            Some(dt) => discrete_factors(w, dt, opts.friction, opts.sample),
             None => (C64::new(0.0, w * opts.friction), C64::new(1.0, 0.0)),
         })
         .collect();

@@ -319,6 +319,14 @@ impl Spectrum {
         self.response(z, p)
     }
 
+    /// Exact steady-state modulus of the discrete protocol with time step
+    /// `dt` and sampling order `order` (see
+    /// [`super::linear::discrete_factors`]).
+    pub fn modulus_discrete(&self, omega: f64, dt: f64, order: super::SampleOrder) -> C64 {
+        let (z, p) = super::linear::discrete_factors(omega, dt, self.friction, order);
+        self.response(z, p)
+    }
+
     /// Discrete relaxation spectrum `(tau_n, g_n)` of the modes entering the
     /// response (zero modes only when coupled; their `tau` is then huge or
     /// of either sign).
@@ -326,6 +334,25 @@ impl Spectrum {
         self.active()
             .map(|m| (self.friction / m.lambda, -m.dsigma * m.xi / m.lambda))
             .collect()
+    }
+
+    /// The slowest relaxation time `gamma / lambda_n` (`gamma/(K A0)`) among
+    /// the modes entering the response with a positive eigenvalue and a
+    /// weight `g_n` of at least [`super::krylov::COUPLED_WEIGHT_FLOOR`] of
+    /// the total: the time scale of the slowest transient of the
+    /// time-domain protocol (`None` when no mode is coupled, e.g. the
+    /// affine bulk response of the hexagonal solid).
+    pub fn slowest_coupled_relaxation_time(&self) -> Option<f64> {
+        let rs: Vec<(f64, f64)> = self
+            .relaxation_spectrum()
+            .into_iter()
+            .filter(|&(tau, _)| tau.is_finite() && tau > 0.0)
+            .collect();
+        let total: f64 = rs.iter().map(|&(_, g)| g.abs()).sum();
+        rs.iter()
+            .filter(|&&(_, g)| g.abs() > super::krylov::COUPLED_WEIGHT_FLOOR * total)
+            .map(|&(tau, _)| tau)
+            .reduce(f64::max)
     }
 
     /// `G*(omega)` rebuilt from the relaxation spectrum,

@@ -1,22 +1,63 @@
 //! The time-domain oscillatory protocol of the paper: `e(t) = e0 sin(omega t)`,
 //! affine increment then one Euler step per time step, stress sampled 25
-//! times a cycle, block Fourier transform over blocks of 3 cycles until two
-//! successive blocks agree.
+//! times a cycle, block Fourier transform over blocks of 3 cycles until the
+//! block estimates have reached the steady state.
 //!
 //! Time step (paper): `dt = 0.00866` for `omega < 29.02`, `0.000866` above
 //! (units `gamma/(K A0)`); here it is lowered slightly so that a period is a
 //! whole number of steps, that number being a multiple of the samples per
-//! cycle (25) and at least 25. Step `n` (1-based) ends at `t_n = n dt` with
-//! strain `e_n = e0 sin(2 pi n / steps_per_cycle)` (phase computed from the
-//! integer step count, so every cycle is sampled at identical phases), and
-//! the stress is sampled after the Euler step.
+//! cycle (25) and at least 25. Step `n` (1-based) applies the affine
+//! increment to `e_n = e0 sin(2 pi n / steps_per_cycle)` (phase computed
+//! from the integer step count, so every cycle is sampled at identical
+//! phases), then makes the Euler step; it ends at `t_n = n dt`.
+//!
+//! # Sampling order ([`SampleOrder`])
+//!
+//! A sample belongs to step `n` and to the strain `e_n`; it is the stress
+//! either of the state after the Euler step (`after`, our default:
+//! `sigma = A e_n + dsigma/dr . u_n`) or of the strained state *before*
+//! it (`before`: `A e_n + dsigma/dr . u_{n-1}`), which is what the
+//! paper's code (RheoVM) records: its integrator computes forces and
+//! cell stresses at the current positions, then moves the vertices, and
+//! the run script writes the stored stresses after the step. The exact
+//! steady states of the two orderings differ by the factor `e^{i omega dt}`
+//! on the non-affine part ([`crate::rheology::linear`]); both are
+//! `O(omega dt)` from the continuous `G*(omega)`.
+//!
+//! # Steady state
+//!
+//! After a block closes, the run has reached the steady state when both
+//! 1. the successive-block test holds: `|G*_n - G*_{n-1}| <= rel_tol |G*_n|`;
+//! 2. the block started after the settling time `t_s = N tau_c`, with
+//!    `tau_c` the slowest coupled relaxation time and `N =`
+//!    [`TimeDomainParams::settle_relaxation_times`] (default
+//!    `ln(1/rel_tol)`, 13.8 at `1e-6`).
+//!
+//! The transient is a sum of modes `e^{-t/tau_n}` of the Hessian excited by
+//! the strain, each at most its share of the relaxation strength, so after
+//! `t_s` it has decayed below `rel_tol` of its initial size in every
+//! channel. Test 1 alone is not sound when a block is short compared with
+//! `tau_c`: a slow transient changes a block estimate by only
+//! `~ (T_block / tau_c)` of its size, so at `omega = 100` (hexagonal solid,
+//! `tau_c = 2.93`) two blocks of 3 cycles agreed to `5e-7` while `G''` was
+//! still `7.6e-4` off. `tau_c` is [`TimeDomainParams::relaxation_time`]
+//! when given (the dense spectrum's value,
+//! [`crate::rheology::Spectrum::slowest_coupled_relaxation_time`]), else
+//! estimated from the smallest coupled Ritz value of a Lanczos recurrence
+//! from `Xi` ([`crate::rheology::krylov::slowest_coupled_rate`]); with no
+//! coupled mode (an affine response) there is no transient and `t_s = 0`.
+//! Test 2 costs nothing at low frequency (a block is then longer than
+//! `t_s`) and about `t_s / T_cycle` cycles at high frequency (hexagonal
+//! solid, `t_s = 40`: 650 cycles at `omega = 100`, 6400 at `1e3`).
 //!
 //! The discrete scheme's exact steady-state response is
-//! [`crate::rheology::linear`]'s `G*_dt`; it differs from the continuous
-//! `G*(omega)` by `O(omega dt)`.
+//! [`crate::rheology::linear`]'s `G*_dt` (for either ordering); it differs
+//! from the continuous `G*(omega)` by `O(omega dt)`.
 
 use super::blocks::{BlockEstimate, BlockFourier};
 use super::engine::OscillatoryEngine;
+use super::krylov::{slowest_coupled_rate, COUPLED_RATE_STEPS};
+use crate::model::second_derivatives;
 use super::{RheologyError, C64};
 use crate::geometry::{inverse, StrainMode};
 use crate::t1::{t1_sweep, T1Event, T1Params};
@@ -26,7 +67,29 @@ use serde::{Deserialize, Serialize};
 /// Frequency above which the paper uses the smaller time step.
 pub const OMEGA_SMALL_STEP: f64 = 29.02;
 
-/// Parameters of the time-domain protocol.
+/// When the stress is sampled within a time step (module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SampleOrder {
+    /// The strained state before the Euler update (the paper's code).
+    Before,
+    /// The state after the Euler update (default).
+    #[default]
+    After,
+}
+
+impl SampleOrder {
+    /// `before` or `after`.
+    pub fn name(self) -> &'static str {
+        match self {
+            SampleOrder::Before => "before",
+            SampleOrder::After => "after",
+        }
+    }
+}
+
+/// Parameters of the time-domain protocol (also the TOML schema; every
+/// field has a default).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct TimeDomainParams {
@@ -41,11 +104,24 @@ pub struct TimeDomainParams {
     pub samples_per_cycle: usize,
     /// Cycles per Fourier block (default 3).
     pub cycles_per_block: usize,
-    /// Steady state: relative change of `G*` between successive blocks at
-    /// most this (default 1e-6).
+    /// When the stress is sampled: `after` the Euler update (default) or
+    /// `before` it, as the paper's code does (module docs).
+    pub sample: SampleOrder,
+    /// Steady state, test 1: relative change of `G*` between successive
+    /// blocks at most this (default 1e-6); it also sets the default
+    /// settling time (module docs, "Steady state").
     pub rel_tol: f64,
-    /// Largest number of cycles (default 3000); reaching it is reported as
-    /// `converged = false`, never silently.
+    /// Steady state, test 2: the settling time in units of the slowest
+    /// coupled relaxation time, `N` in `t_s = N tau_c`; `None` (default)
+    /// for `ln(1/rel_tol)`; `Some(0.0)` turns the test off (the
+    /// successive-block test alone, as before).
+    pub settle_relaxation_times: Option<f64>,
+    /// Slowest coupled relaxation time `tau_c` (`gamma/(K A0)`, friction
+    /// `gamma` of this run); `None` (default) to estimate it by a Lanczos
+    /// recurrence on the Hessian from `Xi`.
+    pub relaxation_time: Option<f64>,
+    /// Largest number of cycles (default 100000); reaching it is reported
+    /// as `converged = false`, never silently.
     pub max_cycles: usize,
     /// T1 transitions during the protocol (the paper allows them; default
     /// the FIRE rule, threshold `0.01 sqrt(A0)`), checked at every stress
@@ -64,10 +140,21 @@ impl Default for TimeDomainParams {
             friction: 1.0,
             samples_per_cycle: 25,
             cycles_per_block: 3,
+            sample: SampleOrder::After,
             rel_tol: 1e-6,
-            max_cycles: 3000,
+            settle_relaxation_times: None,
+            relaxation_time: None,
+            max_cycles: 100_000,
             t1: Some(T1Params::default()),
         }
+    }
+}
+
+impl TimeDomainParams {
+    /// `N` of the settling time `N tau_c` (module docs).
+    pub fn settle_factor(&self) -> f64 {
+        self.settle_relaxation_times
+            .unwrap_or_else(|| (1.0 / self.rel_tol).ln().max(0.0))
     }
 }
 
@@ -142,8 +229,16 @@ pub struct TimeDomainResult {
     pub schedule: Schedule,
     /// Cycles simulated.
     pub cycles: usize,
-    /// Whether two successive blocks agreed within `rel_tol`.
+    /// Whether the steady state was reached (two successive blocks agreed
+    /// within `rel_tol`, the last one starting after the settling time).
     pub converged: bool,
+    /// Sampling order used.
+    pub sample: SampleOrder,
+    /// Slowest coupled relaxation time used (`gamma/(K A0)`; `None`: no
+    /// coupled mode).
+    pub relaxation_time: Option<f64>,
+    /// Settling time `t_s` (`gamma/(K A0)`).
+    pub settle_time: f64,
     /// Relative change between the last two blocks.
     pub last_change: Option<f64>,
     /// Conjugate stress of the reference state, subtracted from the
@@ -219,10 +314,35 @@ pub fn oscillate_observed(
             p.rel_tol
         )));
     }
+    if let Some(n) = p.settle_relaxation_times {
+        if !(n.is_finite() && n >= 0.0) {
+            return Err(RheologyError::BadParameter(format!(
+                "settling time {n} (relaxation times) must be finite and >= 0"
+            )));
+        }
+    }
+    if let Some(tau) = p.relaxation_time {
+        if !(tau.is_finite() && tau > 0.0) {
+            return Err(RheologyError::BadParameter(format!(
+                "relaxation time {tau} must be finite and > 0"
+            )));
+        }
+    }
     if let Some(t1) = &p.t1 {
         t1.validate().map_err(RheologyError::BadParameter)?;
     }
     let sched = schedule(omega, p.dt, p.samples_per_cycle)?;
+    let settle_factor = p.settle_factor();
+    let relaxation_time = match p.relaxation_time {
+        Some(tau) => Some(tau),
+        None if settle_factor > 0.0 => {
+            let sd = second_derivatives(t, mode);
+            slowest_coupled_rate(&sd, COUPLED_RATE_STEPS).map(|l| p.friction / l)
+        }
+        None => None,
+    };
+    let settle_time = relaxation_time.map_or(0.0, |tau| settle_factor * tau);
+    let block_time = sched.dt * (sched.steps_per_cycle * p.cycles_per_block) as f64;
     let mut engine = OscillatoryEngine::new(t, mode);
     // the engine's reference state (replaced after a T1)
     let mut reference = t.clone();
@@ -241,11 +361,19 @@ pub fn oscillate_observed(
         for k in 1..=nc {
             let phase = two_pi * k as f64 / nc as f64;
             let e = p.amplitude * phase.sin();
-            engine.step(e, sched.dt, p.friction);
             until_sample -= 1;
-            if until_sample == 0 {
+            let sampled = if until_sample > 0 {
+                engine.step(e, sched.dt, p.friction);
+                None
+            } else if p.sample == SampleOrder::Before {
+                Some(engine.step_sampling_before(e, sched.dt, p.friction))
+            } else {
+                engine.step(e, sched.dt, p.friction);
+                Some(engine.stress())
+            };
+            if let Some(stress) = sampled {
                 until_sample = sched.steps_per_sample;
-                let s = engine.stress() - reference_stress;
+                let s = stress - reference_stress;
                 if !s.is_finite() {
                     return Err(RheologyError::NonFinite(cycles));
                 }
@@ -264,7 +392,9 @@ pub fn oscillate_observed(
                     }
                 }
                 if let Some(b) = fourier.push(phase, e, s) {
-                    if b.rel_change.is_some_and(|c| c <= p.rel_tol) {
+                    // the block's start time (blocks are numbered from 1)
+                    let started = (b.block - 1) as f64 * block_time;
+                    if b.rel_change.is_some_and(|c| c <= p.rel_tol) && started >= settle_time {
                         converged = true;
                         cycles += 1;
                         break 'outer;
@@ -282,6 +412,9 @@ pub fn oscillate_observed(
         schedule: sched,
         cycles,
         converged,
+        sample: p.sample,
+        relaxation_time,
+        settle_time,
         last_change: last.rel_change,
         reference_stress,
         blocks: fourier.blocks().to_vec(),
