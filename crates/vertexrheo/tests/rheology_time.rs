@@ -289,7 +289,11 @@ fn discrete_linear_sweep_gives_both_orderings() {
     let s = Spectrum::compute(&t, StrainMode::Shear, &SpectrumOptions::default()).unwrap();
     let ws = [0.1, 1.0, 10.0, 100.0];
     for order in [SampleOrder::Before, SampleOrder::After] {
-        for method in [LinearMethod::Dense, LinearMethod::Krylov, LinearMethod::Sparse] {
+        for method in [
+            LinearMethod::Dense,
+            LinearMethod::Krylov,
+            LinearMethod::Sparse,
+        ] {
             let opts = LinearOptions {
                 method,
                 sample: order,
@@ -339,16 +343,20 @@ fn high_frequency_time_domain_reaches_the_exact_discrete_response() {
                 g.im,
                 exact.im
             );
-            // the protocol's own estimate of tau_c is the spectrum's
-            let used = r.relaxation_time.unwrap();
-            assert!((used - tau).abs() < 1e-6 * tau, "{used} vs {tau}");
+            // the protocol's Lanczos settling time is the spectrum's
+            let ts = settling_time(&s.relaxation_spectrum(), s.affine_modulus, w, p.rel_tol);
+            assert!(
+                (r.settle_time - ts).abs() < 1e-6 * ts,
+                "{} vs {ts}",
+                r.settle_time
+            );
             assert!(r.settle_time > 10.0 * tau);
             let period = 2.0 * std::f64::consts::PI / w;
             assert!(r.cycles as f64 * period >= r.settle_time);
         }
         // the successive-block test alone stops early and is off
         let old = TimeDomainParams {
-            settle_relaxation_times: Some(0.0),
+            settle_time: Some(0.0),
             ..TimeDomainParams::default()
         };
         let r = oscillate(&t, StrainMode::Shear, w, &old).unwrap();
@@ -376,6 +384,7 @@ fn slowest_coupled_relaxation_time_from_lanczos_and_spectrum() {
         let exact = s.slowest_coupled_relaxation_time().unwrap();
         let sd = second_derivatives(&t, StrainMode::Shear);
         let est = 1.0 / slowest_coupled_rate(&sd, COUPLED_RATE_STEPS).unwrap();
+        eprintln!("tau_c: Lanczos {est}, spectrum {exact}");
         assert!((est - exact).abs() <= tol * exact, "{est} vs {exact}");
         // the slowest mode overall is far slower but not coupled (solid)
         assert!(exact <= 1.0 / s.lambda_min_nontrivial.unwrap() + 1e-9);

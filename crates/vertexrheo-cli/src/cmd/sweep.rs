@@ -179,8 +179,9 @@ pub struct SweepArgs {
     #[arg(long, value_enum, default_value_t = default_sample())]
     pub sample: SampleArg,
     /// Steady-state tolerance of the time-domain protocol (relative change
-    /// of G* between successive 3-cycle blocks; it also sets the settling
-    /// time, ln(1/tol) slowest coupled relaxation times).
+    /// of G* between successive 3-cycle blocks; the settling time, after
+    /// which the last block must start, bounds the transient to this
+    /// relative size).
     #[arg(long, default_value_t = 1e-6, value_parser = crate::args::positive)]
     pub tol: f64,
     /// Largest number of cycles per frequency of the time-domain protocol.
@@ -364,22 +365,11 @@ fn sweep_one(
             }
         }
         MethodArg::Time => {
-            // the slowest coupled relaxation time of the settling time:
-            // exact from the dense spectrum when it is affordable, else
-            // estimated by the protocol (Lanczos)
-            let relaxation_time =
-                if 2 * t.n_vertices() <= vertexrheo::rheology::linear::DENSE_MAX_DOFS {
-                    Spectrum::compute(&t, mode, &SpectrumOptions::default())?
-                        .slowest_coupled_relaxation_time()
-                } else {
-                    None
-                };
             let params = TimeDomainParams {
                 amplitude: a.amplitude,
                 dt: a.dt,
                 sample: a.sample.into(),
                 rel_tol: a.tol,
-                relaxation_time,
                 max_cycles: a.max_cycles,
                 ..TimeDomainParams::default()
             };

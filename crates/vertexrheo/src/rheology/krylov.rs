@@ -335,9 +335,10 @@ impl KrylovResponse {
     }
 }
 
-/// Lanczos steps of [`slowest_coupled_rate`] (default of the time-domain
-/// protocol's estimate of its slowest coupled relaxation time).
-pub const COUPLED_RATE_STEPS: usize = 60;
+/// Lanczos steps of [`coupled_relaxation_spectrum`] and
+/// [`slowest_coupled_rate`] as the time-domain protocol uses them (capped
+/// at the number of degrees of freedom).
+pub const COUPLED_RATE_STEPS: usize = 200;
 
 /// Smallest relative weight `(w_j / lambda_j) / sum_i (w_i / lambda_i)` of
 /// a Ritz pair counted as coupled by [`slowest_coupled_rate`] (`w_j` the
@@ -346,31 +347,19 @@ pub const COUPLED_RATE_STEPS: usize = 60;
 /// strength).
 pub const COUPLED_WEIGHT_FLOOR: f64 = 1e-12;
 
-/// Estimate of the smallest eigenvalue of `H` among the modes coupled to
-/// the strain (`K A0`): the smallest Ritz value, with a relative weight of
-/// at least [`COUPLED_WEIGHT_FLOOR`], of `steps` Lanczos steps on `H`
-/// started from `P Xi` (fully reorthogonalised; an invariant subspace ends
-/// the recurrence early and makes the values exact; `Xi` below
-/// `1e-10 max|H_ij| sqrt(2 Nv)`, round-off of an affine response, counts
-/// as no coupling). Ritz values of
-/// non-trivial zero modes (`|lambda| <= 1e-8 lambda_max`, never coupled at
-/// a minimum) and negative ones are skipped. `None` when `Xi = 0` or no
-/// positive coupled Ritz value is found. The Krylov space of `Xi` holds
-/// exactly the modes that the strain excites and the stress reads, so the
-/// smallest Ritz value is the relaxation rate of the slowest transient of
-/// the oscillatory protocol. It is an upper bound of the exact value
-/// (Ritz values lie inside the spectrum) and converges to it first among
-/// the interior Ritz values when the lower end of the coupled spectrum is
-/// separated; pass the exact value from a dense [`super::Spectrum`] when
-/// one is at hand.
-pub fn slowest_coupled_rate(sd: &SecondDerivatives, steps: usize) -> Option<f64> {
+/// Ritz pairs `(lambda_j, w_j)` of `steps` Lanczos steps on `H` from
+/// `P Xi` (fully reorthogonalised; an invariant subspace ends the
+/// recurrence early and makes them exact), without zero modes
+/// (`|lambda| <= 1e-8 lambda_max`, never coupled at a minimum) and
+/// negative values; `w_j` sum to one over all pairs. `None` when `Xi` is at
+/// round-off level, below `1e-10 max|H_ij| sqrt(2 Nv)` (an affine
+/// response: no coupled mode; `Xi ~ H x length`, lengths ~ 1).
+fn ritz_pairs(sd: &SecondDerivatives, steps: usize) -> Option<Vec<(f64, f64)>> {
     let h = &sd.hessian;
     let n = h.n;
     let mut v = sd.xi.clone();
     remove_translations(&mut v);
     let b = dot(&v, &v).sqrt();
-    // Xi at round-off level (an affine response, e.g. the bulk mode of the
-    // hexagonal solid): no coupled mode. Xi ~ H x length, lengths ~ 1.
     let hmax = h.values.iter().fold(0.0f64, |a, x| a.max(x.abs()));
     if !(b.is_finite() && b > 1e-10 * hmax * (n as f64).sqrt()) || steps == 0 {
         return None;
@@ -380,7 +369,8 @@ pub fn slowest_coupled_rate(sd: &SecondDerivatives, steps: usize) -> Option<f64>
     let (mut alpha, mut beta) = (Vec::new(), Vec::new());
     let mut u = vec![0.0; n];
     let mut scale: f64 = 0.0;
-    for k in 0..steps.min(n) {
+    let steps = steps.min(n);
+    for k in 0..steps {
         mul_into(h, &basis[k], &mut u);
         remove_translations(&mut u);
         let a = dot(&basis[k], &u);
@@ -394,7 +384,7 @@ pub fn slowest_coupled_rate(sd: &SecondDerivatives, steps: usize) -> Option<f64>
         }
         let bk = dot(&u, &u).sqrt();
         scale = scale.max(a.abs() + bk);
-        if k + 1 == steps.min(n) || !(bk > 1e-12 * scale) {
+        if k + 1 == steps || !(bk > 1e-12 * scale) {
             break;
         }
         beta.push(bk);
@@ -416,13 +406,54 @@ pub fn slowest_coupled_rate(sd: &SecondDerivatives, steps: usize) -> Option<f64>
     let s = evd.S().column_vector();
     let q = evd.U();
     let lmax = (0..m).map(|j| s[j].abs()).fold(0.0f64, f64::max);
-    let ritz: Vec<(f64, f64)> = (0..m)
-        .map(|j| (s[j], q[(0, j)] * q[(0, j)]))
-        .filter(|&(l, _)| l > 1e-8 * lmax)
-        .collect();
+    Some(
+        (0..m)
+            .map(|j| (s[j], q[(0, j)] * q[(0, j)]))
+            .filter(|&(l, _)| l > 1e-8 * lmax)
+            .collect(),
+    )
+}
+
+/// Estimate of the smallest eigenvalue of `H` among the modes coupled to
+/// the strain (`K A0`): the smallest Ritz value of `steps` Lanczos steps
+/// from `Xi` with a relative weight of at least [`COUPLED_WEIGHT_FLOOR`]
+/// (`None` without coupled modes). The Krylov space of `Xi` holds exactly
+/// the modes that the strain excites and the stress reads. The value is an
+/// upper bound of the exact one (Ritz values lie inside the spectrum) and
+/// converges to it with the number of steps (a 240-cell fluid: 60 steps
+/// give 1/79, 120 give 1/109.3, exact 1/109.4); modes of tiny weight are
+/// found last.
+pub fn slowest_coupled_rate(sd: &SecondDerivatives, steps: usize) -> Option<f64> {
+    let ritz = ritz_pairs(sd, steps)?;
     let strength: f64 = ritz.iter().map(|&(l, w)| w / l).sum();
     ritz.iter()
         .filter(|&&(l, w)| w / l > COUPLED_WEIGHT_FLOOR * strength)
         .map(|&(l, _)| l)
         .reduce(f64::min)
+}
+
+/// Gauss-quadrature estimate of the relaxation spectrum `(tau_j, g_j)`
+/// (`gamma/(K A0)`, `K A0`) from `steps` Lanczos steps on `H` from `Xi`
+/// (friction `gamma`): `tau_j = gamma / lambda_j`,
+/// `g_j = -(dsigma/dr . Xi) w_j / lambda_j` for the Ritz pairs
+/// `(lambda_j, w_j)` (at force balance `dsigma/dr = -Xi/(c V)`, so
+/// `sum_j g_j e^{-t/tau_j}` is the quadrature of
+/// `(1/(c V)) Xi^T H^{-1} e^{-H t/gamma} Xi`, exact once the recurrence
+/// has reached an invariant subspace). Empty without coupled modes.
+pub fn coupled_relaxation_spectrum(
+    sd: &SecondDerivatives,
+    friction: f64,
+    steps: usize,
+) -> Vec<(f64, f64)> {
+    let Some(ritz) = ritz_pairs(sd, steps) else {
+        return Vec::new();
+    };
+    let mut xi = sd.xi.clone();
+    let mut ds = sd.dsigma_dr.clone();
+    remove_translations(&mut xi);
+    remove_translations(&mut ds);
+    let c = -dot(&ds, &xi);
+    ritz.iter()
+        .map(|&(l, w)| (friction / l, c * w / l))
+        .collect()
 }

@@ -40,15 +40,15 @@ pub use blocks::{BlockEstimate, BlockFourier};
 pub use engine::OscillatoryEngine;
 pub use krylov::{KrylovOptions, KrylovResponse, KrylovSolution};
 pub use linear::{
-    discrete_euler_factors, discrete_factors, resolve, sweep_linear, sweep_linear_discrete, LinearMethod,
-    LinearOptions, LinearPoint, LinearSweep, DENSE_MAX_DOFS,
+    discrete_euler_factors, discrete_factors, resolve, sweep_linear, sweep_linear_discrete,
+    LinearMethod, LinearOptions, LinearPoint, LinearSweep, DENSE_MAX_DOFS,
 };
 pub use sparse::SparseResponse;
 pub use spectrum::{Phase, Spectrum, SpectrumOptions};
 pub use stability::{require_stable, stability, Stability, StabilityMethod, StabilityOptions};
 pub use time_domain::{
-    oscillate, oscillate_observed, schedule, Sample, SampleOrder, Schedule, TimeDomainParams,
-    TimeDomainResult,
+    oscillate, oscillate_observed, schedule, settling_time, Sample, SampleOrder, Schedule,
+    TimeDomainParams, TimeDomainResult,
 };
 
 use crate::model::{energy_and_forces, Workspace};

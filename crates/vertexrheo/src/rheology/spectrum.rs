@@ -339,7 +339,9 @@ impl Spectrum {
     /// The slowest relaxation time `gamma / lambda_n` (`gamma/(K A0)`) among
     /// the modes entering the response with a positive eigenvalue and a
     /// weight `g_n` of at least [`super::krylov::COUPLED_WEIGHT_FLOOR`] of
-    /// the total: the time scale of the slowest transient of the
+    /// the total or of the affine modulus, whichever is larger (weights at
+    /// round-off level, as in the affine bulk response of the hexagonal
+    /// solid, count as uncoupled): the time scale of the slowest transient of the
     /// time-domain protocol (`None` when no mode is coupled, e.g. the
     /// affine bulk response of the hexagonal solid).
     pub fn slowest_coupled_relaxation_time(&self) -> Option<f64> {
@@ -348,7 +350,11 @@ impl Spectrum {
             .into_iter()
             .filter(|&(tau, _)| tau.is_finite() && tau > 0.0)
             .collect();
-        let total: f64 = rs.iter().map(|&(_, g)| g.abs()).sum();
+        let total: f64 = rs
+            .iter()
+            .map(|&(_, g)| g.abs())
+            .sum::<f64>()
+            .max(self.affine_modulus.abs());
         rs.iter()
             .filter(|&&(_, g)| g.abs() > super::krylov::COUPLED_WEIGHT_FLOOR * total)
             .map(|&(tau, _)| tau)

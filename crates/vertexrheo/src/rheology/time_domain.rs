@@ -28,27 +28,34 @@
 //!
 //! After a block closes, the run has reached the steady state when both
 //! 1. the successive-block test holds: `|G*_n - G*_{n-1}| <= rel_tol |G*_n|`;
-//! 2. the block started after the settling time `t_s = N tau_c`, with
-//!    `tau_c` the slowest coupled relaxation time and `N =`
-//!    [`TimeDomainParams::settle_relaxation_times`] (default
-//!    `ln(1/rel_tol)`, 13.8 at `1e-6`).
+//! 2. the block started after the settling time `t_s`
+//!    ([`TimeDomainParams::settle_time`], default [`settling_time`]).
 //!
-//! The transient is a sum of modes `e^{-t/tau_n}` of the Hessian excited by
-//! the strain, each at most its share of the relaxation strength, so after
-//! `t_s` it has decayed below `rel_tol` of its initial size in every
-//! channel. Test 1 alone is not sound when a block is short compared with
-//! `tau_c`: a slow transient changes a block estimate by only
-//! `~ (T_block / tau_c)` of its size, so at `omega = 100` (hexagonal solid,
-//! `tau_c = 2.93`) two blocks of 3 cycles agreed to `5e-7` while `G''` was
-//! still `7.6e-4` off. `tau_c` is [`TimeDomainParams::relaxation_time`]
-//! when given (the dense spectrum's value,
-//! [`crate::rheology::Spectrum::slowest_coupled_relaxation_time`]), else
-//! estimated from the smallest coupled Ritz value of a Lanczos recurrence
-//! from `Xi` ([`crate::rheology::krylov::slowest_coupled_rate`]); with no
-//! coupled mode (an affine response) there is no transient and `t_s = 0`.
-//! Test 2 costs nothing at low frequency (a block is then longer than
-//! `t_s`) and about `t_s / T_cycle` cycles at high frequency (hexagonal
-//! solid, `t_s = 40`: 650 cycles at `omega = 100`, 6400 at `1e3`).
+//! Test 1 alone is not sound when a block is short compared with the slow
+//! relaxation times: a transient `e^{-t/tau}` changes successive block
+//! estimates by only `~ T_block / tau` of its size, so at `omega = 100`
+//! (hexagonal solid, 240 cells, `tau = 2.93`, blocks of 0.19) two blocks
+//! of 3 cycles agreed to `5e-7` while `G''` was still `7.6e-4` off.
+//!
+//! Test 2 bounds the transient itself. Starting from rest, the transient of
+//! the stress is a sum over the modes coupled to the strain; mode `n`
+//! starts at most at `g_n e0` (its relaxation weight: the steady amplitude
+//! `g_n lambda_n e0 / |lambda_n + i omega gamma| <= g_n e0`) and decays as
+//! `e^{-t/tau_n}`, so a block starting at `t` is off by at most
+//! `2 sum_n g_n e^{-t/tau_n}` (the factor 2 is `1/|e~|`). The settling time
+//! is the first `t` at which this bound is `<= rel_tol |G*(omega)|`, with
+//! the relaxation spectrum `(tau_n, g_n)` and `G*` of the same modes: the
+//! Gauss-quadrature spectrum of a Lanczos recurrence from `Xi`
+//! ([`crate::rheology::krylov::coupled_relaxation_spectrum`], exact when
+//! the strain couples to few distinct eigenvalues, as in the hexagonal
+//! solid), or the dense [`crate::rheology::Spectrum`] passed by the caller
+//! through [`settling_time`]. The bound is conservative by the factor
+//! `|1 + i omega tau_n|` at high frequency, which keeps the small `G''`
+//! accurate there too. No coupled mode (an affine response): `t_s = 0`.
+//! The test costs nothing when a block is longer than `t_s` (low
+//! frequency) and about `t_s / T_cycle` cycles at high frequency
+//! (hexagonal solid, 240 cells, `t_s = 39`: 630 cycles at `omega = 100`,
+//! 6300 at `1e3`).
 //!
 //! The discrete scheme's exact steady-state response is
 //! [`crate::rheology::linear`]'s `G*_dt` (for either ordering); it differs
@@ -56,10 +63,10 @@
 
 use super::blocks::{BlockEstimate, BlockFourier};
 use super::engine::OscillatoryEngine;
-use super::krylov::{slowest_coupled_rate, COUPLED_RATE_STEPS};
-use crate::model::second_derivatives;
+use super::krylov::{coupled_relaxation_spectrum, COUPLED_RATE_STEPS};
 use super::{RheologyError, C64};
 use crate::geometry::{inverse, StrainMode};
+use crate::model::second_derivatives;
 use crate::t1::{t1_sweep, T1Event, T1Params};
 use crate::tissue::Tissue;
 use serde::{Deserialize, Serialize};
@@ -108,18 +115,16 @@ pub struct TimeDomainParams {
     /// `before` it, as the paper's code does (module docs).
     pub sample: SampleOrder,
     /// Steady state, test 1: relative change of `G*` between successive
-    /// blocks at most this (default 1e-6); it also sets the default
-    /// settling time (module docs, "Steady state").
+    /// blocks at most this (default 1e-6); also the accuracy the settling
+    /// time asks for (module docs, "Steady state").
     pub rel_tol: f64,
-    /// Steady state, test 2: the settling time in units of the slowest
-    /// coupled relaxation time, `N` in `t_s = N tau_c`; `None` (default)
-    /// for `ln(1/rel_tol)`; `Some(0.0)` turns the test off (the
-    /// successive-block test alone, as before).
-    pub settle_relaxation_times: Option<f64>,
-    /// Slowest coupled relaxation time `tau_c` (`gamma/(K A0)`, friction
-    /// `gamma` of this run); `None` (default) to estimate it by a Lanczos
-    /// recurrence on the Hessian from `Xi`.
-    pub relaxation_time: Option<f64>,
+    /// Steady state, test 2: the settling time `t_s` (`gamma/(K A0)`) after
+    /// which a block must start; `None` (default) to compute it with
+    /// [`settling_time`] from a Lanczos estimate of the relaxation spectrum
+    /// ([`crate::rheology::krylov::COUPLED_RATE_STEPS`] steps); `Some(0.0)`
+    /// turns the test off (the successive-block test alone, as before
+    /// issue 14).
+    pub settle_time: Option<f64>,
     /// Largest number of cycles (default 100000); reaching it is reported
     /// as `converged = false`, never silently.
     pub max_cycles: usize,
@@ -142,20 +147,60 @@ impl Default for TimeDomainParams {
             cycles_per_block: 3,
             sample: SampleOrder::After,
             rel_tol: 1e-6,
-            settle_relaxation_times: None,
-            relaxation_time: None,
+            settle_time: None,
             max_cycles: 100_000,
             t1: Some(T1Params::default()),
         }
     }
 }
 
-impl TimeDomainParams {
-    /// `N` of the settling time `N tau_c` (module docs).
-    pub fn settle_factor(&self) -> f64 {
-        self.settle_relaxation_times
-            .unwrap_or_else(|| (1.0 / self.rel_tol).ln().max(0.0))
+/// Settling time (`gamma/(K A0)`) of the steady-state test 2 (module docs)
+/// for relaxation spectrum `relaxation` (`(tau_n, g_n)`, as
+/// [`crate::rheology::Spectrum::relaxation_spectrum`]), affine modulus
+/// `affine`, frequency `omega` and tolerance `rel_tol`: the first `t >= 0`
+/// with `2 sum_n |g_n| e^{-t/tau_n} <= rel_tol |G*(omega)|`,
+/// `G* = A - sum_n g_n / (1 + i omega tau_n)`. Modes with `tau <= 0` or
+/// non-finite are ignored (zero or negative eigenvalues: no decay to wait
+/// for); 0 when nothing is coupled.
+pub fn settling_time(relaxation: &[(f64, f64)], affine: f64, omega: f64, rel_tol: f64) -> f64 {
+    let modes: Vec<(f64, f64)> = relaxation
+        .iter()
+        .copied()
+        .filter(|&(tau, g)| tau.is_finite() && tau > 0.0 && g.is_finite() && g != 0.0)
+        .collect();
+    if modes.is_empty() {
+        return 0.0;
     }
+    let mut g_star = C64::new(affine, 0.0);
+    for &(tau, g) in &modes {
+        g_star -= C64::new(g, 0.0) / C64::new(1.0, omega * tau);
+    }
+    let target = rel_tol * g_star.norm().max(f64::MIN_POSITIVE);
+    let bound = |t: f64| {
+        2.0 * modes
+            .iter()
+            .map(|&(tau, g)| g.abs() * (-t / tau).exp())
+            .sum::<f64>()
+    };
+    let b0 = bound(0.0);
+    if b0 <= target {
+        return 0.0;
+    }
+    // the bound is at most b0 e^{-t/tau_max}
+    let tau_max = modes.iter().map(|m| m.0).fold(0.0, f64::max);
+    let (mut lo, mut hi) = (0.0, tau_max * (b0 / target).ln());
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if bound(mid) <= target {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+        if hi - lo <= 1e-12 * hi {
+            break;
+        }
+    }
+    hi
 }
 
 /// The time grid of one frequency.
@@ -234,10 +279,7 @@ pub struct TimeDomainResult {
     pub converged: bool,
     /// Sampling order used.
     pub sample: SampleOrder,
-    /// Slowest coupled relaxation time used (`gamma/(K A0)`; `None`: no
-    /// coupled mode).
-    pub relaxation_time: Option<f64>,
-    /// Settling time `t_s` (`gamma/(K A0)`).
+    /// Settling time used (`gamma/(K A0)`).
     pub settle_time: f64,
     /// Relative change between the last two blocks.
     pub last_change: Option<f64>,
@@ -314,17 +356,10 @@ pub fn oscillate_observed(
             p.rel_tol
         )));
     }
-    if let Some(n) = p.settle_relaxation_times {
-        if !(n.is_finite() && n >= 0.0) {
+    if let Some(ts) = p.settle_time {
+        if !(ts.is_finite() && ts >= 0.0) {
             return Err(RheologyError::BadParameter(format!(
-                "settling time {n} (relaxation times) must be finite and >= 0"
-            )));
-        }
-    }
-    if let Some(tau) = p.relaxation_time {
-        if !(tau.is_finite() && tau > 0.0) {
-            return Err(RheologyError::BadParameter(format!(
-                "relaxation time {tau} must be finite and > 0"
+                "settling time {ts} must be finite and >= 0"
             )));
         }
     }
@@ -332,16 +367,14 @@ pub fn oscillate_observed(
         t1.validate().map_err(RheologyError::BadParameter)?;
     }
     let sched = schedule(omega, p.dt, p.samples_per_cycle)?;
-    let settle_factor = p.settle_factor();
-    let relaxation_time = match p.relaxation_time {
-        Some(tau) => Some(tau),
-        None if settle_factor > 0.0 => {
+    let settle_time = match p.settle_time {
+        Some(ts) => ts,
+        None => {
             let sd = second_derivatives(t, mode);
-            slowest_coupled_rate(&sd, COUPLED_RATE_STEPS).map(|l| p.friction / l)
+            let spectrum = coupled_relaxation_spectrum(&sd, p.friction, COUPLED_RATE_STEPS);
+            settling_time(&spectrum, sd.affine_modulus, omega, p.rel_tol)
         }
-        None => None,
     };
-    let settle_time = relaxation_time.map_or(0.0, |tau| settle_factor * tau);
     let block_time = sched.dt * (sched.steps_per_cycle * p.cycles_per_block) as f64;
     let mut engine = OscillatoryEngine::new(t, mode);
     // the engine's reference state (replaced after a T1)
@@ -413,7 +446,6 @@ pub fn oscillate_observed(
         cycles,
         converged,
         sample: p.sample,
-        relaxation_time,
         settle_time,
         last_change: last.rel_change,
         reference_stress,

@@ -7,8 +7,8 @@ use crate::geometry::{Predeformation, StrainMode};
 use crate::io::{tissue_from_json, tissue_to_json, Provenance};
 use crate::model::ModelParams;
 use crate::rheology::{
-    log_frequencies, oscillate, require_force_free, resolve, sweep_linear, LinearMethod,
-    LinearOptions, Phase, Spectrum, SpectrumOptions, TimeDomainParams,
+    log_frequencies, oscillate, require_force_free, resolve, settling_time, sweep_linear,
+    LinearMethod, LinearOptions, Phase, Spectrum, SpectrumOptions, TimeDomainParams,
 };
 use crate::solvers::{relax, RelaxParams, TilingClass};
 use crate::tiling::{disordered, hexagonal, DisorderedOptions, HexOptions};
@@ -279,11 +279,24 @@ pub fn compute_point(study: &Study, key: &PointKey, t: &Tissue) -> Result<PointR
             (s, l, true)
         }
         Method::Time => {
-            let params = TimeDomainParams::default();
             let mut s = Vec::new();
             let mut l = Vec::new();
             let mut ok = true;
             for &w in &omegas {
+                let mut params = TimeDomainParams {
+                    sample: a.sample,
+                    ..TimeDomainParams::default()
+                };
+                // the settling time from the exact spectrum when it is at
+                // hand (else the protocol's Lanczos estimate)
+                if let Some(sp) = &spectrum {
+                    params.settle_time = Some(settling_time(
+                        &sp.relaxation_spectrum(),
+                        sp.affine_modulus,
+                        w,
+                        params.rel_tol,
+                    ));
+                }
                 let r = oscillate(t, key.mode, w, &params).map_err(|e| e.to_string())?;
                 s.push(r.storage);
                 l.push(r.loss);

@@ -3,7 +3,7 @@
 //!
 //! A **definition** is a JSON object of everything a result depends on:
 //! ```json
-//! {"vertexrheo_version": "0.1.0", "numerics_version": 2,
+//! {"vertexrheo_version": "0.1.0", "numerics_version": 3,
 //!  "tissues": {"kind": "hex", "nx": 15, "perturb": null, ..., "p0": 3.6, "seed": 0, "predeform": null},
 //!  "mode": "shear",                                                      // points only
 //!  "analysis": {"method": "linear", "fit_solid": {"shear": "sls"}, "fit_fluid": {"shear": "burgers"}},
@@ -36,8 +36,10 @@ use std::fmt::Write;
 
 /// Version of the numerics behind stored and cached results: bump it
 /// whenever a change of the code changes any tissue or point (history: 1 =
-/// first cache; 2 = trust-region Newton polish in `solvers::relax`).
-pub const NUMERICS_VERSION: u32 = 2;
+/// first cache; 2 = trust-region Newton polish in `solvers::relax`; 3 =
+/// settling time in the steady-state test of the time-domain protocol,
+/// which changes points of the time method).
+pub const NUMERICS_VERSION: u32 = 3;
 
 /// A definition with its canonical text and digest.
 #[derive(Debug, Clone, PartialEq)]
@@ -300,14 +302,16 @@ pub fn point_definition(study: &Study, key: &PointKey, fam: &TissueFamily) -> De
     let mode = key.mode.name();
     let mut m = tissue_value(&key.tissue, fam);
     m.insert("mode".into(), serde_json::json!(key.mode));
-    m.insert(
-        "analysis".into(),
-        serde_json::json!({
-            "method": a.method,
-            "fit_solid": { mode: a.fit_solid.get(key.mode) },
-            "fit_fluid": { mode: a.fit_fluid.get(key.mode) },
-        }),
-    );
+    let mut analysis = serde_json::json!({
+        "method": a.method,
+        "fit_solid": { mode: a.fit_solid.get(key.mode) },
+        "fit_fluid": { mode: a.fit_fluid.get(key.mode) },
+    });
+    // the sampling order decides the time method's numbers only
+    if a.method == super::schema::Method::Time {
+        analysis["sample"] = serde_json::json!(a.sample);
+    }
+    m.insert("analysis".into(), analysis);
     m.insert(
         "frequencies".into(),
         serde_json::to_value(study.frequencies).expect("grid serialises"),

@@ -34,6 +34,7 @@
 
 use crate::fit::{FitChoice, Model, ModelSpec};
 use crate::geometry::{Predeformation, StrainMode};
+use crate::rheology::SampleOrder;
 use serde::{Deserialize, Serialize};
 
 /// A whole study.
@@ -277,6 +278,10 @@ pub struct Analysis {
     pub modes: Vec<StrainMode>,
     /// Method (default linear).
     pub method: Method,
+    /// Time method: when the protocol samples the stress within a step,
+    /// `after` the Euler update (default) or `before` it as the paper's
+    /// code (`rheology::time_domain`); ignored by the linear method.
+    pub sample: SampleOrder,
     /// Model fitted in the solid phase, per mode name (default shear: sls,
     /// bulk: spring).
     pub fit_solid: ModeModels,
@@ -289,6 +294,7 @@ impl Default for Analysis {
         Analysis {
             modes: vec![StrainMode::Shear, StrainMode::Bulk],
             method: Method::Linear,
+            sample: SampleOrder::After,
             fit_solid: ModeModels {
                 shear: FitChoice::Model(ModelSpec::Fixed(Model::Sls)),
                 bulk: FitChoice::Spring,
