@@ -395,3 +395,20 @@ fn slowest_coupled_relaxation_time_from_lanczos_and_spectrum() {
     let sd = second_derivatives(&t, StrainMode::Bulk);
     assert_eq!(slowest_coupled_rate(&sd, COUPLED_RATE_STEPS), None);
 }
+
+/// The settling time of one relaxation mode is the closed form
+/// `tau ln(2 g / (tol |G*|))`; nothing coupled, or a bound already below
+/// the tolerance, gives 0.
+#[test]
+fn settling_time_of_one_mode_is_the_closed_form() {
+    let (tau, g, a, w, tol) = (2.5, 0.3, 1.0, 7.0, 1e-6);
+    let gs = (C64::new(a, 0.0) - C64::new(g, 0.0) / C64::new(1.0, w * tau)).norm();
+    let ts = settling_time(&[(tau, g)], a, w, tol);
+    let exact = tau * (2.0 * g / (tol * gs)).ln();
+    assert!((ts - exact).abs() < 1e-9 * exact, "{ts} vs {exact}");
+    assert_eq!(settling_time(&[], a, w, tol), 0.0);
+    assert_eq!(settling_time(&[(tau, 1e-12)], a, w, tol), 0.0);
+    // a second, faster mode only lengthens it, by less than its own share
+    let two = settling_time(&[(tau, g), (0.1, g)], a, w, tol);
+    assert!(two >= ts && two < ts + tau * 2f64.ln() + 1e-9);
+}

@@ -384,7 +384,7 @@ fn ritz_pairs(sd: &SecondDerivatives, steps: usize) -> Option<Vec<(f64, f64)>> {
         }
         let bk = dot(&u, &u).sqrt();
         scale = scale.max(a.abs() + bk);
-        if k + 1 == steps || !(bk > 1e-12 * scale) {
+        if k + 1 == steps || bk.is_nan() || bk <= 1e-12 * scale {
             break;
         }
         beta.push(bk);
