@@ -52,6 +52,45 @@ fn linear_and_time_sweeps_agree() {
     assert!(blocks.lines().count() > 3);
 }
 
+/// `--sample before` (the paper code's ordering): the time domain matches
+/// `--method linear --discrete --sample before`, which differs from the
+/// default `after` response.
+#[test]
+fn sampling_before_the_update_on_the_command_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let t = hex(dir.path(), "t.json", &[]);
+    let common = ["--omega-min", "1", "--omega-max", "1", "--points", "1"];
+    let sweep = |name: &str, args: &[&str]| -> Vec<f64> {
+        let out = dir.path().join(name).display().to_string();
+        let mut a = vec!["sweep", t.as_str(), "-o", out.as_str()];
+        a.extend_from_slice(args);
+        a.extend_from_slice(&common);
+        let (code, _, err) = run(&a);
+        assert_eq!(code, 0, "{err}");
+        let r = rows(&std::fs::read_to_string(&out).unwrap());
+        vec![r[0][1].parse().unwrap(), r[0][2].parse().unwrap()]
+    };
+    let before = sweep(
+        "lb.csv",
+        &["--method", "linear", "--discrete", "--sample", "before"],
+    );
+    let after = sweep("la.csv", &["--method", "linear", "--discrete"]);
+    let time = sweep(
+        "tb.csv",
+        &["--method", "time", "--sample", "before", "--tol", "1e-9"],
+    );
+    assert!(
+        (before[1] - after[1]).abs() > 1e-3 * after[1],
+        "{before:?} {after:?}"
+    );
+    for k in 0..2 {
+        assert!(
+            (time[k] - before[k]).abs() < 1e-6 * before[k],
+            "{time:?} vs {before:?}"
+        );
+    }
+}
+
 #[test]
 fn spectrum_json_has_the_documented_fields() {
     let dir = tempfile::tempdir().unwrap();
