@@ -93,3 +93,19 @@ fn zero_and_negative_sizes_are_parse_errors_with_line_and_column() {
     let e = study_error("", "[frequencies]\npoints = 0");
     assert!(e.contains("must be >= 1") && e.contains("line 3"), "{e}");
 }
+
+/// The time method's sampling order is a study option (issue 14):
+/// `sample = "before"` parses, defaults to `after`, and a misspelling is a
+/// parse error.
+#[test]
+fn time_method_sampling_order_is_a_study_option() {
+    use vertexrheo::rheology::SampleOrder;
+    let text = |analysis: &str| {
+        format!("name = \"s\"\n[analysis]\n{analysis}\n[[tissues]]\nname = \"f\"\nkind = \"hex\"\np0 = [3.6]\n")
+    };
+    let s = Study::from_toml(&text("method = \"time\"\nsample = \"before\""), "s.toml").unwrap();
+    assert_eq!(s.analysis.sample, SampleOrder::Before);
+    let s = Study::from_toml(&text("method = \"time\""), "s.toml").unwrap();
+    assert_eq!(s.analysis.sample, SampleOrder::After);
+    assert!(Study::from_toml(&text("sample = \"during\""), "s.toml").is_err());
+}
