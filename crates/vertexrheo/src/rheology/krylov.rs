@@ -334,3 +334,126 @@ impl KrylovResponse {
         Ok(self.responses(&shifts)?.values)
     }
 }
+
+/// Lanczos steps of [`coupled_relaxation_spectrum`] and
+/// [`slowest_coupled_rate`] as the time-domain protocol uses them (capped
+/// at the number of degrees of freedom).
+pub const COUPLED_RATE_STEPS: usize = 200;
+
+/// Smallest relative weight `(w_j / lambda_j) / sum_i (w_i / lambda_i)` of
+/// a Ritz pair counted as coupled by [`slowest_coupled_rate`] (`w_j` the
+/// squared first component of its eigenvector: the share of `|Xi|^2` it
+/// represents, so `w_j / lambda_j` is its share of the relaxation
+/// strength).
+pub const COUPLED_WEIGHT_FLOOR: f64 = 1e-12;
+
+/// Ritz pairs `(lambda_j, w_j)` of `steps` Lanczos steps on `H` from
+/// `P Xi` (fully reorthogonalised; an invariant subspace ends the
+/// recurrence early and makes them exact), without zero modes
+/// (`|lambda| <= 1e-8 lambda_max`, never coupled at a minimum) and
+/// negative values; `w_j` sum to one over all pairs. `None` when `Xi` is at
+/// round-off level, below `1e-10 max|H_ij| sqrt(2 Nv)` (an affine
+/// response: no coupled mode; `Xi ~ H x length`, lengths ~ 1).
+fn ritz_pairs(sd: &SecondDerivatives, steps: usize) -> Option<Vec<(f64, f64)>> {
+    let h = &sd.hessian;
+    let n = h.n;
+    let mut v = sd.xi.clone();
+    remove_translations(&mut v);
+    let b = dot(&v, &v).sqrt();
+    let hmax = h.values.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    if !(b.is_finite() && b > 1e-10 * hmax * (n as f64).sqrt()) || steps == 0 {
+        return None;
+    }
+    v.iter_mut().for_each(|x| *x /= b);
+    let mut basis: Vec<Vec<f64>> = vec![v];
+    let (mut alpha, mut beta) = (Vec::new(), Vec::new());
+    let mut u = vec![0.0; n];
+    let mut scale: f64 = 0.0;
+    let steps = steps.min(n);
+    for k in 0..steps {
+        mul_into(h, &basis[k], &mut u);
+        remove_translations(&mut u);
+        let a = dot(&basis[k], &u);
+        alpha.push(a);
+        // full reorthogonalisation, twice (classical Gram-Schmidt)
+        for _ in 0..2 {
+            for q in &basis {
+                let c = dot(q, &u);
+                u.iter_mut().zip(q).for_each(|(x, y)| *x -= c * y);
+            }
+        }
+        let bk = dot(&u, &u).sqrt();
+        scale = scale.max(a.abs() + bk);
+        if k + 1 == steps || bk.is_nan() || bk <= 1e-12 * scale {
+            break;
+        }
+        beta.push(bk);
+        basis.push(u.iter().map(|x| x / bk).collect());
+    }
+    let m = alpha.len();
+    let t = faer::Mat::<f64>::from_fn(m, m, |i, j| {
+        if i == j {
+            alpha[i]
+        } else if i == j + 1 {
+            beta[j]
+        } else if j == i + 1 {
+            beta[i]
+        } else {
+            0.0
+        }
+    });
+    let evd = t.self_adjoint_eigen(faer::Side::Lower).ok()?;
+    let s = evd.S().column_vector();
+    let q = evd.U();
+    let lmax = (0..m).map(|j| s[j].abs()).fold(0.0f64, f64::max);
+    Some(
+        (0..m)
+            .map(|j| (s[j], q[(0, j)] * q[(0, j)]))
+            .filter(|&(l, _)| l > 1e-8 * lmax)
+            .collect(),
+    )
+}
+
+/// Estimate of the smallest eigenvalue of `H` among the modes coupled to
+/// the strain (`K A0`): the smallest Ritz value of `steps` Lanczos steps
+/// from `Xi` with a relative weight of at least [`COUPLED_WEIGHT_FLOOR`]
+/// (`None` without coupled modes). The Krylov space of `Xi` holds exactly
+/// the modes that the strain excites and the stress reads. The value is an
+/// upper bound of the exact one (Ritz values lie inside the spectrum) and
+/// converges to it with the number of steps (a 240-cell fluid: 60 steps
+/// give 1/79, 120 give 1/109.3, exact 1/109.4); modes of tiny weight are
+/// found last.
+pub fn slowest_coupled_rate(sd: &SecondDerivatives, steps: usize) -> Option<f64> {
+    let ritz = ritz_pairs(sd, steps)?;
+    let strength: f64 = ritz.iter().map(|&(l, w)| w / l).sum();
+    ritz.iter()
+        .filter(|&&(l, w)| w / l > COUPLED_WEIGHT_FLOOR * strength)
+        .map(|&(l, _)| l)
+        .reduce(f64::min)
+}
+
+/// Gauss-quadrature estimate of the relaxation spectrum `(tau_j, g_j)`
+/// (`gamma/(K A0)`, `K A0`) from `steps` Lanczos steps on `H` from `Xi`
+/// (friction `gamma`): `tau_j = gamma / lambda_j`,
+/// `g_j = -(dsigma/dr . Xi) w_j / lambda_j` for the Ritz pairs
+/// `(lambda_j, w_j)` (at force balance `dsigma/dr = -Xi/(c V)`, so
+/// `sum_j g_j e^{-t/tau_j}` is the quadrature of
+/// `(1/(c V)) Xi^T H^{-1} e^{-H t/gamma} Xi`, exact once the recurrence
+/// has reached an invariant subspace). Empty without coupled modes.
+pub fn coupled_relaxation_spectrum(
+    sd: &SecondDerivatives,
+    friction: f64,
+    steps: usize,
+) -> Vec<(f64, f64)> {
+    let Some(ritz) = ritz_pairs(sd, steps) else {
+        return Vec::new();
+    };
+    let mut xi = sd.xi.clone();
+    let mut ds = sd.dsigma_dr.clone();
+    remove_translations(&mut xi);
+    remove_translations(&mut ds);
+    let c = -dot(&ds, &xi);
+    ritz.iter()
+        .map(|&(l, w)| (friction / l, c * w / l))
+        .collect()
+}

@@ -1,24 +1,72 @@
 //! The time-domain oscillatory protocol of the paper: `e(t) = e0 sin(omega t)`,
 //! affine increment then one Euler step per time step, stress sampled 25
-//! times a cycle, block Fourier transform over blocks of 3 cycles until two
-//! successive blocks agree.
+//! times a cycle, block Fourier transform over blocks of 3 cycles until the
+//! block estimates have reached the steady state.
 //!
 //! Time step (paper): `dt = 0.00866` for `omega < 29.02`, `0.000866` above
 //! (units `gamma/(K A0)`); here it is lowered slightly so that a period is a
 //! whole number of steps, that number being a multiple of the samples per
-//! cycle (25) and at least 25. Step `n` (1-based) ends at `t_n = n dt` with
-//! strain `e_n = e0 sin(2 pi n / steps_per_cycle)` (phase computed from the
-//! integer step count, so every cycle is sampled at identical phases), and
-//! the stress is sampled after the Euler step.
+//! cycle (25) and at least 25. Step `n` (1-based) applies the affine
+//! increment to `e_n = e0 sin(2 pi n / steps_per_cycle)` (phase computed
+//! from the integer step count, so every cycle is sampled at identical
+//! phases), then makes the Euler step; it ends at `t_n = n dt`.
+//!
+//! # Sampling order ([`SampleOrder`])
+//!
+//! A sample belongs to step `n` and to the strain `e_n`; it is the stress
+//! either of the state after the Euler step (`after`, our default:
+//! `sigma = A e_n + dsigma/dr . u_n`) or of the strained state *before*
+//! it (`before`: `A e_n + dsigma/dr . u_{n-1}`), which is what the
+//! paper's code (RheoVM) records: its integrator computes forces and
+//! cell stresses at the current positions, then moves the vertices, and
+//! the run script writes the stored stresses after the step. The exact
+//! steady states of the two orderings differ by the factor `e^{i omega dt}`
+//! on the non-affine part ([`crate::rheology::linear`]); both are
+//! `O(omega dt)` from the continuous `G*(omega)`.
+//!
+//! # Steady state
+//!
+//! After a block closes, the run has reached the steady state when both
+//! 1. the successive-block test holds: `|G*_n - G*_{n-1}| <= rel_tol |G*_n|`;
+//! 2. the block started after the settling time `t_s`
+//!    ([`TimeDomainParams::settle_time`], default [`settling_time`]).
+//!
+//! Test 1 alone is not sound when a block is short compared with the slow
+//! relaxation times: a transient `e^{-t/tau}` changes successive block
+//! estimates by only `~ T_block / tau` of its size, so at `omega = 100`
+//! (hexagonal solid, 240 cells, `tau = 2.93`, blocks of 0.19) two blocks
+//! of 3 cycles agreed to `5e-7` while `G''` was still `7.6e-4` off.
+//!
+//! Test 2 bounds the transient itself. Starting from rest, the transient of
+//! the stress is a sum over the modes coupled to the strain; mode `n`
+//! starts at most at `g_n e0` (its relaxation weight: the steady amplitude
+//! `g_n lambda_n e0 / |lambda_n + i omega gamma| <= g_n e0`) and decays as
+//! `e^{-t/tau_n}`, so a block starting at `t` is off by at most
+//! `2 sum_n g_n e^{-t/tau_n}` (the factor 2 is `1/|e~|`). The settling time
+//! is the first `t` at which this bound is `<= rel_tol |G*(omega)|`, with
+//! the relaxation spectrum `(tau_n, g_n)` and `G*` of the same modes: the
+//! Gauss-quadrature spectrum of a Lanczos recurrence from `Xi`
+//! ([`crate::rheology::krylov::coupled_relaxation_spectrum`], exact when
+//! the strain couples to few distinct eigenvalues, as in the hexagonal
+//! solid), or the dense [`crate::rheology::Spectrum`] passed by the caller
+//! through [`settling_time`]. The bound is conservative by the factor
+//! `|1 + i omega tau_n|` at high frequency, which keeps the small `G''`
+//! accurate there too. No coupled mode (an affine response): `t_s = 0`.
+//! The test costs nothing when a block is longer than `t_s` (low
+//! frequency) and about `t_s / T_cycle` cycles at high frequency
+//! (hexagonal solid, 240 cells, `t_s = 39`: 630 cycles at `omega = 100`,
+//! 6300 at `1e3`).
 //!
 //! The discrete scheme's exact steady-state response is
-//! [`crate::rheology::linear`]'s `G*_dt`; it differs from the continuous
-//! `G*(omega)` by `O(omega dt)`.
+//! [`crate::rheology::linear`]'s `G*_dt` (for either ordering); it differs
+//! from the continuous `G*(omega)` by `O(omega dt)`.
 
 use super::blocks::{BlockEstimate, BlockFourier};
 use super::engine::OscillatoryEngine;
+use super::krylov::{coupled_relaxation_spectrum, COUPLED_RATE_STEPS};
 use super::{RheologyError, C64};
 use crate::geometry::{inverse, StrainMode};
+use crate::model::second_derivatives;
 use crate::t1::{t1_sweep, T1Event, T1Params};
 use crate::tissue::Tissue;
 use serde::{Deserialize, Serialize};
@@ -26,7 +74,29 @@ use serde::{Deserialize, Serialize};
 /// Frequency above which the paper uses the smaller time step.
 pub const OMEGA_SMALL_STEP: f64 = 29.02;
 
-/// Parameters of the time-domain protocol.
+/// When the stress is sampled within a time step (module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SampleOrder {
+    /// The strained state before the Euler update (the paper's code).
+    Before,
+    /// The state after the Euler update (default).
+    #[default]
+    After,
+}
+
+impl SampleOrder {
+    /// `before` or `after`.
+    pub fn name(self) -> &'static str {
+        match self {
+            SampleOrder::Before => "before",
+            SampleOrder::After => "after",
+        }
+    }
+}
+
+/// Parameters of the time-domain protocol (also the TOML schema; every
+/// field has a default).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct TimeDomainParams {
@@ -41,11 +111,22 @@ pub struct TimeDomainParams {
     pub samples_per_cycle: usize,
     /// Cycles per Fourier block (default 3).
     pub cycles_per_block: usize,
-    /// Steady state: relative change of `G*` between successive blocks at
-    /// most this (default 1e-6).
+    /// When the stress is sampled: `after` the Euler update (default) or
+    /// `before` it, as the paper's code does (module docs).
+    pub sample: SampleOrder,
+    /// Steady state, test 1: relative change of `G*` between successive
+    /// blocks at most this (default 1e-6); also the accuracy the settling
+    /// time asks for (module docs, "Steady state").
     pub rel_tol: f64,
-    /// Largest number of cycles (default 3000); reaching it is reported as
-    /// `converged = false`, never silently.
+    /// Steady state, test 2: the settling time `t_s` (`gamma/(K A0)`) after
+    /// which a block must start; `None` (default) to compute it with
+    /// [`settling_time`] from a Lanczos estimate of the relaxation spectrum
+    /// ([`crate::rheology::krylov::COUPLED_RATE_STEPS`] steps); `Some(0.0)`
+    /// turns the test off (the successive-block test alone, as before
+    /// issue 14).
+    pub settle_time: Option<f64>,
+    /// Largest number of cycles (default 100000); reaching it is reported
+    /// as `converged = false`, never silently.
     pub max_cycles: usize,
     /// T1 transitions during the protocol (the paper allows them; default
     /// the FIRE rule, threshold `0.01 sqrt(A0)`), checked at every stress
@@ -64,11 +145,62 @@ impl Default for TimeDomainParams {
             friction: 1.0,
             samples_per_cycle: 25,
             cycles_per_block: 3,
+            sample: SampleOrder::After,
             rel_tol: 1e-6,
-            max_cycles: 3000,
+            settle_time: None,
+            max_cycles: 100_000,
             t1: Some(T1Params::default()),
         }
     }
+}
+
+/// Settling time (`gamma/(K A0)`) of the steady-state test 2 (module docs)
+/// for relaxation spectrum `relaxation` (`(tau_n, g_n)`, as
+/// [`crate::rheology::Spectrum::relaxation_spectrum`]), affine modulus
+/// `affine`, frequency `omega` and tolerance `rel_tol`: the first `t >= 0`
+/// with `2 sum_n |g_n| e^{-t/tau_n} <= rel_tol |G*(omega)|`,
+/// `G* = A - sum_n g_n / (1 + i omega tau_n)`. Modes with `tau <= 0` or
+/// non-finite are ignored (zero or negative eigenvalues: no decay to wait
+/// for); 0 when nothing is coupled.
+pub fn settling_time(relaxation: &[(f64, f64)], affine: f64, omega: f64, rel_tol: f64) -> f64 {
+    let modes: Vec<(f64, f64)> = relaxation
+        .iter()
+        .copied()
+        .filter(|&(tau, g)| tau.is_finite() && tau > 0.0 && g.is_finite() && g != 0.0)
+        .collect();
+    if modes.is_empty() {
+        return 0.0;
+    }
+    let mut g_star = C64::new(affine, 0.0);
+    for &(tau, g) in &modes {
+        g_star -= C64::new(g, 0.0) / C64::new(1.0, omega * tau);
+    }
+    let target = rel_tol * g_star.norm().max(f64::MIN_POSITIVE);
+    let bound = |t: f64| {
+        2.0 * modes
+            .iter()
+            .map(|&(tau, g)| g.abs() * (-t / tau).exp())
+            .sum::<f64>()
+    };
+    let b0 = bound(0.0);
+    if b0 <= target {
+        return 0.0;
+    }
+    // the bound is at most b0 e^{-t/tau_max}
+    let tau_max = modes.iter().map(|m| m.0).fold(0.0, f64::max);
+    let (mut lo, mut hi) = (0.0, tau_max * (b0 / target).ln());
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if bound(mid) <= target {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+        if hi - lo <= 1e-12 * hi {
+            break;
+        }
+    }
+    hi
 }
 
 /// The time grid of one frequency.
@@ -142,8 +274,13 @@ pub struct TimeDomainResult {
     pub schedule: Schedule,
     /// Cycles simulated.
     pub cycles: usize,
-    /// Whether two successive blocks agreed within `rel_tol`.
+    /// Whether the steady state was reached (two successive blocks agreed
+    /// within `rel_tol`, the last one starting after the settling time).
     pub converged: bool,
+    /// Sampling order used.
+    pub sample: SampleOrder,
+    /// Settling time used (`gamma/(K A0)`).
+    pub settle_time: f64,
     /// Relative change between the last two blocks.
     pub last_change: Option<f64>,
     /// Conjugate stress of the reference state, subtracted from the
@@ -219,10 +356,26 @@ pub fn oscillate_observed(
             p.rel_tol
         )));
     }
+    if let Some(ts) = p.settle_time {
+        if !(ts.is_finite() && ts >= 0.0) {
+            return Err(RheologyError::BadParameter(format!(
+                "settling time {ts} must be finite and >= 0"
+            )));
+        }
+    }
     if let Some(t1) = &p.t1 {
         t1.validate().map_err(RheologyError::BadParameter)?;
     }
     let sched = schedule(omega, p.dt, p.samples_per_cycle)?;
+    let settle_time = match p.settle_time {
+        Some(ts) => ts,
+        None => {
+            let sd = second_derivatives(t, mode);
+            let spectrum = coupled_relaxation_spectrum(&sd, p.friction, COUPLED_RATE_STEPS);
+            settling_time(&spectrum, sd.affine_modulus, omega, p.rel_tol)
+        }
+    };
+    let block_time = sched.dt * (sched.steps_per_cycle * p.cycles_per_block) as f64;
     let mut engine = OscillatoryEngine::new(t, mode);
     // the engine's reference state (replaced after a T1)
     let mut reference = t.clone();
@@ -241,11 +394,19 @@ pub fn oscillate_observed(
         for k in 1..=nc {
             let phase = two_pi * k as f64 / nc as f64;
             let e = p.amplitude * phase.sin();
-            engine.step(e, sched.dt, p.friction);
             until_sample -= 1;
-            if until_sample == 0 {
+            let sampled = if until_sample > 0 {
+                engine.step(e, sched.dt, p.friction);
+                None
+            } else if p.sample == SampleOrder::Before {
+                Some(engine.step_sampling_before(e, sched.dt, p.friction))
+            } else {
+                engine.step(e, sched.dt, p.friction);
+                Some(engine.stress())
+            };
+            if let Some(stress) = sampled {
                 until_sample = sched.steps_per_sample;
-                let s = engine.stress() - reference_stress;
+                let s = stress - reference_stress;
                 if !s.is_finite() {
                     return Err(RheologyError::NonFinite(cycles));
                 }
@@ -264,7 +425,9 @@ pub fn oscillate_observed(
                     }
                 }
                 if let Some(b) = fourier.push(phase, e, s) {
-                    if b.rel_change.is_some_and(|c| c <= p.rel_tol) {
+                    // the block's start time (blocks are numbered from 1)
+                    let started = (b.block - 1) as f64 * block_time;
+                    if b.rel_change.is_some_and(|c| c <= p.rel_tol) && started >= settle_time {
                         converged = true;
                         cycles += 1;
                         break 'outer;
@@ -282,6 +445,8 @@ pub fn oscillate_observed(
         schedule: sched,
         cycles,
         converged,
+        sample: p.sample,
+        settle_time,
         last_change: last.rel_change,
         reference_stress,
         blocks: fourier.blocks().to_vec(),
