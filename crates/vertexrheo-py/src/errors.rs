@@ -16,6 +16,9 @@ use pyo3::exceptions::{
 };
 use pyo3::prelude::*;
 use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::RecvTimeoutError;
+use std::time::Duration;
 use vertexrheo::rheology::RheologyError;
 use vertexrheo::solvers::{FireError, RelaxError};
 
@@ -176,4 +179,47 @@ pub fn detached<T: Send>(py: Python<'_>, f: impl FnOnce() -> Result<T> + Send) -
 /// Run `f` holding the GIL, panics caught.
 pub fn attached<T>(f: impl FnOnce() -> Result<T>) -> PyResult<T> {
     guarded(f).map_err(PyErr::from)
+}
+
+/// Run `f` on a worker thread with the GIL released while the calling
+/// thread checks for pending signals (Ctrl-C) every 100 ms. On a signal the
+/// flag handed to `f` is set, `f` (which must watch it) is waited for, and
+/// the signal's exception (`KeyboardInterrupt`) is raised.
+pub fn interruptible<T: Send>(
+    py: Python<'_>,
+    f: impl FnOnce(&AtomicBool) -> Result<T> + Send,
+) -> PyResult<T> {
+    let cancel = AtomicBool::new(false);
+    let (tx, mut rx) = std::sync::mpsc::channel();
+    std::thread::scope(|s| {
+        let flag = &cancel;
+        s.spawn(move || {
+            let _ = tx.send(guarded(|| f(flag)));
+        });
+        loop {
+            // the receiver is not `Sync`: move it in and out of the closure
+            let (r, back) = py.allow_threads(move || {
+                let r = rx.recv_timeout(Duration::from_millis(100));
+                (r, rx)
+            });
+            rx = back;
+            match r {
+                Ok(result) => return result.map_err(PyErr::from),
+                Err(RecvTimeoutError::Timeout) => {
+                    if let Err(e) = py.check_signals() {
+                        cancel.store(true, Ordering::Relaxed);
+                        py.allow_threads(move || {
+                            let _ = rx.recv();
+                        });
+                        return Err(e);
+                    }
+                }
+                Err(RecvTimeoutError::Disconnected) => {
+                    return Err(
+                        Error::Panic("the worker thread ended without a result".into()).into(),
+                    )
+                }
+            }
+        }
+    })
 }

@@ -184,9 +184,7 @@ pub fn fit(
             omega.getattr("loss")?.extract()?,
         ),
         _ => {
-            return Err(
-                Error::Value("give storage and loss, or a SweepResult alone".into()).into(),
-            )
+            return Err(Error::Value("give storage and loss, or a SweepResult alone".into()).into())
         }
     };
     let spec: ModelSpec = model.parse().map_err(|e| Error::input("", &e))?;

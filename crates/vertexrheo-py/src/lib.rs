@@ -18,7 +18,10 @@ use pyo3::prelude::*;
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
-    m.add("ConvergenceError", py.get_type::<errors::ConvergenceError>())?;
+    m.add(
+        "ConvergenceError",
+        py.get_type::<errors::ConvergenceError>(),
+    )?;
     m.add("InternalError", py.get_type::<errors::InternalError>())?;
     m.add("FORCE_TOLERANCE", vertexrheo::rheology::FORCE_TOLERANCE)?;
     m.add_class::<tissue::PyTissue>()?;
@@ -42,5 +45,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
 #[pyfunction]
 #[pyo3(name = "_panic_for_tests")]
 fn panic_for_tests(py: Python<'_>) -> PyResult<()> {
-    errors::detached(py, || -> errors::Result<()> { panic!("deliberate test panic") })
+    errors::detached(py, || -> errors::Result<()> {
+        panic!("deliberate test panic")
+    })
 }

@@ -1,18 +1,19 @@
 //! Frequency sweeps, normal modes, the Hessian and the closed forms.
 
 use crate::arrays::{ints, to_py, vec1};
-use crate::errors::{attached, detached, Error, Result};
+use crate::errors::{attached, detached, interruptible, Error, Result};
 use crate::tissue::{strain_mode, PyTissue};
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 use rayon::prelude::*;
+use std::sync::atomic::Ordering;
 use vertexrheo::geometry::{Predeformation, StrainMode};
 use vertexrheo::model::ModelParams;
 use vertexrheo::rheology::{
-    log_frequencies, oscillate, require_force_free, require_stable, schedule, sweep_linear,
-    sweep_linear_discrete, LinearMethod, LinearOptions, RheologyError, Spectrum, SpectrumOptions,
-    StabilityOptions, TimeDomainParams, FORCE_TOLERANCE,
+    log_frequencies, oscillate_interruptible, require_force_free, require_stable, schedule,
+    sweep_linear, sweep_linear_discrete, LinearMethod, LinearOptions, RheologyError, Spectrum,
+    SpectrumOptions, StabilityOptions, TimeDomainParams, FORCE_TOLERANCE,
 };
 
 fn linear_method(path: &str) -> Result<LinearMethod> {
@@ -40,7 +41,9 @@ fn frequencies(
     match (omega, omega_min, omega_max) {
         (Some(w), None, None) => {
             if w.is_empty() {
-                return Err(Error::Value("at least one frequency point is needed".into()));
+                return Err(Error::Value(
+                    "at least one frequency point is needed".into(),
+                ));
             }
             if let Some((i, x)) = w
                 .iter()
@@ -312,10 +315,9 @@ pub fn sweep(
             time_domain(py, &t, smode, &omegas, &params)?
         }
         other => {
-            return Err(Error::Value(format!(
-                "method '{other}' is not one of 'linear', 'time'"
-            ))
-            .into())
+            return Err(
+                Error::Value(format!("method '{other}' is not one of 'linear', 'time'")).into(),
+            )
         }
     };
     attached(|| check_finite(&rows))?;
@@ -334,9 +336,9 @@ pub fn sweep(
     })
 }
 
-/// The time-domain protocol at every frequency: as many frequencies at a
-/// time as there are threads, the GIL released while they run, Ctrl-C
-/// (any pending signal) checked between batches.
+/// The time-domain protocol at every frequency, in parallel, the GIL
+/// released; Ctrl-C (any pending signal) stops it within a stress sample
+/// (see [`crate::errors::interruptible`]).
 fn time_domain(
     py: Python<'_>,
     t: &vertexrheo::tissue::Tissue,
@@ -344,20 +346,22 @@ fn time_domain(
     omegas: &[f64],
     params: &TimeDomainParams,
 ) -> PyResult<SweepRows> {
-    let batch = rayon::current_num_threads().max(1);
-    let mut results = Vec::with_capacity(omegas.len());
-    for chunk in omegas.chunks(batch) {
-        py.check_signals()?;
-        let r = detached(py, || {
-            chunk
-                .par_iter()
-                .map(|&w| oscillate(t, mode, w, params))
-                .collect::<std::result::Result<Vec<_>, _>>()
-                .map_err(|e| Error::rheology("", &e))
-        })?;
-        results.extend(r);
-    }
-    py.check_signals()?;
+    let results = interruptible(py, |cancel| {
+        let stop = || cancel.load(Ordering::Relaxed);
+        let runs = omegas
+            .par_iter()
+            .map(|&w| {
+                if stop() {
+                    return Ok(None);
+                }
+                oscillate_interruptible(t, mode, w, params, &mut |_| {}, &stop)
+            })
+            .collect::<std::result::Result<Vec<_>, _>>()
+            .map_err(|e| Error::rheology("", &e))?;
+        runs.into_iter()
+            .collect::<Option<Vec<_>>>()
+            .ok_or_else(|| Error::Runtime("sweep interrupted".into()))
+    })?;
     Ok(SweepRows {
         omega: results.iter().map(|r| r.omega).collect(),
         storage: results.iter().map(|r| r.storage).collect(),

@@ -109,7 +109,11 @@ pub fn run_study<'py>(
                     let base = p.parent().map(PathBuf::from).unwrap_or_default();
                     (text, p.display().to_string(), base)
                 }
-                None => (s.extract::<String>()?, "<string>".to_string(), PathBuf::new()),
+                None => (
+                    s.extract::<String>()?,
+                    "<string>".to_string(),
+                    PathBuf::new(),
+                ),
             }
         }
     };

@@ -226,8 +226,7 @@ pub fn disordered(
         model,
     };
     let mut t = detached(py, || {
-        build_disordered(&opts)
-            .map_err(|e| Error::input("cannot build the disordered tiling", &e))
+        build_disordered(&opts).map_err(|e| Error::input("cannot build the disordered tiling", &e))
     })?;
     let mut options = serde_json::to_value(&opts).map_err(|e| Error::Panic(e.to_string()))?;
     options["exclusion_distance"] = serde_json::json!(opts.exclusion_distance());
@@ -362,10 +361,7 @@ impl PyTissue {
     pub fn polygons<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
         let mut out = Vec::new();
         for c in self.tissue.topology.cells() {
-            let pts: Vec<[f64; 2]> = c
-                .iter()
-                .map(|&k| self.tissue.corner_position(k))
-                .collect();
+            let pts: Vec<[f64; 2]> = c.iter().map(|&k| self.tissue.corner_position(k)).collect();
             out.push(vec2(py, pts)?);
         }
         PyList::new(py, out)
@@ -395,7 +391,10 @@ impl PyTissue {
     /// Number of neighbours (sides) of every cell ``(n_cells,)`` int64.
     #[getter]
     pub fn neighbours<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
-        ints(py, self.tissue.topology.sides().into_iter().map(|s| s as i64))
+        ints(
+            py,
+            self.tissue.topology.sides().into_iter().map(|s| s as i64),
+        )
     }
 
     /// Per-cell stress tensors ``(n_cells, 2, 2)``, ``K A0``, tension
@@ -465,9 +464,7 @@ impl PyTissue {
         let m = detached(py, || {
             let m = Measurements::of(&self.tissue);
             if let Some((quantity, value)) = m.first_non_finite() {
-                return Err(Error::Runtime(format!(
-                    "measure: {quantity} is {value}"
-                )));
+                return Err(Error::Runtime(format!("measure: {quantity} is {value}")));
             }
             Ok(m)
         })?;

@@ -47,7 +47,8 @@ pub use sparse::SparseResponse;
 pub use spectrum::{Phase, Spectrum, SpectrumOptions};
 pub use stability::{require_stable, stability, Stability, StabilityMethod, StabilityOptions};
 pub use time_domain::{
-    oscillate, oscillate_observed, schedule, Sample, Schedule, TimeDomainParams, TimeDomainResult,
+    oscillate, oscillate_interruptible, oscillate_observed, schedule, Sample, Schedule,
+    TimeDomainParams, TimeDomainResult,
 };
 
 use crate::model::{energy_and_forces, Workspace};

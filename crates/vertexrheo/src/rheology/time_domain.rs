@@ -194,6 +194,22 @@ pub fn oscillate_observed(
     params: &TimeDomainParams,
     on_sample: &mut dyn FnMut(Sample),
 ) -> Result<TimeDomainResult, RheologyError> {
+    let r = oscillate_interruptible(t, mode, omega, params, on_sample, &|| false)?;
+    Ok(r.expect("never stopped"))
+}
+
+/// [`oscillate_observed`] that gives up, returning `Ok(None)`, as soon as
+/// `stop()` returns true; it is asked at every stress sample (25 times a
+/// cycle), so that a caller can interrupt a long run (the Python package's
+/// Ctrl-C). The protocol is otherwise unchanged.
+pub fn oscillate_interruptible(
+    t: &Tissue,
+    mode: StrainMode,
+    omega: f64,
+    params: &TimeDomainParams,
+    on_sample: &mut dyn FnMut(Sample),
+    stop: &dyn Fn() -> bool,
+) -> Result<Option<TimeDomainResult>, RheologyError> {
     let p = params;
     if !(p.amplitude.is_finite() && p.amplitude > 0.0) {
         return Err(RheologyError::BadParameter(format!(
@@ -245,6 +261,9 @@ pub fn oscillate_observed(
             until_sample -= 1;
             if until_sample == 0 {
                 until_sample = sched.steps_per_sample;
+                if stop() {
+                    return Ok(None);
+                }
                 let s = engine.stress() - reference_stress;
                 if !s.is_finite() {
                     return Err(RheologyError::NonFinite(cycles));
@@ -275,7 +294,7 @@ pub fn oscillate_observed(
         cycles += 1;
     }
     let last = *fourier.last().expect("at least two blocks were closed");
-    Ok(TimeDomainResult {
+    Ok(Some(TimeDomainResult {
         omega,
         storage: last.storage,
         loss: last.loss,
@@ -286,7 +305,7 @@ pub fn oscillate_observed(
         reference_stress,
         blocks: fourier.blocks().to_vec(),
         t1_events,
-    })
+    }))
 }
 
 /// T1s due in the current state `F(e) (R + w)` of the engine. If one was
