@@ -53,7 +53,7 @@ pub fn local_slopes(data: &ModuliData) -> Result<Slopes, FitError> {
         return Err(FitError::TooFewFrequencies(data.len()));
     }
     for (channel, values) in [("G' (storage)", &data.storage), ("G'' (loss)", &data.loss)] {
-        if let Some(i) = values.iter().position(|v| !(*v > 0.0)) {
+        if let Some(i) = values.iter().position(|v| v.is_nan() || *v <= 0.0) {
             return Err(FitError::NonPositive {
                 channel,
                 omega: data.omega[i],
