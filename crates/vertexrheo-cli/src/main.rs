@@ -65,6 +65,9 @@ enum Commands {
     Spectrum(cmd::spectrum::SpectrumArgs),
     /// Benchmark the time-domain engine and a linear sweep (JSON).
     Bench(cmd::bench::BenchArgs),
+    /// Convert a tissue file to or from the configuration JSON of RheoVM /
+    /// ActiveJunctionModel (unit mapping in the library's io::rheovm).
+    Convert(cmd::convert::ConvertArgs),
 }
 
 /// The command-line definition, with negative numbers accepted as option
@@ -151,6 +154,7 @@ impl Commands {
         match self {
             Commands::Relax(a) => vec![a.input.as_path()],
             Commands::Measure(a) => vec![a.input.as_path()],
+            Commands::Convert(a) => vec![a.input.as_path()],
             Commands::Fit(a) => vec![a.input.as_path()],
             Commands::Slopes(a) => vec![a.input.as_path()],
             Commands::Render(a) => paths(&a.inputs),
@@ -169,6 +173,7 @@ impl Commands {
         match self {
             Commands::Relax(a) => vec![a.output.as_deref()],
             Commands::Measure(a) => vec![a.output.as_deref()],
+            Commands::Convert(a) => vec![a.output.as_deref()],
             Commands::Fit(a) => vec![a.output.as_deref(), a.collapse.as_deref()],
             Commands::Slopes(a) => vec![a.output.as_deref()],
             Commands::Render(a) => vec![Some(a.output.as_path())],
@@ -207,5 +212,6 @@ fn dispatch(command: &Commands) -> anyhow::Result<()> {
         Commands::Sweep(a) => cmd::sweep::run(a),
         Commands::Spectrum(a) => cmd::spectrum::run(a),
         Commands::Bench(a) => cmd::bench::run(a),
+        Commands::Convert(a) => cmd::convert::run(a),
     }
 }

@@ -282,6 +282,48 @@ impl PyTissue {
         })
     }
 
+    /// Read a RheoVM / ActiveJunctionModel configuration JSON file, in our
+    /// units: lengths in ``sqrt(A0*)``, energies in ``kappa* A0*^2`` with
+    /// ``A0*``, ``kappa*`` those of its first cell; the perimeter term
+    /// ``gamma/2 (P - lambda/gamma)^2`` of its force code. The conversion is
+    /// in ``provenance["options"]["rheovm_units"]`` (``length``, ``energy``,
+    /// ``stress``: our units in RheoVM's).
+    #[staticmethod]
+    pub fn load_rheovm(py: Python<'_>, path: PathBuf) -> PyResult<PyTissue> {
+        detached(py, || {
+            let origin = path.display().to_string();
+            let text = std::fs::read_to_string(&path)
+                .map_err(|e| Error::Os(e.kind(), format!("{origin}: {e}")))?;
+            let (tissue, provenance, _) = vertexrheo::io::tissue_from_rheovm(&text, &origin)
+                .map_err(|e| Error::input("", &e))?;
+            Ok(PyTissue { tissue, provenance })
+        })
+    }
+
+    /// Parse a RheoVM configuration from its JSON text (see ``load_rheovm``).
+    #[staticmethod]
+    pub fn from_rheovm_json(py: Python<'_>, text: String) -> PyResult<PyTissue> {
+        detached(py, || {
+            let (tissue, provenance, _) = vertexrheo::io::tissue_from_rheovm(&text, "<string>")
+                .map_err(|e| Error::input("", &e))?;
+            Ok(PyTissue { tissue, provenance })
+        })
+    }
+
+    /// The tissue as RheoVM configuration JSON (our units as its units;
+    /// ``lambda = Gamma P0``).
+    pub fn to_rheovm_json(&self) -> String {
+        vertexrheo::io::tissue_to_rheovm(&self.tissue)
+    }
+
+    /// Write the tissue as a RheoVM configuration file, atomically.
+    pub fn save_rheovm(&self, py: Python<'_>, path: PathBuf) -> PyResult<()> {
+        detached(py, || {
+            vertexrheo::io::write_atomic(&path, self.to_rheovm_json().as_bytes())
+                .map_err(|e| Error::input("", &e))
+        })
+    }
+
     /// Write the tissue file atomically (temporary file, then rename).
     pub fn save(&self, py: Python<'_>, path: PathBuf) -> PyResult<()> {
         detached(py, || {

@@ -46,6 +46,7 @@ __all__ = [
     "SweepResult",
     "Tissue",
     "__version__",
+    "convert",
     "disordered",
     "fit",
     "hessian",
@@ -63,6 +64,19 @@ __all__ = [
 def load(path):
     """Read a tissue file (the CLI's versioned JSON): ``Tissue.load(path)``."""
     return Tissue.load(path)
+
+
+def convert(source, destination, *, from_="rheovm", to="vertexrheo"):
+    """Convert a configuration file (``vertexrheo convert``): ``from_`` and
+    ``to`` are ``"vertexrheo"`` (our tissue file) or ``"rheovm"`` (RheoVM /
+    ActiveJunctionModel configuration JSON). Returns the tissue."""
+    readers = {"vertexrheo": Tissue.load, "rheovm": Tissue.load_rheovm}
+    for name, value in (("from_", from_), ("to", to)):
+        if value not in readers:
+            raise ValueError(f"{name} = '{value}' is not one of 'vertexrheo', 'rheovm'")
+    t = readers[from_](source)
+    (t.save if to == "vertexrheo" else t.save_rheovm)(destination)
+    return t
 
 
 def hessian(tissue, mode="shear"):

@@ -1,9 +1,11 @@
 //! Input and output: the tissue file format and atomic file writes.
 
 mod atomic;
+pub mod rheovm;
 pub mod tissue_file;
 
 pub use atomic::{is_temporary_name, remove_stale_temporaries, write_atomic, STALE_TEMPORARY_AGE};
+pub use rheovm::{tissue_from_rheovm, tissue_to_rheovm, RheoVmUnits};
 pub use tissue_file::{
     read_tissue, tissue_from_json, tissue_to_json, write_tissue, Provenance, TissueFile,
     TissueFileError,
