@@ -147,7 +147,9 @@ fn slopes_writes_csv() {
 
 fn assert_one_line_error(out: &Output, needle: &str) {
     assert!(!out.status.success());
-    assert_eq!(out.status.code(), Some(1));
+    // 1 for a failed command, 2 for a value its option's parser refuses
+    // (`--model kelvin`, parsed by clap since `fit --model` is a ModelSpec)
+    assert!(matches!(out.status.code(), Some(1 | 2)), "{:?}", out.status);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(err.trim_end().lines().count(), 1, "{err}");
     assert!(err.contains(needle), "{err}");
