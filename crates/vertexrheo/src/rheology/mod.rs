@@ -48,8 +48,7 @@ pub use spectrum::{Phase, Spectrum, SpectrumOptions};
 pub use stability::{require_stable, stability, Stability, StabilityMethod, StabilityOptions};
 pub use time_domain::{
     oscillate, oscillate_interruptible, oscillate_observed, schedule, settling_time, Sample,
-    SampleOrder, Schedule,
-    TimeDomainParams, TimeDomainResult,
+    SampleOrder, Schedule, TimeDomainParams, TimeDomainResult,
 };
 
 use crate::model::{energy_and_forces, Workspace};
