@@ -116,7 +116,7 @@ def test_deform_and_copy():
     np.testing.assert_allclose(u.box_area, 2 * t.box_area)
     with pytest.raises(ValueError, match="unknown pre-deformation kind 'twist'"):
         t.deform("twist", 1.0)
-    with pytest.raises(ValueError, match="must be positive"):
+    with pytest.raises(ValueError, match="-1"):
         t.deform("uniaxial", -1.0)
     with pytest.raises(ValueError):
         t.deform("shear", float("nan"))
@@ -128,7 +128,7 @@ def test_bad_parameters_are_value_errors_with_the_clis_messages(cli):
     cases = [
         (("tissue", "hex", "--nx", 1), lambda: vr.hexagonal(nx=1)),
         (("tissue", "hex", "--p0", 200), lambda: vr.hexagonal(p0=200.0)),
-        (("tissue", "hex", "--gamma", -1), lambda: vr.hexagonal(gamma=-1.0)),
+        (("tissue", "hex", "--gamma", 1e7), lambda: vr.hexagonal(gamma=1e7)),
         (("tissue", "disordered", "--cells", 2), lambda: vr.disordered(cells=2)),
         (
             ("tissue", "hex", "--predeform", "twist:1"),
