@@ -124,16 +124,7 @@ impl OscillatoryEngine {
     /// Apply the affine increment to strain `e_new`, then make one Euler
     /// step of length `dt` with friction `friction`.
     pub fn step(&mut self, e_new: f64, dt: f64, friction: f64) {
-        self.strain = e_new;
-        let f = self.mode.gradient(e_new);
-        self.kernel::<false>(&f);
-        let finv = inverse(&f).expect("the strain keeps the box non-degenerate");
-        let c = dt / friction;
-        for (w, fv) in self.w.iter_mut().zip(&self.forces) {
-            let d = mat_vec(&finv, *fv);
-            w[0] += c * d[0];
-            w[1] += c * d[1];
-        }
+        self.advance::<false>(e_new, dt, friction);
     }
 
     /// Apply the affine increment to strain `e_new`, sample the conjugate
@@ -142,9 +133,17 @@ impl OscillatoryEngine {
     /// [`OscillatoryEngine::step`]. The forces and the stress come from the
     /// same kernel pass, so the update is identical to `step`'s.
     pub fn step_sampling_before(&mut self, e_new: f64, dt: f64, friction: f64) -> f64 {
+        let s = self.advance::<true>(e_new, dt, friction);
+        self.mode.conjugate_stress(&s)
+    }
+
+    /// The affine increment and Euler step of both steps; with `STRESS`, the
+    /// stress tensor of the state before the update (else zero).
+    #[inline(always)]
+    fn advance<const STRESS: bool>(&mut self, e_new: f64, dt: f64, friction: f64) -> Mat2 {
         self.strain = e_new;
         let f = self.mode.gradient(e_new);
-        let s = self.kernel::<true>(&f);
+        let s = self.kernel::<STRESS>(&f);
         let finv = inverse(&f).expect("the strain keeps the box non-degenerate");
         let c = dt / friction;
         for (w, fv) in self.w.iter_mut().zip(&self.forces) {
@@ -152,7 +151,7 @@ impl OscillatoryEngine {
             w[0] += c * d[0];
             w[1] += c * d[1];
         }
-        self.mode.conjugate_stress(&s)
+        s
     }
 
     /// Conjugate stress of the mode in the current state (units `K A0`,
