@@ -7,18 +7,16 @@
 //! | bad parameter, option, input data, file content | `ValueError` |
 //! | a file that cannot be read or written | `OSError` (`FileNotFoundError`, `PermissionError`, ...) |
 //! | a minimiser or iteration that does not converge | `vertexrheo.ConvergenceError` (a `RuntimeError`) |
+//! | a request whose memory estimate is above the budget ([`crate::budget`]) | `MemoryError` |
 //! | a numerical failure (non-finite result, factorisation) | `RuntimeError` |
 //! | a panic (a bug) | `vertexrheo.InternalError` (a `RuntimeError`) |
 
 use pyo3::exceptions::{
-    PyFileExistsError, PyFileNotFoundError, PyIsADirectoryError, PyOSError, PyPermissionError,
-    PyRuntimeError, PyValueError,
+    PyFileExistsError, PyFileNotFoundError, PyIsADirectoryError, PyMemoryError, PyOSError,
+    PyPermissionError, PyRuntimeError, PyValueError,
 };
 use pyo3::prelude::*;
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::mpsc::RecvTimeoutError;
-use std::time::Duration;
 use vertexrheo::rheology::RheologyError;
 use vertexrheo::solvers::{FireError, RelaxError};
 
@@ -47,6 +45,8 @@ pub enum Error {
     Convergence(String),
     /// `RuntimeError`.
     Runtime(String),
+    /// `MemoryError`: a size above the memory budget.
+    Memory(String),
     /// `vertexrheo.InternalError`.
     Panic(String),
     /// An exception raised by Python code (e.g. `KeyboardInterrupt`).
@@ -69,6 +69,7 @@ impl From<Error> for PyErr {
             },
             Error::Convergence(m) => ConvergenceError::new_err(m),
             Error::Runtime(m) => PyRuntimeError::new_err(m),
+            Error::Memory(m) => PyMemoryError::new_err(m),
             Error::Panic(m) => InternalError::new_err(format!("internal error (a bug): {m}")),
             Error::Py(e) => e,
         }
@@ -140,7 +141,8 @@ impl Error {
             RheologyError::NotConverged { .. } => Error::Convergence(m),
             RheologyError::Factorisation(_)
             | RheologyError::Eigen(_)
-            | RheologyError::NonFinite(_) => Error::Runtime(m),
+            | RheologyError::NonFinite(_)
+            | RheologyError::Interrupted => Error::Runtime(m),
             _ => Error::Value(m),
         }
     }
@@ -151,6 +153,7 @@ impl Error {
         let m = with_context(context, e);
         match e {
             RelaxError::Fire(FireError::BadParams(_)) => Error::Value(m),
+            RelaxError::Stopped { .. } => Error::Runtime(m),
             _ => Error::Convergence(m),
         }
     }
@@ -179,47 +182,4 @@ pub fn detached<T: Send>(py: Python<'_>, f: impl FnOnce() -> Result<T> + Send) -
 /// Run `f` holding the GIL, panics caught.
 pub fn attached<T>(f: impl FnOnce() -> Result<T>) -> PyResult<T> {
     guarded(f).map_err(PyErr::from)
-}
-
-/// Run `f` on a worker thread with the GIL released while the calling
-/// thread checks for pending signals (Ctrl-C) every 100 ms. On a signal the
-/// flag handed to `f` is set, `f` (which must watch it) is waited for, and
-/// the signal's exception (`KeyboardInterrupt`) is raised.
-pub fn interruptible<T: Send>(
-    py: Python<'_>,
-    f: impl FnOnce(&AtomicBool) -> Result<T> + Send,
-) -> PyResult<T> {
-    let cancel = AtomicBool::new(false);
-    let (tx, mut rx) = std::sync::mpsc::channel();
-    std::thread::scope(|s| {
-        let flag = &cancel;
-        s.spawn(move || {
-            let _ = tx.send(guarded(|| f(flag)));
-        });
-        loop {
-            // the receiver is not `Sync`: move it in and out of the closure
-            let (r, back) = py.allow_threads(move || {
-                let r = rx.recv_timeout(Duration::from_millis(100));
-                (r, rx)
-            });
-            rx = back;
-            match r {
-                Ok(result) => return result.map_err(PyErr::from),
-                Err(RecvTimeoutError::Timeout) => {
-                    if let Err(e) = py.check_signals() {
-                        cancel.store(true, Ordering::Relaxed);
-                        py.allow_threads(move || {
-                            let _ = rx.recv();
-                        });
-                        return Err(e);
-                    }
-                }
-                Err(RecvTimeoutError::Disconnected) => {
-                    return Err(
-                        Error::Panic("the worker thread ended without a result".into()).into(),
-                    )
-                }
-            }
-        }
-    })
 }

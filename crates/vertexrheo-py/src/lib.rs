@@ -1,12 +1,15 @@
 //! Python bindings of the vertexrheo library: the extension module
 //! `vertexrheo._core`, re-exported by the Python package `vertexrheo`
 //! (`python/vertexrheo/`). Every function releases the GIL while it
-//! computes, catches panics ([`errors::InternalError`]) and raises the
+//! computes (long ones can be stopped with Ctrl-C: [`interrupt`]), checks
+//! sizes against a memory budget first ([`budget`]), catches panics ([`errors::InternalError`]) and raises the
 //! library's one-line messages as Python exceptions.
 
 mod arrays;
+mod budget;
 mod errors;
 mod fit;
+mod interrupt;
 mod rheology;
 mod study;
 mod tissue;
@@ -36,6 +39,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(rheology::theory, m)?)?;
     m.add_function(wrap_pyfunction!(fit::fit, m)?)?;
     m.add_function(wrap_pyfunction!(study::run_study, m)?)?;
+    m.add_function(wrap_pyfunction!(budget::set_memory_limit, m)?)?;
+    m.add_function(wrap_pyfunction!(budget::memory_limit, m)?)?;
     m.add_function(wrap_pyfunction!(panic_for_tests, m)?)?;
     Ok(())
 }

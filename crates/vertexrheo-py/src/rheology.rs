@@ -1,19 +1,21 @@
 //! Frequency sweeps, normal modes, the Hessian and the closed forms.
 
 use crate::arrays::{ints, to_py, vec1};
-use crate::errors::{attached, detached, interruptible, Error, Result};
+use crate::budget;
+use crate::errors::{attached, detached, Error, Result};
+use crate::interrupt::interruptible;
 use crate::tissue::{strain_mode, PyTissue};
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 use rayon::prelude::*;
-use std::sync::atomic::Ordering;
 use vertexrheo::geometry::{Predeformation, StrainMode};
 use vertexrheo::model::ModelParams;
+use vertexrheo::resources;
 use vertexrheo::rheology::{
     log_frequencies, oscillate_interruptible, require_force_free, require_stable, schedule,
-    sweep_linear, sweep_linear_discrete, LinearMethod, LinearOptions, RheologyError, Spectrum,
-    SpectrumOptions, StabilityOptions, TimeDomainParams, FORCE_TOLERANCE,
+    sweep_linear_discrete_stoppable, sweep_linear_stoppable, LinearMethod, LinearOptions,
+    RheologyError, Spectrum, SpectrumOptions, StabilityOptions, TimeDomainParams, FORCE_TOLERANCE,
 };
 
 fn linear_method(path: &str) -> Result<LinearMethod> {
@@ -251,7 +253,9 @@ pub fn sweep(
                     Error::Value("dt with method='linear' needs discrete=True".into()).into(),
                 );
             }
-            detached(py, || {
+            check_sweep_memory(&t, lpath, omegas.len())?;
+            interruptible(py, |cancel| {
+                let stop = || cancel.requested();
                 require_force_free(&t, FORCE_TOLERANCE).map_err(|e| Error::rheology("", &e))?;
                 let opts = LinearOptions {
                     method: lpath,
@@ -260,9 +264,10 @@ pub fn sweep(
                     ..LinearOptions::default()
                 };
                 let s = if discrete {
-                    sweep_linear_discrete(&t, smode, &omegas, dt, &opts).map_err(unstable)?
+                    sweep_linear_discrete_stoppable(&t, smode, &omegas, dt, &opts, &stop)
+                        .map_err(unstable)?
                 } else {
-                    sweep_linear(&t, smode, &omegas, &opts).map_err(unstable)?
+                    sweep_linear_stoppable(&t, smode, &omegas, &opts, &stop).map_err(unstable)?
                 };
                 let name = match s.method {
                     LinearMethod::Sparse => "linear-sparse",
@@ -303,6 +308,8 @@ pub fn sweep(
                 max_cycles,
                 ..TimeDomainParams::default()
             };
+            // the engine holds a few arrays per vertex, as the Krylov path
+            check_sweep_memory(&t, LinearMethod::Krylov, omegas.len())?;
             detached(py, || {
                 require_force_free(&t, FORCE_TOLERANCE).map_err(|e| Error::rheology("", &e))?;
                 if !allow_unstable {
@@ -336,9 +343,26 @@ pub fn sweep(
     })
 }
 
+/// Refuse a sweep whose memory estimate (as the CLI's) is above the budget.
+fn check_sweep_memory(
+    t: &vertexrheo::tissue::Tissue,
+    method: LinearMethod,
+    points: usize,
+) -> Result<()> {
+    let dofs = 2 * t.n_vertices() as u64;
+    let threads = rayon::current_num_threads() as u64;
+    budget::check(&resources::linear_sweep(
+        method,
+        dofs,
+        points as u64,
+        1,
+        threads,
+    ))
+}
+
 /// The time-domain protocol at every frequency, in parallel, the GIL
 /// released; Ctrl-C (any pending signal) stops it within a stress sample
-/// (see [`crate::errors::interruptible`]).
+/// (see [`crate::interrupt`]).
 fn time_domain(
     py: Python<'_>,
     t: &vertexrheo::tissue::Tissue,
@@ -347,7 +371,7 @@ fn time_domain(
     params: &TimeDomainParams,
 ) -> PyResult<SweepRows> {
     let results = interruptible(py, |cancel| {
-        let stop = || cancel.load(Ordering::Relaxed);
+        let stop = || cancel.requested();
         let runs = omegas
             .par_iter()
             .map(|&w| {
@@ -491,6 +515,7 @@ pub fn spectrum(py: Python<'_>, tissue: PyRef<'_, PyTissue>, mode: &str) -> PyRe
     let t = tissue.tissue.clone();
     drop(tissue);
     let smode = strain_mode(mode)?;
+    budget::check(&resources::dense_spectrum(2 * t.n_vertices() as u64))?;
     let s = detached(py, || {
         let s = Spectrum::compute(&t, smode, &SpectrumOptions::default())
             .map_err(|e| Error::rheology("", &e))?;

@@ -1,11 +1,12 @@
 //! Studies: `vertexrheo.run_study`, the library's `run_study` with the CLI's
 //! files and resume semantics.
 
-use crate::errors::{detached, Error, Result};
+use crate::budget;
+use crate::errors::{Error, Result};
+use crate::interrupt::{interruptible, Cancel};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::path::{Path, PathBuf};
-use vertexrheo::resources::MemoryBudget;
 use vertexrheo::study::{
     clear_stale_results, collection, run_study as run, Shard, Study, StudyRunError,
 };
@@ -26,15 +27,19 @@ struct Summary {
     seconds: f64,
 }
 
-fn run_one(study: &Study, text: &str, results: &Path, shard: Shard) -> Result<Summary> {
-    MemoryBudget::machine()
-        .check(&vertexrheo::study::size::estimate(
-            study,
-            rayon::current_num_threads(),
-        ))
-        .map_err(|e| Error::input("", &e))?;
+fn run_one(
+    study: &Study,
+    text: &str,
+    results: &Path,
+    shard: Shard,
+    cancel: Cancel<'_>,
+) -> Result<Summary> {
+    budget::check(&vertexrheo::study::size::estimate(
+        study,
+        rayon::current_num_threads(),
+    ))?;
     let start = std::time::Instant::now();
-    let s = run(study, text, results, shard, &()).map_err(study_error)?;
+    let s = run(study, text, results, shard, &cancel).map_err(study_error)?;
     Ok(Summary {
         name: study.name.clone(),
         points: s.points,
@@ -122,13 +127,13 @@ pub fn run_study<'py>(
         None => Shard::ALL,
     };
     let results_dir = results.clone();
-    let (runs, collection_name) = detached(py, move || {
+    let (runs, collection_name) = interruptible(py, move |cancel| {
         let study = Study::from_toml(&text, &origin).map_err(|e| Error::input("", &e))?;
         if study.include.is_empty() {
             if fresh {
                 clear_stale_results(&study, &results).map_err(study_error)?;
             }
-            return Ok((vec![run_one(&study, &text, &results, shard)?], None));
+            return Ok((vec![run_one(&study, &text, &results, shard, cancel)?], None));
         }
         let members = collection::members(&study, &base).map_err(|e| Error::input("", &e))?;
         for m in &members {
@@ -141,7 +146,7 @@ pub fn run_study<'py>(
         }
         let mut runs = Vec::new();
         for m in &members {
-            runs.push(run_one(&m.study, &m.text, &results, shard)?);
+            runs.push(run_one(&m.study, &m.text, &results, shard, cancel)?);
         }
         let listed: Vec<collection::Listed> = members.iter().map(|m| m.listed()).collect();
         collection::write_index(&study, &text, &results, &listed).map_err(study_error)?;

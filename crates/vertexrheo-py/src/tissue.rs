@@ -1,7 +1,9 @@
 //! `vertexrheo.Tissue` and its generators.
 
 use crate::arrays::{ints, json, mat2, mats, to_py, vec1, vec2};
+use crate::budget;
 use crate::errors::{attached, detached, Error, Result};
+use crate::interrupt::interruptible;
 use numpy::{PyArray1, PyArray2, PyArray3};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -10,7 +12,8 @@ use vertexrheo::geometry::{Predeformation, StrainMode};
 use vertexrheo::io::{tissue_from_json, tissue_to_json, Provenance};
 use vertexrheo::measure::Measurements;
 use vertexrheo::model::{average_stress, cell_stresses, evaluate, CellMeasures, ModelParams};
-use vertexrheo::solvers::{relax, RelaxParams, TilingClass};
+use vertexrheo::resources;
+use vertexrheo::solvers::{relax_observed, RelaxParams, TilingClass};
 use vertexrheo::t1::T1Params;
 use vertexrheo::tiling::{disordered as build_disordered, hexagonal as build_hexagonal};
 use vertexrheo::tiling::{DisorderedOptions, HexOptions};
@@ -86,16 +89,24 @@ fn relax_params(
     Ok(p)
 }
 
-/// Relax `t` (GIL released) and return the provenance record.
-fn relax_detached(
+/// Relax `t` (GIL released, Ctrl-C stops it within a FIRE iteration: see
+/// [`crate::interrupt`]) and return the provenance record. Interrupted, `t`
+/// is left unchanged.
+fn relax_interruptible(
     py: Python<'_>,
     t: &mut vertexrheo::tissue::Tissue,
     params: RelaxParams,
 ) -> PyResult<serde_json::Value> {
-    detached(py, || {
-        let report = relax(&params, t).map_err(|e| Error::relax("relaxation failed", &e))?;
-        Ok(params.record(&report, t))
-    })
+    let (relaxed, record) = interruptible(py, |cancel| {
+        let mut work = t.clone();
+        let mut observer = cancel;
+        let report = relax_observed(&params, &mut work, &mut observer)
+            .map_err(|e| Error::relax("relaxation failed", &e))?;
+        let record = params.record(&report, &work);
+        Ok((work, record))
+    })?;
+    *t = relaxed;
+    Ok(record)
 }
 
 /// Build a regular hexagonal tiling (``vertexrheo tissue hex``).
@@ -133,6 +144,10 @@ pub fn hexagonal(
     relax: bool,
 ) -> PyResult<PyTissue> {
     let predeform = predeformation(predeform)?;
+    budget::check(&resources::tissue(
+        resources::hex_cells(nx),
+        "a hexagonal tiling",
+    ))?;
     let mut model = ModelParams::default().with_p0(p0);
     if let Some(g) = gamma {
         model.gamma = g;
@@ -150,16 +165,8 @@ pub fn hexagonal(
     })?;
     let mut options = serde_json::to_value(&opts).map_err(|e| Error::Panic(e.to_string()))?;
     if relax {
-        let p = relax_params(
-            TilingClass::Hexagonal,
-            RelaxParams::default().fire.ftol,
-            RelaxParams::default().fire.max_iter,
-            None,
-            T1Params::default().threshold,
-            T1Params::default().new_length_factor,
-            true,
-        )?;
-        options["relax"] = relax_detached(py, &mut t, p)?;
+        let p = RelaxParams::for_tiling(TilingClass::Hexagonal);
+        options["relax"] = relax_interruptible(py, &mut t, p)?;
     }
     let provenance = Provenance {
         generator: "hex".into(),
@@ -212,6 +219,7 @@ pub fn disordered(
     max_attempts: u64,
     relax: bool,
 ) -> PyResult<PyTissue> {
+    budget::check(&resources::tissue(cells as u64, "a disordered tiling"))?;
     let mut model = ModelParams::default().with_p0(p0);
     if let Some(g) = gamma {
         model.gamma = g;
@@ -232,16 +240,8 @@ pub fn disordered(
     options["exclusion_distance"] = serde_json::json!(opts.exclusion_distance());
     options["a0_input_units"] = serde_json::json!(side * side / cells as f64);
     if relax {
-        let p = relax_params(
-            TilingClass::Disordered,
-            RelaxParams::default().fire.ftol,
-            RelaxParams::default().fire.max_iter,
-            None,
-            T1Params::default().threshold,
-            T1Params::default().new_length_factor,
-            true,
-        )?;
-        options["relax"] = relax_detached(py, &mut t, p)?;
+        let p = RelaxParams::for_tiling(TilingClass::Disordered);
+        options["relax"] = relax_interruptible(py, &mut t, p)?;
     }
     let provenance = Provenance {
         generator: "disordered".into(),
@@ -562,7 +562,7 @@ impl PyTissue {
             t1_new_length_factor,
             polish,
         )?;
-        let mut history = relax_detached(py, &mut self.tissue, params)?;
+        let mut history = relax_interruptible(py, &mut self.tissue, params)?;
         history["command"] = command("Tissue.relax()".into()).into();
         history["input_generator"] = self.provenance.generator.clone().into();
         history["tiling_class"] =

@@ -1,4 +1,8 @@
 import json
+import os
+import signal
+import threading
+import time
 
 import numpy as np
 import pytest
@@ -130,3 +134,41 @@ def test_study_errors(tmp_path):
         vr.run_study("name = 'x'\n[frequencies]\nmin = -1\n", results=tmp_path)
     with pytest.raises(ValueError, match="shard"):
         vr.run_study(STUDY, results=tmp_path, shard="3/2")
+
+
+def test_a_study_can_be_interrupted_and_resumed(tmp_path):
+    # twelve relaxed 250-cell disordered tissues take about 6 s; a SIGINT one
+    # second in stops the run before its next tissue or point, the finished
+    # points stay stored and a rerun computes only the rest
+    study = """
+name = "stoppable"
+[frequencies]
+min = 1e-2
+max = 1e1
+points = 4
+
+[[tissues]]
+name = "dis"
+kind = "disordered"
+cells = 250
+box = 15.8
+p0 = [3.7]
+seeds = [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12]
+
+[analysis]
+modes = ["shear"]
+method = "linear"
+"""
+    timer = threading.Timer(1.0, os.kill, (os.getpid(), signal.SIGINT))
+    start = time.monotonic()
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            vr.run_study(study, results=tmp_path)
+    finally:
+        timer.cancel()
+    assert time.monotonic() - start < 30
+    done = len(list((tmp_path / "stoppable" / "points").glob("*.json")))
+    assert done < 12
+    again = vr.run_study(study, results=tmp_path)
+    assert again["skipped"] == done and again["computed"] == 12 - done

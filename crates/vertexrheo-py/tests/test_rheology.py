@@ -146,3 +146,60 @@ def test_a_long_sweep_can_be_interrupted(hex4):
     finally:
         timer.cancel()
     assert time.monotonic() - start < 15
+
+
+def test_a_long_relaxation_can_be_interrupted():
+    # a 2000-cell disordered tiling relaxes for many seconds at this
+    # tolerance; a SIGINT half a second in stops FIRE at its next iteration
+    # and leaves the tissue as it was
+    t = vr.disordered(cells=2000, box=2000**0.5, seed=3, p0=3.7)
+    before = t.vertices.copy()
+    timer = threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT))
+    start = time.monotonic()
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            t.relax(ftol=1e-14)
+    finally:
+        timer.cancel()
+    assert time.monotonic() - start < 10
+    np.testing.assert_array_equal(t.vertices, before)
+
+
+def test_a_long_linear_sweep_can_be_interrupted():
+    # the sparse path factorises once per frequency: 3000 frequencies of a
+    # 1680-cell honeycomb (force-free as built) take far longer than the
+    # half second before SIGINT, which stops it at the next frequency
+    t = vr.hexagonal(nx=40, p0=3.6)
+    timer = threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT))
+    start = time.monotonic()
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            vr.sweep(t, np.geomspace(1e-3, 1e3, 3000), path="sparse")
+    finally:
+        timer.cancel()
+    assert time.monotonic() - start < 10
+
+
+def test_sizes_above_the_memory_budget_are_refused_before_allocating():
+    limit = vr.memory_limit()
+    assert limit > 0
+    try:
+        vr.set_memory_limit("1M")
+        assert vr.memory_limit() == 1_000_000
+        with pytest.raises(MemoryError, match="set_memory_limit"):
+            vr.hexagonal(nx=200)
+        vr.set_memory_limit(200_000_000)
+        t = vr.hexagonal(nx=30)  # 960 cells
+        with pytest.raises(MemoryError, match="dense eigendecomposition"):
+            vr.spectrum(t)
+        with pytest.raises(MemoryError):
+            vr.sweep(t, [1.0], path="dense")
+        with pytest.raises(ValueError, match="memory limit"):
+            vr.set_memory_limit("12 parsecs")
+        with pytest.raises(ValueError, match="memory limit"):
+            vr.set_memory_limit(0)
+    finally:
+        vr.set_memory_limit(None)
+    assert vr.memory_limit() == limit

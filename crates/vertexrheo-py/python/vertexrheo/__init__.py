@@ -14,7 +14,11 @@ Units: lengths ``sqrt(A0)``, energies ``K A0^2``, stresses and moduli
 
 Errors are exceptions with the CLI's one-line messages: ``ValueError`` for
 bad parameters and input, ``OSError`` for files, ``ConvergenceError`` for a
-minimiser that does not converge, ``InternalError`` for a bug (a panic).
+minimiser that does not converge, ``MemoryError`` for a size whose memory
+estimate is above the budget (``set_memory_limit``), ``InternalError`` for
+a bug (a panic). Long calls (relaxation, sweeps, studies) release the GIL
+and stop on Ctrl-C with ``KeyboardInterrupt``; a study keeps the points it
+finished.
 """
 
 from ._core import (
@@ -30,7 +34,9 @@ from ._core import (
     fit,
     hessian_csc,
     hexagonal,
+    memory_limit,
     run_study,
+    set_memory_limit,
     spectrum,
     sweep,
     theory,
@@ -53,8 +59,10 @@ __all__ = [
     "hessian_csc",
     "hexagonal",
     "load",
+    "memory_limit",
     "plot",
     "run_study",
+    "set_memory_limit",
     "spectrum",
     "sweep",
     "theory",

@@ -160,6 +160,23 @@ pub fn sweep_linear(
     omegas: &[f64],
     opts: &LinearOptions,
 ) -> Result<LinearSweep, RheologyError> {
+    sweep_linear_stoppable(t, mode, omegas, opts, &|| false)
+}
+
+/// A request to stop a long computation, polled between its stages and
+/// frequencies (e.g. set from a Ctrl-C handler); `true` stops it with
+/// [`RheologyError::Interrupted`].
+pub type Stop<'a> = dyn Fn() -> bool + Sync + 'a;
+
+/// [`sweep_linear`], polling `stop` before each stage (second derivatives,
+/// stability check, factorisation or eigendecomposition) and frequency.
+pub fn sweep_linear_stoppable(
+    t: &Tissue,
+    mode: StrainMode,
+    omegas: &[f64],
+    opts: &LinearOptions,
+    stop: &Stop<'_>,
+) -> Result<LinearSweep, RheologyError> {
     if let Some(dt) = opts.dt {
         if !(dt.is_finite() && dt > 0.0) {
             return Err(RheologyError::BadParameter(format!(
@@ -167,7 +184,7 @@ pub fn sweep_linear(
             )));
         }
     }
-    sweep_impl(t, mode, omegas, &|_| opts.dt, opts)
+    sweep_impl(t, mode, omegas, &|_| opts.dt, opts, stop)
 }
 
 /// `G*_dt(omega)` of the discrete protocol with, at every frequency, the
@@ -183,12 +200,24 @@ pub fn sweep_linear_discrete(
     dt_max: Option<f64>,
     opts: &LinearOptions,
 ) -> Result<LinearSweep, RheologyError> {
+    sweep_linear_discrete_stoppable(t, mode, omegas, dt_max, opts, &|| false)
+}
+
+/// [`sweep_linear_discrete`], polling `stop` as [`sweep_linear_stoppable`].
+pub fn sweep_linear_discrete_stoppable(
+    t: &Tissue,
+    mode: StrainMode,
+    omegas: &[f64],
+    dt_max: Option<f64>,
+    opts: &LinearOptions,
+    stop: &Stop<'_>,
+) -> Result<LinearSweep, RheologyError> {
     let mut dts = Vec::with_capacity(omegas.len());
     for &w in omegas {
         dts.push(super::schedule(w, dt_max, 25)?.dt);
     }
     let lookup = |w: f64| omegas.iter().position(|&x| x == w).map(|i| dts[i]);
-    sweep_impl(t, mode, omegas, &lookup, opts)
+    sweep_impl(t, mode, omegas, &lookup, opts, stop)
 }
 
 fn sweep_impl(
@@ -197,15 +226,26 @@ fn sweep_impl(
     omegas: &[f64],
     dt_of: &(dyn Fn(f64) -> Option<f64> + Sync),
     opts: &LinearOptions,
+    stop: &Stop<'_>,
 ) -> Result<LinearSweep, RheologyError> {
+    let check = || {
+        if stop() {
+            Err(RheologyError::Interrupted)
+        } else {
+            Ok(())
+        }
+    };
+    check()?;
     let sd = second_derivatives(t, mode);
     let mut method = resolve(opts.method, sd.hessian.n);
+    check()?;
     if opts.require_stable && method != LinearMethod::Dense {
         let so = StabilityOptions {
             zero_tolerance: opts.spectrum.zero_tolerance,
             ..StabilityOptions::default()
         };
         require_stable(&sd, method, &so)?;
+        check()?;
     }
     let point = |omega: f64, g: C64| LinearPoint {
         omega,
@@ -228,6 +268,7 @@ fn sweep_impl(
             omegas
                 .par_iter()
                 .map(|&w| {
+                    check()?;
                     let g = match dt_of(w) {
                         Some(dt) => {
                             let (z, p) = discrete_factors(w, dt, opts.friction, opts.sample);
@@ -245,6 +286,7 @@ fn sweep_impl(
                 ..opts.spectrum
             };
             let spec = Spectrum::from_second_derivatives(&sd, &so)?;
+            check()?;
             if opts.require_stable && spec.phase == Phase::Unstable {
                 return Err(RheologyError::Unstable {
                     lambda_min: spec.modes[0].lambda,

@@ -41,7 +41,8 @@ pub use engine::OscillatoryEngine;
 pub use krylov::{KrylovOptions, KrylovResponse, KrylovSolution};
 pub use linear::{
     discrete_euler_factors, discrete_factors, resolve, sweep_linear, sweep_linear_discrete,
-    LinearMethod, LinearOptions, LinearPoint, LinearSweep, DENSE_MAX_DOFS,
+    sweep_linear_discrete_stoppable, sweep_linear_stoppable, LinearMethod, LinearOptions,
+    LinearPoint, LinearSweep, Stop, DENSE_MAX_DOFS,
 };
 pub use sparse::SparseResponse;
 pub use spectrum::{Phase, Spectrum, SpectrumOptions};
@@ -98,6 +99,9 @@ pub enum RheologyError {
     /// The dynamics left the linear regime or produced non-finite values.
     #[error("time-domain integration produced a non-finite stress at cycle {0}")]
     NonFinite(usize),
+    /// The caller asked to stop ([`linear::Stop`]).
+    #[error("interrupted")]
+    Interrupted,
     /// The state is a saddle point ([`stability`]).
     #[error("the state is unstable: the Hessian has a negative eigenvalue {lambda_min:.6e} K A0 (below -{tolerance:.1e}), a saddle point, not a minimum")]
     Unstable {

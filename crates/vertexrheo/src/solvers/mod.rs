@@ -15,4 +15,4 @@ pub use fire::{
     minimize, FireError, FireObserver, FireParams, FireReport, FireStatus, Termination,
 };
 pub use newton::{polish, NewtonError, NewtonParams, NewtonReport};
-pub use relax::{relax, RelaxError, RelaxParams, RelaxReport, TilingClass};
+pub use relax::{relax, relax_observed, RelaxError, RelaxParams, RelaxReport, TilingClass};

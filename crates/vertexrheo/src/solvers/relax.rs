@@ -29,7 +29,7 @@
 //! honeycomb topology. [`RelaxParams::record`] is what goes into a tissue's
 //! provenance.
 
-use super::fire::{minimize, FireError, FireParams, FireReport};
+use super::fire::{minimize, FireError, FireObserver, FireParams, FireReport, Termination};
 use super::newton::{polish, NewtonError, NewtonParams, NewtonReport};
 use crate::model::{energy_and_forces, force_unit, Workspace};
 use crate::t1::{merge_junction, t1_sweep, T1Params};
@@ -161,10 +161,27 @@ pub enum RelaxError {
         /// Newton's error.
         source: NewtonError,
     },
+    /// The observer asked to stop (e.g. on Ctrl-C); the tissue is left
+    /// where the relaxation stood.
+    #[error("relaxation stopped by its observer after {iterations} FIRE iterations")]
+    Stopped {
+        /// FIRE iterations (all rounds).
+        iterations: usize,
+    },
 }
 
 /// Relax `t` in place.
 pub fn relax(params: &RelaxParams, t: &mut Tissue) -> Result<RelaxReport, RelaxError> {
+    relax_observed(params, t, &mut ())
+}
+
+/// [`relax`], with `observer` watching every FIRE iteration of every round
+/// (progress, or a request to stop: [`RelaxError::Stopped`]).
+pub fn relax_observed(
+    params: &RelaxParams,
+    t: &mut Tissue,
+    observer: &mut dyn FireObserver,
+) -> Result<RelaxReport, RelaxError> {
     let mut report = RelaxReport {
         fire: None,
         fire_iterations: 0,
@@ -183,7 +200,12 @@ pub fn relax(params: &RelaxParams, t: &mut Tissue) -> Result<RelaxReport, RelaxE
     let mut repeats: std::collections::HashMap<[u32; 4], usize> = Default::default();
     for _ in 0..params.max_rounds.max(1) {
         report.rounds += 1;
-        let (iterations, max_force) = match minimize(&params.fire, t, &mut ()) {
+        let (iterations, max_force) = match minimize(&params.fire, t, observer) {
+            Ok(r) if r.termination == Termination::ObserverStop => {
+                return Err(RelaxError::Stopped {
+                    iterations: report.fire_iterations + r.iterations,
+                })
+            }
             Ok(r) => {
                 report.fire_iterations += r.iterations;
                 report.fire = Some(r);

@@ -64,6 +64,10 @@ pub enum StudyRunError {
     /// A figure.
     #[error("{0}")]
     Figure(String),
+    /// The observer asked to stop ([`StudyObserver::stop_requested`]);
+    /// the points finished before are stored.
+    #[error("the run was interrupted; finished points are stored, rerun to resume")]
+    Interrupted,
     /// A stored tissue or point was computed from another definition than
     /// the study asks.
     #[error(transparent)]

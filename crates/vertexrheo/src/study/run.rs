@@ -27,6 +27,12 @@ pub trait StudyObserver: Sync {
     fn point_done(&self, _key: &PointKey, _computed: bool) {}
     /// A tissue was built (and relaxed).
     fn tissue_built(&self, _key: &TissueKey) {}
+    /// Polled before each tissue is built and each point is computed;
+    /// `true` ends the run with [`StudyRunError::Interrupted`]. Finished
+    /// points are stored, so a rerun resumes where this one stopped.
+    fn stop_requested(&self) -> bool {
+        false
+    }
 }
 
 /// The observer that does nothing.
@@ -208,6 +214,14 @@ pub fn run_study(
     let cached = AtomicUsize::new(0);
     mine.par_iter()
         .map(|(tkey, fam)| -> Result<(), StudyRunError> {
+            let check = || {
+                if observer.stop_requested() {
+                    Err(StudyRunError::Interrupted)
+                } else {
+                    Ok(())
+                }
+            };
+            check()?;
             let keys: Vec<(PointKey, Definition)> = study
                 .analysis
                 .modes
@@ -276,6 +290,7 @@ pub fn run_study(
             }
             // building may fail (a recorded, permanent point failure); the
             // store failing is an error of the run, never recorded
+            check()?;
             let tissue = match stored {
                 Some(v) => tissue_from_record(&v, &tid),
                 None => match build_tissue(tkey, fam) {
@@ -292,6 +307,7 @@ pub fn run_study(
             };
             let method = study.analysis.method;
             for (k, pdef) in todo {
+                check()?;
                 let mut r = match &tissue {
                     Ok(t) => compute_point(study, &k, t)
                         .unwrap_or_else(|m| PointResult::failed(&k, m, method)),
