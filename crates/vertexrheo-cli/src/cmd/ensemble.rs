@@ -125,6 +125,9 @@ pub fn members(
                 exclusion: None,
                 relax: Some(true),
                 gamma: None,
+                t1: None,
+                t1_threshold: None,
+                t1_new_length_factor: None,
             };
             seeds
                 .into_iter()

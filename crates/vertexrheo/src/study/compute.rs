@@ -11,6 +11,7 @@ use crate::rheology::{
     LinearMethod, LinearOptions, Phase, Spectrum, SpectrumOptions, TimeDomainParams,
 };
 use crate::solvers::{relax, RelaxParams, TilingClass};
+use crate::t1::T1Params;
 use crate::tiling::{disordered, hexagonal, DisorderedOptions, HexOptions};
 use crate::tissue::Tissue;
 use serde::{Deserialize, Serialize};
@@ -217,6 +218,22 @@ pub fn disordered_options(key: &TissueKey, fam: &TissueFamily) -> DisorderedOpti
     opts
 }
 
+/// The relaxation of a family's tissues: the tiling class's defaults
+/// ([`RelaxParams::for_tiling`]) with the family's T1 settings.
+pub fn relax_params(fam: &TissueFamily, class: TilingClass) -> RelaxParams {
+    let mut p = RelaxParams::for_tiling(class);
+    let on = fam.t1.unwrap_or(p.fire.t1.is_some());
+    p.fire.t1 = on.then(|| {
+        let d = T1Params::default();
+        T1Params {
+            threshold: fam.t1_threshold.unwrap_or(d.threshold),
+            new_length_factor: fam.t1_new_length_factor.unwrap_or(d.new_length_factor),
+            ..d
+        }
+    });
+    p
+}
+
 /// Build (and relax, if asked) one tissue.
 pub fn build_tissue(key: &TissueKey, fam: &TissueFamily) -> Result<(Tissue, Provenance), String> {
     let predeform = key
@@ -242,13 +259,15 @@ pub fn build_tissue(key: &TissueKey, fam: &TissueFamily) -> Result<(Tissue, Prov
             if let Some(pd) = predeform {
                 t.deform(&pd.gradient()).map_err(|e| e.to_string())?;
             }
-            let v = serde_json::to_value(&opts).expect("options serialise");
+            let mut v = serde_json::to_value(&opts).expect("options serialise");
+            // the distance actually used (the options hold `None` for the default)
+            v["exclusion_distance"] = serde_json::json!(opts.exclusion_distance());
             (t, true, TilingClass::Disordered, v)
         }
     };
     let mut options = serde_json::json!({ "tiling": options });
     if fam.relax.unwrap_or(relax_default) {
-        let params = RelaxParams::for_tiling(class);
+        let params = relax_params(fam, class);
         let report = relax(&params, &mut t).map_err(|e| format!("relaxation: {e}"))?;
         options["relax"] = params.record(&report, &t);
     }

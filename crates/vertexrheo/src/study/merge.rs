@@ -299,26 +299,3 @@ pub fn phases_csv(rows: &[PhaseRow]) -> String {
     }
     s
 }
-
-/// The first `p0` at which the fluid fraction reaches 1/2, linearly
-/// interpolated between listed values (`None` if it never does).
-pub fn transition_estimate(
-    rows: &[PhaseRow],
-    family: &str,
-    predeform: &Option<String>,
-) -> Option<f64> {
-    let mut sel: Vec<&PhaseRow> = rows
-        .iter()
-        .filter(|r| r.family == family && &r.predeform == predeform)
-        .collect();
-    sel.sort_by(|a, b| a.p0.total_cmp(&b.p0));
-    for w in sel.windows(2) {
-        let (a, b) = (w[0].fluid_fraction(), w[1].fluid_fraction());
-        if a < 0.5 && b >= 0.5 {
-            return Some(w[0].p0 + (0.5 - a) / (b - a) * (w[1].p0 - w[0].p0));
-        }
-    }
-    sel.first()
-        .filter(|r| r.fluid_fraction() >= 0.5)
-        .map(|r| r.p0)
-}

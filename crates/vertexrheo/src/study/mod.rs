@@ -21,6 +21,7 @@ pub mod run;
 pub mod schema;
 pub mod size;
 pub mod store;
+pub mod transition;
 
 pub use definition::{Definition, Mismatch};
 pub use points::{PointKey, Shard, TissueKey};

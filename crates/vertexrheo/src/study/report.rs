@@ -1,8 +1,10 @@
 //! `report.md`: each figure with its key numbers.
 
 use super::ensemble::phase_name;
-use super::merge::{transition_estimate, EnsembleFit, PhaseRow};
+use super::merge::{EnsembleFit, PhaseRow};
 use super::schema::{PlotKind, Study};
+use super::schema::{TilingKind, TissueFamily};
+use super::transition::transition;
 use std::fmt::Write;
 
 fn fmt(x: f64) -> String {
@@ -12,6 +14,50 @@ fn fmt(x: f64) -> String {
         format!("{x:.5}")
     } else {
         format!("{x:.4e}")
+    }
+}
+
+/// The settings that decide where a family's transition lies (the issue
+/// 14 measurement: `p_c` moves by 0.06 with the RSA exclusion distance and
+/// by 0.01 with the T1 threshold), for every sentence quoting it.
+pub fn transition_settings(fam: &TissueFamily) -> String {
+    let class = match fam.kind {
+        TilingKind::Hex => crate::solvers::TilingClass::Hexagonal,
+        TilingKind::Disordered => crate::solvers::TilingClass::Disordered,
+    };
+    let relax = super::compute::relax_params(fam, class);
+    let t1 = match relax.fire.t1 {
+        Some(t1) => format!(
+            "T1 threshold {} sqrt(A0), new junction {} sqrt(A0)",
+            t1.threshold,
+            t1.threshold * t1.new_length_factor
+        ),
+        None => "no T1 transitions".into(),
+    };
+    match fam.kind {
+        TilingKind::Disordered => {
+            let key = super::points::TissueKey {
+                family: fam.name.clone(),
+                p0: fam.p0[0],
+                seed: 0,
+                predeform: None,
+            };
+            let o = super::compute::disordered_options(&key, fam);
+            let a0 = o.side * o.side / o.cells as f64;
+            format!(
+                "Settings: N = {} cells, RSA exclusion distance {} sqrt(A0) ({} in box units, box {}), {t1}, {} seeds per p0.",
+                o.cells,
+                fmt(o.exclusion_distance() / a0.sqrt()),
+                fmt(o.exclusion_distance()),
+                o.side,
+                fam.seeds.len()
+            )
+        }
+        TilingKind::Hex => format!(
+            "Settings: hexagonal, perturbation {} sqrt(A0), {t1}, {} seeds per p0.",
+            fam.perturb.unwrap_or(0.0),
+            fam.seeds.len()
+        ),
     }
 }
 
@@ -98,16 +144,22 @@ pub fn report(
                     .collect();
                 fams.dedup();
                 for (fam, pd) in fams {
-                    match transition_estimate(phases, fam, pd) {
-                        Some(p) => {
-                            let _ = writeln!(
-                                s,
-                                "\nTransition (fluid fraction 1/2) of `{fam}`: p0 ≈ {p:.3}."
-                            );
-                        }
-                        None => {
-                            let _ = writeln!(s, "\nNo transition of `{fam}` in the p0 range.");
-                        }
+                    let settings = study
+                        .tissues
+                        .iter()
+                        .find(|t| t.name == fam)
+                        .map(transition_settings)
+                        .unwrap_or_default();
+                    let pre = pd
+                        .as_deref()
+                        .map(|p| format!(" (pre-deformation {p})"))
+                        .unwrap_or_default();
+                    if let Some(t) = transition(phases, fam, pd) {
+                        let _ = writeln!(
+                            s,
+                            "\nTransition (fluid fraction 1/2) of `{fam}`{pre}: {}. {settings}",
+                            t.describe()
+                        );
                     }
                 }
                 s.push('\n');

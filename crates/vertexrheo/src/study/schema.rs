@@ -209,6 +209,16 @@ fn range_opt<'de, D: serde::Deserializer<'de>>(
     }
 }
 
+/// A T1 threshold: in (0, 1] `sqrt(A0)`.
+fn t1_threshold_opt<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+    range_opt(d, 0.0, 1.0, true)
+}
+
+/// A new-junction length factor: in (1, 100].
+fn t1_factor_opt<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+    range_opt(d, 1.0, 100.0, true)
+}
+
 /// The overlay's exaggerated strain: in (0, 2].
 fn overlay_strain_opt<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
     range_opt(d, 0.0, 2.0, true)
@@ -293,6 +303,29 @@ pub struct TissueFamily {
     /// Perimeter modulus `Gamma` (default 1/(2 sqrt 3)).
     #[serde(default, deserialize_with = "positive_opt")]
     pub gamma: Option<f64>,
+    /// Relaxation: T1 transitions on or off (default the tiling's rule:
+    /// on for disordered tilings, off for hexagonal ones; see
+    /// `solvers::relax`). Unset keys of this and the two T1 fields below
+    /// are left out of result definitions, so studies written before they
+    /// existed keep their results.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub t1: Option<bool>,
+    /// Relaxation: a junction shorter than this flips (`sqrt(A0)`, in
+    /// (0, 1], default 0.01).
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "t1_threshold_opt"
+    )]
+    pub t1_threshold: Option<f64>,
+    /// Relaxation: length of a new junction in units of `t1_threshold` (in
+    /// (1, 100], default 3).
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "t1_factor_opt"
+    )]
+    pub t1_new_length_factor: Option<f64>,
 }
 
 /// Probing method.
@@ -576,6 +609,25 @@ impl Study {
                 Predeformation::parse(pd).map_err(|e| format!("tissues '{}': {e}", t.name))?;
             }
             super::compute::validate_family(t).map_err(|e| format!("tissues '{}': {e}", t.name))?;
+            if t.t1 == Some(false) && (t.t1_threshold.is_some() || t.t1_new_length_factor.is_some())
+            {
+                return Err(format!(
+                    "tissues '{}': t1_threshold/t1_new_length_factor set with t1 = false",
+                    t.name
+                ));
+            }
+            let relaxes = t.relax.unwrap_or(match t.kind {
+                TilingKind::Hex => t.perturb.is_some_and(|s| s > 0.0),
+                TilingKind::Disordered => true,
+            });
+            if !relaxes
+                && (t.t1.is_some() || t.t1_threshold.is_some() || t.t1_new_length_factor.is_some())
+            {
+                return Err(format!(
+                    "tissues '{}': T1 settings are for the relaxation, which this family does not run (set relax = true)",
+                    t.name
+                ));
+            }
             let hex_only = t.nx.is_some() || t.perturb.is_some() || t.stress_free;
             let dis_only = t.cells.is_some() || t.side.is_some() || t.exclusion.is_some();
             match t.kind {
