@@ -12,6 +12,7 @@
 //! solvers → rheology → analysis and fits → I/O → CLI.
 
 pub mod fit;
+pub mod fourfold;
 pub mod geometry;
 pub mod io;
 pub mod measure;

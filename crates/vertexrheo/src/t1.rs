@@ -66,6 +66,21 @@ pub struct T1Params {
     /// In FIRE: largest number of T1s among the same four cells in one
     /// minimisation before it fails as cycling (default 50).
     pub max_repeats: usize,
+    /// How a short junction changes topology (default [`T1Rule::Flip`]).
+    pub rule: T1Rule,
+}
+
+/// How a short junction changes topology.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum T1Rule {
+    /// Flip it at once into the rotated junction ([`t1_transition`]).
+    #[default]
+    Flip,
+    /// The paper's code's rule: collapse it into a four-fold vertex, which
+    /// splits later when a force test says it is unstable
+    /// ([`crate::fourfold`]).
+    TwoStage,
 }
 
 impl Default for T1Params {
@@ -75,6 +90,7 @@ impl Default for T1Params {
             new_length_factor: 3.0,
             every: 10,
             max_repeats: 50,
+            rule: T1Rule::Flip,
         }
     }
 }
@@ -115,6 +131,11 @@ pub enum T1Outcome {
     SkippedNotThreeFold,
     /// Skipped: a cell would be inverted or self-intersecting.
     SkippedInverted,
+    /// Two-stage rule: the junction was merged into a four-fold vertex.
+    Merged,
+    /// Two-stage rule: a four-fold vertex was split into two three-fold
+    /// vertices (`vertices` = the kept and the new vertex).
+    Split,
 }
 
 /// A T1 candidate and its outcome.
@@ -138,9 +159,17 @@ pub struct T1Event {
 }
 
 impl T1Event {
-    /// True if the T1 was carried out.
+    /// True if the T1 (a flip) was carried out.
     pub fn performed(&self) -> bool {
         self.outcome == T1Outcome::Performed
+    }
+
+    /// True if the topology changed (a flip, a merge or a split).
+    pub fn changed_topology(&self) -> bool {
+        matches!(
+            self.outcome,
+            T1Outcome::Performed | T1Outcome::Merged | T1Outcome::Split
+        )
     }
 }
 
@@ -167,7 +196,7 @@ fn segments_cross(p1: Vec2, p2: Vec2, q1: Vec2, q2: Vec2) -> bool {
 }
 
 /// Positive area and no two non-adjacent edges crossing.
-fn is_simple_ccw(q: &[Vec2]) -> bool {
+pub(crate) fn is_simple_ccw(q: &[Vec2]) -> bool {
     let m = q.len();
     if signed_area(q) <= 0.0 {
         return false;
@@ -345,7 +374,7 @@ pub fn t1_transition(t: &mut Tissue, j: &Junction, new_length: f64) -> T1Event {
 /// `threshold`, listed once per junction (from the cell traversing it with
 /// the smaller start vertex). One pass over the corners, no allocation
 /// unless something is short.
-fn short_edges(t: &Tissue, threshold: f64) -> Vec<(u32, u32)> {
+pub(crate) fn short_edges(t: &Tissue, threshold: f64) -> Vec<(u32, u32)> {
     let th2 = threshold * threshold;
     let mut out = Vec::new();
     for c in 0..t.n_cells() {
@@ -388,7 +417,13 @@ pub fn shortest_junction(t: &Tissue) -> f64 {
 /// T1 may have changed it). Returns all candidates with their outcomes
 /// (performed and skipped). When no junction is short this is one pass over
 /// the corners and allocates nothing.
+///
+/// With [`T1Rule::TwoStage`] the sweep is [`crate::fourfold::two_stage_sweep`]
+/// instead.
 pub fn t1_sweep(t: &mut Tissue, params: &T1Params) -> Vec<T1Event> {
+    if params.rule == T1Rule::TwoStage {
+        return crate::fourfold::two_stage_sweep(t, params);
+    }
     let cands = short_edges(t, params.threshold);
     if cands.is_empty() {
         return Vec::new();

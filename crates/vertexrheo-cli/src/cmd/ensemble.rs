@@ -128,6 +128,7 @@ pub fn members(
                 t1: None,
                 t1_threshold: None,
                 t1_new_length_factor: None,
+                t1_rule: None,
             };
             seeds
                 .into_iter()

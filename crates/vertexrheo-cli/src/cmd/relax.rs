@@ -11,7 +11,7 @@ use clap::{Args, ValueEnum};
 use std::path::PathBuf;
 use vertexrheo::io::{read_tissue, tissue_to_json};
 use vertexrheo::solvers::{relax, RelaxParams, TilingClass};
-use vertexrheo::t1::T1Params;
+use vertexrheo::t1::{T1Params, T1Rule};
 use vertexrheo::tissue::Tissue;
 
 /// T1 transitions during the relaxation.
@@ -23,6 +23,25 @@ pub enum T1Arg {
     On,
     /// Off (topology fixed).
     Off,
+}
+
+/// How a short junction changes topology (`T1Rule`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum T1RuleArg {
+    /// Flip it at once into the rotated junction.
+    Flip,
+    /// The paper's code's rule: collapse it into a four-fold vertex, split
+    /// later when a force test says the vertex is unstable.
+    TwoStage,
+}
+
+impl From<T1RuleArg> for T1Rule {
+    fn from(r: T1RuleArg) -> Self {
+        match r {
+            T1RuleArg::Flip => T1Rule::Flip,
+            T1RuleArg::TwoStage => T1Rule::TwoStage,
+        }
+    }
 }
 
 /// Relaxation options (defaults from `RelaxParams` and `T1Params`).
@@ -44,6 +63,10 @@ pub struct RelaxOptions {
     /// Length of a new junction after a T1, in units of the threshold.
     #[arg(long, default_value_t = T1Params::default().new_length_factor, value_parser = crate::args::positive)]
     pub t1_new_length_factor: f64,
+    /// T1 rule: flip (default) or two-stage (four-fold vertex, then a
+    /// force-tested split; the paper's code's rule).
+    #[arg(long, value_enum, default_value_t = T1RuleArg::Flip)]
+    pub t1_rule: T1RuleArg,
     /// No trust-region Newton polishing (FIRE only).
     #[arg(long)]
     pub no_polish: bool,
@@ -60,6 +83,7 @@ impl RelaxOptions {
         let t1 = T1Params {
             threshold: self.t1_threshold,
             new_length_factor: self.t1_new_length_factor,
+            rule: self.t1_rule.into(),
             ..T1Params::default()
         };
         t1.validate()

@@ -498,7 +498,7 @@ fn t1_on_current_state(
     let f = mode.gradient(e);
     current.deform(&f).ok()?;
     let events = t1_sweep(&mut current, params);
-    let performed = events.iter().any(|ev| ev.performed());
+    let performed = events.iter().any(|ev| ev.changed_topology());
     log.extend(events.into_iter().map(|ev| T1Event { time, ..ev }));
     if !performed {
         return None;

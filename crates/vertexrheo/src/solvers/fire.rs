@@ -228,7 +228,8 @@ pub fn minimize(
                 if !events.is_empty() {
                     events.iter_mut().for_each(|ev| ev.time = it as f64);
                     observer.t1_events(it, &events);
-                    let done = events.iter().filter(|ev| ev.performed()).count();
+                    // flips, and the merges and splits of the two-stage rule
+                    let done = events.iter().filter(|ev| ev.changed_topology()).count();
                     n_t1 += done;
                     n_skip += events.len() - done;
                     let mut merged = false;
@@ -253,7 +254,7 @@ pub fn minimize(
                             break;
                         }
                     }
-                    if merged {
+                    if merged || tissue.n_vertices() != f.len() {
                         f = vec![[0.0; 2]; tissue.n_vertices()];
                         v = vec![[0.0; 2]; tissue.n_vertices()];
                     }

@@ -240,6 +240,12 @@ pub fn relax_observed(
         let mut done = 0;
         if let Some(t1p) = &params.fire.t1 {
             let events = t1_sweep(t, t1p);
+            // merges and splits of the two-stage rule change the topology
+            // too (the next round relaxes it); only flips can cycle
+            done += events
+                .iter()
+                .filter(|ev| ev.changed_topology() && !ev.performed())
+                .count();
             for ev in events.iter().filter(|ev| ev.performed()) {
                 done += 1;
                 let mut cells = ev.cells;

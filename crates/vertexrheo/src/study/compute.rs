@@ -228,6 +228,7 @@ pub fn relax_params(fam: &TissueFamily, class: TilingClass) -> RelaxParams {
         T1Params {
             threshold: fam.t1_threshold.unwrap_or(d.threshold),
             new_length_factor: fam.t1_new_length_factor.unwrap_or(d.new_length_factor),
+            rule: fam.t1_rule.unwrap_or(d.rule),
             ..d
         }
     });

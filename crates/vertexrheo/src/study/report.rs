@@ -28,9 +28,13 @@ pub fn transition_settings(fam: &TissueFamily) -> String {
     let relax = super::compute::relax_params(fam, class);
     let t1 = match relax.fire.t1 {
         Some(t1) => format!(
-            "T1 threshold {} sqrt(A0), new junction {} sqrt(A0)",
+            "T1 threshold {} sqrt(A0), new junction {} sqrt(A0), {} rule",
             t1.threshold,
-            t1.threshold * t1.new_length_factor
+            fmt(t1.threshold * t1.new_length_factor),
+            match t1.rule {
+                crate::t1::T1Rule::Flip => "flip",
+                crate::t1::T1Rule::TwoStage => "two-stage",
+            }
         ),
         None => "no T1 transitions".into(),
     };

@@ -326,6 +326,10 @@ pub struct TissueFamily {
         deserialize_with = "t1_factor_opt"
     )]
     pub t1_new_length_factor: Option<f64>,
+    /// Relaxation: the T1 rule, `"flip"` (default) or `"two-stage"` (the
+    /// paper's code's: a four-fold vertex, split later by a force test).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub t1_rule: Option<crate::t1::T1Rule>,
 }
 
 /// Probing method.
@@ -609,10 +613,11 @@ impl Study {
                 Predeformation::parse(pd).map_err(|e| format!("tissues '{}': {e}", t.name))?;
             }
             super::compute::validate_family(t).map_err(|e| format!("tissues '{}': {e}", t.name))?;
-            if t.t1 == Some(false) && (t.t1_threshold.is_some() || t.t1_new_length_factor.is_some())
-            {
+            let t1_set =
+                t.t1_threshold.is_some() || t.t1_new_length_factor.is_some() || t.t1_rule.is_some();
+            if t.t1 == Some(false) && t1_set {
                 return Err(format!(
-                    "tissues '{}': t1_threshold/t1_new_length_factor set with t1 = false",
+                    "tissues '{}': t1_threshold/t1_new_length_factor/t1_rule set with t1 = false",
                     t.name
                 ));
             }
@@ -620,9 +625,7 @@ impl Study {
                 TilingKind::Hex => t.perturb.is_some_and(|s| s > 0.0),
                 TilingKind::Disordered => true,
             });
-            if !relaxes
-                && (t.t1.is_some() || t.t1_threshold.is_some() || t.t1_new_length_factor.is_some())
-            {
+            if !relaxes && (t.t1.is_some() || t1_set) {
                 return Err(format!(
                     "tissues '{}': T1 settings are for the relaxation, which this family does not run (set relax = true)",
                     t.name
