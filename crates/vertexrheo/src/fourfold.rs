@@ -121,7 +121,7 @@ pub fn split_vertex(
     let cg = centroid_from(t, give.0, give.1);
     let d = sub(cg, ck);
     let norm = d[0].hypot(d[1]);
-    if !(norm > 0.0) {
+    if norm.is_nan() || norm <= 0.0 {
         return Err(format!("vertex {v}: degenerate ring"));
     }
     let e = [d[0] / norm, d[1] / norm];
