@@ -147,6 +147,11 @@ pub fn report(
                     .map(|r| (r.family.as_str(), &r.predeform))
                     .collect();
                 fams.dedup();
+                let _ = writeln!(
+                    s,
+                    "\nTransition (fluid fraction 1/2) of each family: `p_c` is interpolated only next to a mixed ensemble, with a bootstrap error over members ({} resamples); otherwise the sampled bracket or bound is given.\n\n| family | pre-deformation | p_c | bootstrap error | estimate | settings |\n|---|---|---|---|---|---|",
+                    super::transition::BOOTSTRAP_RESAMPLES
+                );
                 for (fam, pd) in fams {
                     let settings = study
                         .tissues
@@ -154,15 +159,20 @@ pub fn report(
                         .find(|t| t.name == fam)
                         .map(transition_settings)
                         .unwrap_or_default();
-                    let pre = pd
-                        .as_deref()
-                        .map(|p| format!(" (pre-deformation {p})"))
-                        .unwrap_or_default();
                     if let Some(t) = transition(phases, fam, pd) {
+                        let (value, error) = match &t {
+                            super::transition::Transition::Interpolated { p_c, error, .. } => (
+                                format!("{p_c:.3}"),
+                                error.map(|e| format!("{e:.3}")).unwrap_or_default(),
+                            ),
+                            _ => (String::new(), String::new()),
+                        };
                         let _ = writeln!(
                             s,
-                            "\nTransition (fluid fraction 1/2) of `{fam}`{pre}: {}. {settings}",
-                            t.describe()
+                            "| {fam} | {} | {value} | {error} | {} | {} |",
+                            pd.as_deref().unwrap_or("none"),
+                            t.describe(),
+                            settings.trim_start_matches("Settings: ")
                         );
                     }
                 }
