@@ -14,7 +14,7 @@ use vertexrheo::measure::Measurements;
 use vertexrheo::model::{average_stress, cell_stresses, evaluate, CellMeasures, ModelParams};
 use vertexrheo::resources;
 use vertexrheo::solvers::{relax_observed, RelaxParams, TilingClass};
-use vertexrheo::t1::T1Params;
+use vertexrheo::t1::{T1Params, T1Rule};
 use vertexrheo::tiling::{disordered as build_disordered, hexagonal as build_hexagonal};
 use vertexrheo::tiling::{DisorderedOptions, HexOptions};
 
@@ -68,8 +68,18 @@ fn relax_params(
     t1: Option<bool>,
     t1_threshold: f64,
     t1_new_length_factor: f64,
+    t1_rule: &str,
     polish: bool,
 ) -> Result<RelaxParams> {
+    let rule = match t1_rule {
+        "flip" => T1Rule::Flip,
+        "two-stage" => T1Rule::TwoStage,
+        other => {
+            return Err(Error::Value(format!(
+                "t1_rule '{other}' is not one of 'flip', 'two-stage'"
+            )))
+        }
+    };
     let mut p = RelaxParams::for_tiling(class);
     p.fire.ftol = ftol;
     p.fire.max_iter = max_iter;
@@ -77,6 +87,7 @@ fn relax_params(
     let t1p = T1Params {
         threshold: t1_threshold,
         new_length_factor: t1_new_length_factor,
+        rule,
         ..T1Params::default()
     };
     t1p.validate()
@@ -529,6 +540,10 @@ impl PyTissue {
     ///     Junctions shorter than this (``sqrt(A0)``) are flipped.
     /// t1_new_length_factor : float
     ///     Length of a new junction, in units of the threshold.
+    /// t1_rule : str
+    ///     ``"flip"`` (default) or ``"two-stage"``: the paper's code's rule,
+    ///     a short junction collapses into a four-fold vertex that splits
+    ///     when a force test finds it unstable.
     /// polish : bool
     ///     Newton polishing after FIRE stalls.
     ///
@@ -538,9 +553,9 @@ impl PyTissue {
     ///     The record stored in ``provenance["options"]["relax"]``: the
     ///     parameters used, the final max force and the report.
     ///
-    /// Raises ``ConvergenceError`` when the relaxation does not converge
-    /// (the tissue is then left in its last state).
-    #[pyo3(signature = (*, ftol = RelaxParams::default().fire.ftol, max_iter = RelaxParams::default().fire.max_iter, t1 = None, t1_threshold = T1Params::default().threshold, t1_new_length_factor = T1Params::default().new_length_factor, polish = RelaxParams::default().polish))]
+    /// Raises ``ConvergenceError`` when the relaxation does not converge,
+    /// ``KeyboardInterrupt`` on Ctrl-C; the tissue is then left as it was.
+    #[pyo3(signature = (*, ftol = RelaxParams::default().fire.ftol, max_iter = RelaxParams::default().fire.max_iter, t1 = None, t1_threshold = T1Params::default().threshold, t1_new_length_factor = T1Params::default().new_length_factor, t1_rule = "flip", polish = RelaxParams::default().polish))]
     #[allow(clippy::too_many_arguments)]
     pub fn relax<'py>(
         &mut self,
@@ -550,6 +565,7 @@ impl PyTissue {
         t1: Option<bool>,
         t1_threshold: f64,
         t1_new_length_factor: f64,
+        t1_rule: &str,
         polish: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
         let class = self.provenance.tiling_class();
@@ -560,6 +576,7 @@ impl PyTissue {
             t1,
             t1_threshold,
             t1_new_length_factor,
+            t1_rule,
             polish,
         )?;
         let mut history = relax_interruptible(py, &mut self.tissue, params)?;

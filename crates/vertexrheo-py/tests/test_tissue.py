@@ -85,9 +85,28 @@ def test_relax_equals_the_clis(cli, tmp_path):
 
 def test_relax_not_converged_is_a_convergence_error():
     t = vr.disordered(cells=20, box=5, seed=1)
+    before = t.vertices.copy()
     with pytest.raises(vr.ConvergenceError, match="FIRE did not converge in 10 iterations"):
         t.relax(max_iter=10, polish=False)
     assert issubclass(vr.ConvergenceError, RuntimeError)
+    # a failed relaxation leaves the tissue as it was
+    np.testing.assert_array_equal(t.vertices, before)
+
+
+def test_two_stage_relax_equals_the_clis(cli, tmp_path):
+    # the paper code's rule at its run scripts' lengths
+    t = vr.disordered(cells=40, box=40**0.5, seed=2, p0=3.85)
+    p, q = tmp_path / "in.json", tmp_path / "out.json"
+    t.save(p)
+    cli.run("relax", p, "--t1-rule", "two-stage", "--t1-threshold", 0.2149,
+            "--t1-new-length-factor", 1.1, "-o", q)
+    report = t.relax(t1_rule="two-stage", t1_threshold=0.2149, t1_new_length_factor=1.1)
+    assert report["t1"]["rule"] == "two-stage"
+    r = vr.Tissue.load(q)
+    np.testing.assert_array_equal(r.vertices, t.vertices)
+    assert t.max_force() <= 1e-12
+    with pytest.raises(ValueError, match="t1_rule 'twostage' is not one of"):
+        t.relax(t1_rule="twostage")
 
 
 def test_relax_bad_option_is_a_value_error(cli, tmp_path):

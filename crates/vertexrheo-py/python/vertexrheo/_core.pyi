@@ -73,6 +73,7 @@ class Tissue:
         t1: Optional[bool] = None,
         t1_threshold: float = ...,
         t1_new_length_factor: float = ...,
+        t1_rule: str = "flip",
         polish: bool = ...,
     ) -> dict[str, Any]: ...
     def deform(self, kind: str, amount: float) -> None: ...
