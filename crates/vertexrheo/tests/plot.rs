@@ -119,8 +119,8 @@ fn two_panel_figure_writes_valid_svg_and_png() {
         "moduli",
         "constants",
         "p0",
-        "1e-3",
-        "100",
+        "10⁻³",
+        "10²",
     ] {
         assert!(
             texts.iter().any(|t| t == expected),
@@ -359,4 +359,42 @@ fn polygons_on_log_axes_are_skipped() {
     write_figure(&Figure::single(panel), &dir.join("log")).unwrap();
     let src = std::fs::read_to_string(dir.join("log.svg")).unwrap();
     assert!(!src.to_ascii_uppercase().contains("#FF0000"));
+}
+
+/// Issue 14, Fig. 6c/6e: the bulk loss modulus of an exactly elastic
+/// response is `~1e-30` (round-off); drawn on the log axis it stretched the
+/// ordinate over thirty decades and squashed `B'` into a line.
+#[test]
+fn moduli_zero_to_round_off_are_not_drawn_on_log_axes() {
+    let omega = logspace(-2.0, 2.0, 9);
+    let curve = ModuliCurve {
+        label: String::new(),
+        omega: omega.clone(),
+        storage: vec![2.0; 9],
+        loss: omega.iter().map(|w| 3e-30 * w).collect(),
+        ..ModuliCurve::default()
+    };
+    let panel = moduli_panel("bulk", &[curve]);
+    let drawn: Vec<f64> = panel
+        .series
+        .iter()
+        .flat_map(|s| s.y.iter().copied())
+        .filter(|&y| y > 0.0)
+        .collect();
+    assert_eq!(drawn, vec![2.0; 9], "only B' is drawn");
+    // a small but real loss modulus (1e-6 of the storage) is drawn
+    let curve = ModuliCurve {
+        omega: omega.clone(),
+        storage: vec![2.0; 9],
+        loss: vec![2e-6; 9],
+        ..ModuliCurve::default()
+    };
+    let panel = moduli_panel("bulk", &[curve]);
+    let n = panel
+        .series
+        .iter()
+        .flat_map(|s| s.y.iter())
+        .filter(|&&y| y > 0.0)
+        .count();
+    assert_eq!(n, 18);
 }

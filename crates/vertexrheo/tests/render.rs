@@ -148,3 +148,51 @@ fn snapshots_are_written_by_extension_and_pvd_lists_frames() {
     );
     assert!(write_pvd(&p, &[(f64::NAN, "x.vtp".into())]).is_err());
 }
+
+/// Issue 14: hexagonal snapshots showed cells hanging outside the box.
+/// The clipped pieces tile the box exactly: they lie inside it and their
+/// areas add up to the box area (the tiling covers the torus once).
+#[test]
+fn snapshots_clipped_to_the_box_tile_it_exactly() {
+    use vertexrheo::render::{box_corners, clipped_polygons};
+    let hex = vertexrheo::tiling::hexagonal(&vertexrheo::tiling::HexOptions {
+        nx: 5,
+        ..Default::default()
+    })
+    .unwrap();
+    let mut sheared = vertexrheo::tiling::disordered(&vertexrheo::tiling::DisorderedOptions {
+        cells: 30,
+        side: 30f64.sqrt(),
+        seed: 3,
+        ..Default::default()
+    })
+    .unwrap();
+    sheared
+        .deform(&vertexrheo::geometry::StrainMode::Shear.gradient(0.3))
+        .unwrap();
+    for t in [hex, sheared] {
+        let pieces = clipped_polygons(&t);
+        let area: f64 = pieces
+            .iter()
+            .map(|(_, q)| {
+                let m = q.len();
+                0.5 * (0..m)
+                    .map(|k| q[k][0] * q[(k + 1) % m][1] - q[(k + 1) % m][0] * q[k][1])
+                    .sum::<f64>()
+            })
+            .sum();
+        let c = box_corners(&t);
+        let box_area = c[1][0] * c[3][1] - c[1][1] * c[3][0];
+        assert!(
+            (area - box_area).abs() < 1e-9 * box_area,
+            "{area} vs {box_area}"
+        );
+        // every corner inside the parallelogram (fractional coordinates in [0, 1])
+        for (_, q) in &pieces {
+            for p in q {
+                let f = t.pbox.fractional(*p);
+                assert!(f.iter().all(|x| (-1e-9..=1.0 + 1e-9).contains(x)), "{f:?}");
+            }
+        }
+    }
+}

@@ -238,9 +238,24 @@ fn log_ticks(lo: f64, hi: f64) -> Option<(Vec<f64>, Vec<f64>)> {
     None
 }
 
-/// Label of a log-axis tick at plot-space `v`: `0.1`, `1`, `10`, `100` for
-/// the decades near one, `1e-3`, `1e4` … otherwise; `2e-3`, `0.5`, `50` for
-/// sub-decade ticks.
+/// `10` with the exponent `e` in superscript digits (`10⁻³`, `10⁰`,
+/// `10¹²`), as the embedded font has them.
+pub(crate) fn power_of_ten(e: i32) -> String {
+    const DIGITS: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
+    let mut out = String::from("10");
+    if e < 0 {
+        out.push('⁻');
+    }
+    for d in e.unsigned_abs().to_string().bytes() {
+        out.push(DIGITS[(d - b'0') as usize]);
+    }
+    out
+}
+
+/// Label of a log-axis tick at plot-space `v`: every decade as a power of
+/// ten with a superscript exponent (`10⁻³`, `10⁻¹`, `10⁰`, `10²`), so that
+/// one axis never mixes `1e-4` with `0.1`; sub-decade ticks as `2×10⁻³`
+/// (`2`, `5` in the decade of one).
 pub(crate) fn format_log(v: f64) -> String {
     let e = v.floor();
     let mantissa = 10f64.powf(v - e);
@@ -251,12 +266,10 @@ pub(crate) fn format_log(v: f64) -> String {
         return trim_float(&format!("{:.3e}", 10f64.powf(v)));
     }
     let m = m as i64;
-    if (-1..=2).contains(&e) {
-        let value = m as f64 * 10f64.powi(e);
-        // round-trip formatting gives "0.2", "20", "500"
-        format!("{value}")
-    } else {
-        format!("{m}e{e}")
+    match (m, e) {
+        (1, _) => power_of_ten(e),
+        (_, 0) => format!("{m}"),
+        _ => format!("{m}×{}", power_of_ten(e)),
     }
 }
 
@@ -293,13 +306,14 @@ mod tests {
 
     #[test]
     fn log_labels() {
-        assert_eq!(format_log(-3.0), "1e-3");
-        assert_eq!(format_log(-1.0), "0.1");
-        assert_eq!(format_log(0.0), "1");
-        assert_eq!(format_log(2.0), "100");
-        assert_eq!(format_log(3.0), "1e3");
-        assert_eq!(format_log(2f64.log10() - 3.0), "2e-3");
-        assert_eq!(format_log(5f64.log10() - 1.0), "0.5");
+        assert_eq!(format_log(-3.0), "10⁻³");
+        assert_eq!(format_log(-1.0), "10⁻¹");
+        assert_eq!(format_log(0.0), "10⁰");
+        assert_eq!(format_log(2.0), "10²");
+        assert_eq!(format_log(12.0), "10¹²");
+        assert_eq!(format_log(2f64.log10() - 3.0), "2×10⁻³");
+        assert_eq!(format_log(5f64.log10() - 1.0), "5×10⁻¹");
+        assert_eq!(format_log(5f64.log10()), "5");
     }
 
     #[test]

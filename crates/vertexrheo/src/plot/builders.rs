@@ -24,6 +24,10 @@ pub struct ModuliCurve {
     pub fit: Option<(Vec<f64>, Vec<f64>, Vec<f64>)>,
 }
 
+/// Moduli at most this fraction of a panel's largest are zeros to
+/// round-off and not drawn on its log axes ([`moduli_panel`]).
+pub const ROUND_OFF: f64 = 1e-12;
+
 /// A log–log panel of storage and loss moduli against frequency.
 ///
 /// Curve `i` uses palette colour `i`: storage as filled circles, loss as
@@ -33,7 +37,11 @@ pub struct ModuliCurve {
 /// (a filled circle), then black key entries `G′` (filled), `G″` (open)
 /// and `fit` (dashed, if any curve has a fit). Moduli
 /// that are zero or negative (e.g. `G'' = 0` of a purely elastic solid)
-/// cannot appear on a log axis and are skipped. Axis labels are
+/// cannot appear on a log axis and are skipped, and so are values at most
+/// [`ROUND_OFF`] times the panel's largest modulus: zeros computed to
+/// round-off (the `B'' ~ 1e-30` of an exactly elastic bulk response), which
+/// would otherwise stretch the axis over thirty decades and squash the
+/// data into a line. Axis labels are
 /// `"ω [K A0/γ]"` and `"G′, G″ [K A0]"`; [`moduli_panel_for`] makes the same
 /// panel for another modulus symbol (bulk moduli `B′`, `B″`).
 pub fn moduli_panel(title: &str, curves: &[ModuliCurve]) -> Panel {
@@ -44,6 +52,17 @@ pub fn moduli_panel(title: &str, curves: &[ModuliCurve]) -> Panel {
 /// bulk moduli `B′`, `B″`): the ordinate label and legend key use it.
 pub fn moduli_panel_for(title: &str, curves: &[ModuliCurve], symbol: &str) -> Panel {
     let (storage_name, loss_name) = (format!("{symbol}′"), format!("{symbol}″"));
+    let largest = curves
+        .iter()
+        .flat_map(|c| c.storage.iter().chain(&c.loss))
+        .filter(|v| v.is_finite())
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    let floor = ROUND_OFF * largest;
+    let drawn = |v: &[f64]| -> Vec<f64> {
+        v.iter()
+            .map(|&x| if x.abs() <= floor { 0.0 } else { x })
+            .collect()
+    };
     let mut panel = Panel::new(
         title,
         "ω [K A0/γ]",
@@ -61,22 +80,22 @@ pub fn moduli_panel_for(title: &str, curves: &[ModuliCurve], symbol: &str) -> Pa
             let dashed = SeriesStyle::dashed(i).with_colour(colour);
             panel
                 .series
-                .push(Series::new("", w.clone(), gs.clone(), dashed));
+                .push(Series::new("", w.clone(), drawn(gs), dashed));
             panel
                 .series
-                .push(Series::new("", w.clone(), gl.clone(), dashed));
+                .push(Series::new("", w.clone(), drawn(gl), dashed));
         }
         panel.series.push(Series {
             label: c.label.clone(),
             x: c.omega.clone(),
-            y: c.storage.clone(),
+            y: drawn(&c.storage),
             y_err: c.storage_err.clone(),
             style: style(colour, Marker::Circle),
         });
         panel.series.push(Series {
             label: String::new(),
             x: c.omega.clone(),
-            y: c.loss.clone(),
+            y: drawn(&c.loss),
             y_err: c.loss_err.clone(),
             style: style(colour, Marker::OpenCircle),
         });

@@ -583,6 +583,20 @@ impl<C, DB: DrawingBackend> Drawable<DB> for Glyph<C> {
             Marker::Square => {
                 let s = (f64::from(r) * 0.9).round() as i32;
                 backend.draw_rect((cx - s, cy - s), (cx + s, cy + s), &colour.filled(), true)?;
+                // a light square (the white swatch of four-neighbour cells)
+                // would vanish on white: outline it
+                let c = self.style.colour;
+                let luminance =
+                    (0.2126 * f64::from(c.r) + 0.7152 * f64::from(c.g) + 0.0722 * f64::from(c.b))
+                        / 255.0;
+                if luminance > 0.8 {
+                    backend.draw_rect(
+                        (cx - s, cy - s),
+                        (cx + s, cy + s),
+                        &BLACK.stroke_width(1),
+                        false,
+                    )?;
+                }
             }
             Marker::Triangle => {
                 let rf = f64::from(r) * 1.2;

@@ -11,17 +11,24 @@ pub struct Colour {
     pub b: u8,
 }
 
-/// The default palette: the Okabe–Ito colour-blind-safe colours, ordered so
-/// that the first few are the most distinct on white (yellow comes last).
-pub const PALETTE: [Colour; 8] = [
+/// The default palette: the Okabe–Ito colour-blind-safe colours without
+/// black (black is the legend keys' colour), ordered so that the first few
+/// are the most distinct on white, then four of Tol's muted colours and a
+/// dark grey: twelve distinct colours, enough for ten seeds plus closed
+/// forms without repeating.
+pub const PALETTE: [Colour; 12] = [
     Colour::rgb(0x00, 0x72, 0xB2), // blue
     Colour::rgb(0xD5, 0x5E, 0x00), // vermillion
     Colour::rgb(0x00, 0x9E, 0x73), // bluish green
     Colour::rgb(0xE6, 0x9F, 0x00), // orange
     Colour::rgb(0xCC, 0x79, 0xA7), // reddish purple
     Colour::rgb(0x56, 0xB4, 0xE9), // sky blue
-    Colour::rgb(0x00, 0x00, 0x00), // black
+    Colour::rgb(0x88, 0x22, 0x55), // wine
     Colour::rgb(0xC8, 0xB4, 0x00), // darkened yellow (pure F0E442 is unreadable on white)
+    Colour::rgb(0x33, 0x22, 0x88), // indigo
+    Colour::rgb(0x44, 0xAA, 0x99), // teal
+    Colour::rgb(0x99, 0x99, 0x33), // olive
+    Colour::rgb(0x66, 0x66, 0x66), // dark grey
 ];
 
 impl Colour {
@@ -123,5 +130,19 @@ impl SeriesStyle {
     pub fn with_colour(mut self, colour: Colour) -> Self {
         self.colour = colour;
         self
+    }
+}
+
+#[cfg(test)]
+mod palette_tests {
+    use super::*;
+
+    #[test]
+    fn palette_has_twelve_distinct_colours_and_no_black() {
+        for (i, c) in PALETTE.iter().enumerate() {
+            assert_ne!(*c, Colour::BLACK);
+            assert!(!PALETTE[..i].contains(c), "colour {i} repeats");
+        }
+        assert!(PALETTE.len() >= 12);
     }
 }

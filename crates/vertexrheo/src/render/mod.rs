@@ -151,6 +151,50 @@ pub(crate) fn drawn_polygons(t: &Tissue) -> Vec<(usize, Vec<Vec2>)> {
     out
 }
 
+/// The periodic tiling seen through the box: every piece of a cell (or of
+/// one of its eight periodic copies) inside the box parallelogram, clipped
+/// to it, with the cell's number of sides. For figures drawn without a
+/// clip path (the plot layer), so that no cell hangs outside the box.
+pub fn clipped_polygons(t: &Tissue) -> Vec<(usize, Vec<Vec2>)> {
+    let frame = box_corners(t);
+    drawn_polygons(t)
+        .into_iter()
+        .filter_map(|(n, q)| {
+            let c = clip_to_convex(&q, &frame);
+            (c.len() >= 3).then_some((n, c))
+        })
+        .collect()
+}
+
+/// Sutherland–Hodgman clipping of polygon `q` to the convex,
+/// counter-clockwise polygon `clip`.
+pub fn clip_to_convex(q: &[Vec2], clip: &[Vec2]) -> Vec<Vec2> {
+    let mut out: Vec<Vec2> = q.to_vec();
+    let m = clip.len();
+    for k in 0..m {
+        if out.is_empty() {
+            break;
+        }
+        let (a, b) = (clip[k], clip[(k + 1) % m]);
+        // > 0: left of a -> b, inside a counter-clockwise polygon
+        let side = |p: Vec2| (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]);
+        let input = std::mem::take(&mut out);
+        let n = input.len();
+        for i in 0..n {
+            let (p, q) = (input[i], input[(i + 1) % n]);
+            let (sp, sq) = (side(p), side(q));
+            if sp >= 0.0 {
+                out.push(p);
+            }
+            if (sp >= 0.0) != (sq >= 0.0) {
+                let t = sp / (sp - sq);
+                out.push([p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])]);
+            }
+        }
+    }
+    out
+}
+
 /// Write a snapshot, choosing the format from the extension of `path`:
 /// `.svg`, `.png` or `.vtp`.
 pub fn write_snapshot(t: &Tissue, path: &Path, opts: &RenderOptions) -> Result<(), RenderError> {

@@ -4,7 +4,7 @@
 use super::{families, grid, load_tissue, pick_tissue, picked_tissues, Built, FigureInput};
 use crate::geometry::StrainMode;
 use crate::plot::{Colour, Figure, Marker, Panel, Polygon, Series, SeriesStyle};
-use crate::render::{box_corners, cell_polygons, colours::neighbour_colour};
+use crate::render::{box_corners, clipped_polygons, colours::neighbour_colour};
 use crate::solvers::{relax, RelaxParams};
 use crate::study::schema::{PlotSpec, TilingKind};
 use crate::tissue::Tissue;
@@ -39,12 +39,14 @@ fn box_outline(t: &Tissue) -> Polygon {
     Polygon::outline(pts(&box_corners(t)), Colour::BLACK, 2.5)
 }
 
-/// Cells coloured by number of neighbours, box outline, colour legend.
+/// Cells coloured by number of neighbours, clipped to the box (the
+/// periodic tiling seen through it: a boundary cell appears in pieces on
+/// opposite sides), box outline, colour legend.
 pub(crate) fn tissue_panel(t: &Tissue, title: String) -> Panel {
     let sides = t.topology.sides();
     let mut panel = frame(title);
-    for (q, &n) in cell_polygons(t).iter().zip(&sides) {
-        panel = panel.with_polygon(Polygon::filled(pts(q), colour(neighbour_colour(n))));
+    for (n, q) in clipped_polygons(t) {
+        panel = panel.with_polygon(Polygon::filled(pts(&q), colour(neighbour_colour(n))));
     }
     panel = panel.with_polygon(box_outline(t));
     let mut present: Vec<usize> = sides.clone();
