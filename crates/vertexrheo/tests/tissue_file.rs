@@ -35,7 +35,7 @@ fn bad_tissue_files_name_the_problem() {
     let good = tissue_to_json(&hex(3, 3.6, 0.0, 0), &Provenance::default());
     let cases = [
         (
-            good.replace("\"version\": 1", "\"version\": 7"),
+            good.replace("\"version\": 2", "\"version\": 7"),
             "unsupported version 7",
         ),
         (
@@ -227,4 +227,61 @@ fn unknown_provenance_entries_round_trip() {
     let mut w = v.clone();
     w["parameters"]["uniform"]["colour"] = serde_json::json!(1);
     assert!(load_err(&w).contains("unknown field `colour`"));
+}
+
+/// Version-1 files (before the line tension) are read with `Lambda = 0`,
+/// in both parameter forms, and written back as version 2.
+#[test]
+fn version_1_files_read_with_zero_line_tension() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/tissue_v1");
+    for name in ["hex_nx3_uniform.json", "hex_nx3_per_cell.json"] {
+        let text = std::fs::read_to_string(dir.join(name)).unwrap();
+        assert!(text.contains("\"version\": 1") && !text.contains("line_tension"));
+        let (t, prov) = vertexrheo::io::read_tissue(&dir.join(name)).unwrap();
+        assert_eq!(t.n_cells(), 12, "{name}");
+        assert!(t.params.line_tension.iter().all(|&l| l == 0.0), "{name}");
+        let out = tissue_to_json(&t, &prov);
+        assert!(out.contains("\"version\": 2") && out.contains("line_tension"));
+        let (back, _) = tissue_from_json(&out, "memory").unwrap();
+        assert_eq!(back, t, "{name}");
+    }
+    let (t, _) = vertexrheo::io::read_tissue(&dir.join("hex_nx3_per_cell.json")).unwrap();
+    assert_eq!(t.params.k[2], 1.5);
+    assert_eq!(t.params.p0[4], 3.75);
+    // the energy of a version-1 file is that of the two elastic terms
+    let (u, _) = vertexrheo::io::read_tissue(&dir.join("hex_nx3_uniform.json")).unwrap();
+    let e = vertexrheo::model::energy(&u);
+    let expected = 12.0 * 0.5 * u.params.gamma[0] * (vertexrheo::theory::p_c() - 3.6).powi(2);
+    assert!((e - expected).abs() < 1e-12, "{e} vs {expected}");
+}
+
+/// A version-1 file cannot carry a line tension; version 2 round-trips it.
+#[test]
+fn line_tension_needs_version_2_and_round_trips() {
+    let mut t = hex(3, 3.6, 1e-3, 3);
+    t.params.line_tension.iter_mut().for_each(|l| *l = -0.25);
+    let text = tissue_to_json(&t, &Provenance::default());
+    assert!(text.contains("\"line_tension\": -0.25"));
+    let (back, _) = tissue_from_json(&text, "memory").unwrap();
+    assert_eq!(back, t);
+    let v1 = text.replace("\"version\": 2", "\"version\": 1");
+    let err = tissue_from_json(&v1, "case.json").unwrap_err().to_string();
+    assert!(
+        err.contains("line_tension is not part of version 1"),
+        "{err}"
+    );
+    t.params.line_tension[5] = 0.5;
+    let text = tissue_to_json(&t, &Provenance::default());
+    assert!(text.contains("per_cell"));
+    let (back, _) = tissue_from_json(&text, "memory").unwrap();
+    assert_eq!(back, t);
+    let mut bad: serde_json::Value = serde_json::from_str(&text).unwrap();
+    bad["parameters"]["per_cell"]["line_tension"][5] = serde_json::json!(1e300);
+    let err = tissue_from_json(&bad.to_string(), "case.json")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("Lambda = 1e300 (cell 5) is not physical"),
+        "{err}"
+    );
 }

@@ -33,7 +33,12 @@
 //! | force | `/ (kappa* A0*^{3/2})` |
 //!
 //! Writing uses our units as RheoVM's (`l = 1`, `kappa* = 1`), with
-//! `lambda = Gamma P0`.
+//! `lambda = Gamma P0 - Lambda_C/2`: our line tension (`Lambda_C/2` per cell
+//! and junction side, [`crate::model::terms::LineTension`]) lowers the
+//! junction tension `gamma P - lambda` by that much, so it is folded into
+//! `lambda` (read back, it becomes `P0 = lambda/gamma` and no line tension:
+//! the same forces). RheoVM has no separate line tension; reading sets it
+//! to 0.
 
 use super::tissue_file::Provenance;
 use super::{IoError, TissueFileError};
@@ -152,6 +157,7 @@ pub fn tissue_from_rheovm(
         a0: Vec::new(),
         gamma: Vec::new(),
         p0: Vec::new(),
+        line_tension: Vec::new(),
     };
     for (c, f) in faces.iter().enumerate() {
         let ids = f["vertices"]
@@ -229,6 +235,7 @@ pub fn tissue_from_rheovm(
         params.a0.push(a0 / a0_ref);
         params.gamma.push(gamma / (kappa_ref * a0_ref));
         params.p0.push(p0 / l);
+        params.line_tension.push(0.0);
     }
     let positions: Vec<[f64; 2]> = positions.iter().map(|r| [r[0] / l, r[1] / l]).collect();
     let matrix = [
@@ -286,7 +293,7 @@ pub fn tissue_to_rheovm(t: &Tissue) -> String {
                 "kappa": p.k[c],
                 "A0": p.a0[c],
                 "gamma": p.gamma[c],
-                "lambda": p.gamma[c] * p.p0[c],
+                "lambda": p.gamma[c] * p.p0[c] - 0.5 * p.line_tension[c],
                 "P0": p.p0[c],
             })
         })

@@ -3,17 +3,23 @@
 //! ```json
 //! {
 //!   "format": "vertexrheo-tissue",
-//!   "version": 1,
+//!   "version": 2,
 //!   "box": [[Bxx, Bxy], [Byx, Byy]],          // row-major; columns are the box vectors
 //!   "vertices": [[x, y], ...],                 // units sqrt(A0)
 //!   "cells": [[[v, nx, ny], ...], ...],        // counter-clockwise corners: vertex, image shift
-//!   "parameters": {"uniform": {"k": 1, "a0": 1, "gamma": 0.2887, "p0": 3.6}},
+//!   "parameters": {"uniform": {"k": 1, "a0": 1, "gamma": 0.2887, "p0": 3.6, "line_tension": 0}},
 //!   "provenance": {"generator": "hex", "command": "...", "seed": 0, "version": "0.1.0", "options": {...}}
 //! }
 //! ```
 //! `parameters` is either `{"uniform": ModelParams}` (`p0` is the shape
-//! index) or `{"per_cell": {"k": [..], "a0": [..], "gamma": [..], "p0": [..]}}`
-//! (there `p0` holds preferred *perimeters* `P_C0`). Unknown fields of the
+//! index) or `{"per_cell": {"k": [..], "a0": [..], "gamma": [..], "p0": [..],
+//! "line_tension": [..]}}` (there `p0` holds preferred *perimeters* `P_C0`).
+//!
+//! Versions: 2 added the junction line tension `line_tension` (`Lambda`,
+//! [`crate::model::terms::LineTension`]); version 1 files are read as
+//! `Lambda = 0` (they have no such field; one that has it is refused), and
+//! files are always written as version 2. An absent `line_tension` means 0
+//! in version 2 too. Unknown fields of the
 //! geometry and parameters are rejected; unknown `provenance` entries (from
 //! newer versions) are kept and written back, since the format `version`
 //! alone decides what is incompatible. Floats are written in shortest
@@ -39,8 +45,10 @@ use std::path::Path;
 pub const FORMAT: &str = "vertexrheo-tissue";
 /// Largest box entry accepted, in `sqrt(A0)` (a box of 1e12 cells).
 pub const MAX_BOX_ENTRY: f64 = 1e6;
-/// Current version.
-pub const VERSION: u32 = 1;
+/// Current version (written; [`READ_VERSIONS`] are read).
+pub const VERSION: u32 = 2;
+/// Versions this build reads: 1 (no line tension) and 2.
+pub const READ_VERSIONS: [u32; 2] = [1, 2];
 
 /// Where a tissue came from.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -88,9 +96,17 @@ pub enum TissueFileError {
     /// The `format` tag is wrong.
     #[error("format is '{0}', expected '{FORMAT}'")]
     Format(String),
-    /// The format version is not the one this build reads.
-    #[error("unsupported version {0} (this build reads {VERSION})")]
+    /// The format version is not one this build reads.
+    #[error("unsupported version {0} (this build reads versions 1 and {VERSION})")]
     Version(u32),
+    /// A field the file's version does not have.
+    #[error("{field} is not part of version {version} files (it needs version {VERSION})")]
+    NotInVersion {
+        /// The field.
+        field: &'static str,
+        /// The file's version.
+        version: u32,
+    },
     /// The box matrix is unusable.
     #[error("box matrix is degenerate, flipped or not finite")]
     BadBox,
@@ -124,7 +140,7 @@ pub enum StoredParams {
 pub struct TissueFile {
     /// Must be `vertexrheo-tissue`.
     pub format: String,
-    /// Format version (1).
+    /// Format version (1 or 2).
     pub version: u32,
     /// Box matrix.
     #[serde(rename = "box")]
@@ -171,7 +187,7 @@ impl TissueFile {
         if self.format != FORMAT {
             return Err(TissueFileError::Format(self.format.clone()));
         }
-        if self.version != VERSION {
+        if !READ_VERSIONS.contains(&self.version) {
             return Err(TissueFileError::Version(self.version));
         }
         if let Some(&x) = self
@@ -189,12 +205,26 @@ impl TissueFile {
             .map(|c| c.iter().map(|&(v, x, y)| Corner::new(v, [x, y])).collect())
             .collect();
         let topology = Topology::from_cells(self.vertices.len(), &cells)?;
+        let has_line_tension = match &self.parameters {
+            StoredParams::Uniform(m) => m.line_tension != 0.0,
+            StoredParams::PerCell(p) => !p.line_tension.is_empty(),
+        };
+        if self.version == 1 && has_line_tension {
+            return Err(TissueFileError::NotInVersion {
+                field: "line_tension",
+                version: 1,
+            });
+        }
         let params = match &self.parameters {
             StoredParams::Uniform(m) => {
                 m.validate()?;
                 CellParams::uniform(cells.len(), m)
             }
-            StoredParams::PerCell(p) => p.clone(),
+            StoredParams::PerCell(p) => {
+                let mut p = p.clone();
+                p.fill_defaults(cells.len());
+                p
+            }
         };
         Ok(Tissue::new(pbox, self.vertices.clone(), topology, params)?)
     }

@@ -1,7 +1,8 @@
 //! Geometry of one cell: gathering its corners and the derivatives of its
 //! area and perimeter with respect to them.
 
-use super::MAX_SIDES;
+use super::terms::{EnergyTerm, Measures};
+use super::{CellParams, MAX_SIDES};
 use crate::geometry::{cross, sub, Vec2};
 use crate::tissue::Tissue;
 
@@ -84,17 +85,17 @@ impl CellCorners {
         }
     }
 
-    /// Local Hessian of the cell energy
-    /// `K/2 (A - A0)^2 + Gamma/2 (P - P0)^2` with respect to the corner
-    /// positions, dense row-major `2m x 2m` into `h`; returns the gradient
-    /// of the energy into `g`.
-    #[allow(clippy::too_many_arguments)]
-    pub fn energy_hessian(
+    /// Local Hessian of the cell energy of the terms `terms` (cell `c`,
+    /// parameters `p`) with respect to the corner positions, dense
+    /// row-major `2m x 2m` into `h`; returns the gradient of the energy into
+    /// `g`. Chain rule through the measures:
+    /// `h = e_AA gA gA^T + e_AP (gA gP^T + gP gA^T) + e_PP gP gP^T
+    /// + e_A d2A + e_P d2P`.
+    pub fn energy_hessian<T: EnergyTerm>(
         &self,
-        k: f64,
-        a0: f64,
-        gamma: f64,
-        p0: f64,
+        terms: &T,
+        p: &CellParams,
+        c: usize,
         g: &mut [f64],
         h: &mut [f64],
     ) {
@@ -103,12 +104,19 @@ impl CellCorners {
         let mut g_a = [0.0; 2 * MAX_SIDES];
         let mut g_p = [0.0; 2 * MAX_SIDES];
         self.gradients(&mut g_a, &mut g_p);
-        let ta = k * (self.area() - a0);
-        let tp = gamma * (self.perimeter() - p0);
+        let measures = Measures {
+            area: self.area(),
+            perimeter: self.perimeter(),
+        };
+        let d = terms.derivatives(p, c, measures);
+        let k = terms.curvature(p, c, measures);
+        let (ta, tp) = (d.d_area, d.d_perimeter);
         for i in 0..n {
             g[i] = ta * g_a[i] + tp * g_p[i];
             for j in 0..n {
-                h[i * n + j] = k * g_a[i] * g_a[j] + gamma * g_p[i] * g_p[j];
+                h[i * n + j] = k.aa * g_a[i] * g_a[j]
+                    + k.ap * (g_a[i] * g_p[j] + g_p[i] * g_a[j])
+                    + k.pp * g_p[i] * g_p[j];
             }
         }
         // area: d2A/dx_j dy_{j+1} = 1/2, d2A/dx_j dy_{j-1} = -1/2

@@ -9,7 +9,8 @@
 //! Degrees of freedom are ordered `[x_0, y_0, x_1, y_1, ...]`.
 
 use super::cell::CellCorners;
-use super::energy::{energy_forces_stress, Workspace};
+use super::energy::{energy_forces_stress_of, Workspace};
+use super::terms::{EnergyTerm, MODEL};
 use super::MAX_SIDES;
 use crate::geometry::{mat_vec, Mat2, StrainMode};
 use crate::tissue::Tissue;
@@ -122,18 +123,28 @@ pub struct SecondDerivatives {
 
 /// Assemble the Hessian alone.
 pub fn hessian(t: &Tissue) -> Hessian {
-    assemble(t, None).0
+    assemble(&MODEL, t, None).0
 }
 
 /// Assemble Hessian, `Xi`, `d sigma/dr` and the affine modulus for `mode`.
 pub fn second_derivatives(t: &Tissue, mode: StrainMode) -> SecondDerivatives {
-    let (hessian, xi, d2e, g2) = assemble(t, Some(mode));
+    second_derivatives_of(&MODEL, t, mode)
+}
+
+/// [`second_derivatives`] of the terms `terms` alone (e.g. one term of the
+/// model, see [`super::terms`]).
+pub fn second_derivatives_of<T: EnergyTerm>(
+    terms: &T,
+    t: &Tissue,
+    mode: StrainMode,
+) -> SecondDerivatives {
+    let (hessian, xi, d2e, g2) = assemble(terms, t, Some(mode));
     let g = mode.generator();
     let c = mode.virial_factor();
     let v = t.pbox.area();
     let mut ws = Workspace::new();
     let mut f = vec![[0.0; 2]; t.n_vertices()];
-    let (_, s) = energy_forces_stress(t, &mut ws, &mut f);
+    let (_, s) = energy_forces_stress_of(terms, t, &mut ws, &mut f);
     let stress = mode.conjugate_stress(&s);
     let mut dsigma_dr = vec![0.0; 2 * t.n_vertices()];
     for (vtx, fv) in f.iter().enumerate() {
@@ -163,7 +174,11 @@ pub fn affine_modulus(t: &Tissue, mode: StrainMode) -> f64 {
     second_derivatives(t, mode).affine_modulus
 }
 
-fn assemble(t: &Tissue, mode: Option<StrainMode>) -> (Hessian, Vec<f64>, f64, f64) {
+fn assemble<T: EnergyTerm>(
+    terms: &T,
+    t: &Tissue,
+    mode: Option<StrainMode>,
+) -> (Hessian, Vec<f64>, f64, f64) {
     let n = 2 * t.n_vertices();
     let mut trip = Vec::new();
     let mut xi = vec![0.0; n];
@@ -178,7 +193,7 @@ fn assemble(t: &Tissue, mode: Option<StrainMode>) -> (Hessian, Vec<f64>, f64, f6
         let m = cc.m;
         let nl = 2 * m;
         let p = &t.params;
-        cc.energy_hessian(p.k[c], p.a0[c], p.gamma[c], p.p0[c], &mut grad, &mut h);
+        cc.energy_hessian(terms, p, c, &mut grad, &mut h);
         for i in 0..nl {
             let vi = 2 * cc.vertex[i / 2] as usize + i % 2;
             for j in 0..nl {

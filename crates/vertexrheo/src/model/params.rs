@@ -7,7 +7,8 @@ use serde::{Deserialize, Serialize};
 pub const DEFAULT_GAMMA: f64 = 0.288_675_134_594_812_9;
 
 /// Uniform parameters of the energy
-/// `E = sum_C K/2 (A_C - A0)^2 + Gamma/2 (P_C - P0)^2`, `P0 = p0 sqrt(A0)`.
+/// `E = sum_C [K/2 (A_C - A0)^2 + Gamma/2 (P_C - P0)^2] + sum_j Lambda l_j`,
+/// `P0 = p0 sqrt(A0)`, `l_j` the junction lengths (see [`super::terms`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ModelParams {
@@ -19,6 +20,9 @@ pub struct ModelParams {
     pub gamma: f64,
     /// Target shape index `p0 = P0 / sqrt(A0)` (dimensionless, default 3.6).
     pub p0: f64,
+    /// Junction line tension `Lambda` in `K A0^{3/2}` (default 0; may be
+    /// negative). Absent in version-1 tissue files, which means 0.
+    pub line_tension: f64,
 }
 
 impl Default for ModelParams {
@@ -28,6 +32,7 @@ impl Default for ModelParams {
             a0: 1.0,
             gamma: DEFAULT_GAMMA,
             p0: 3.6,
+            line_tension: 0.0,
         }
     }
 }
@@ -43,6 +48,7 @@ impl Default for ModelParams {
 /// | `A0` | finite, `1e-6 <= A0 <= 1e6` | the file's length squared |
 /// | `Gamma` | finite, `0 <= Gamma <= 1e6` (`0`: no perimeter term) | `K A0` |
 /// | `p0` | finite, `0 < p0 <= 100` | dimensionless, `P0 / sqrt(A0)` |
+/// | `Lambda` | finite, `-1e6 <= Lambda <= 1e6` (`0`: no line tension) | `K A0^{3/2}` |
 ///
 /// In the per-cell form `p0` holds preferred perimeters `P_C0`, checked as
 /// `0 < P_C0 <= 100 sqrt(A_C0)`.
@@ -53,6 +59,8 @@ pub mod ranges {
     pub const MAX_MODULUS: f64 = 1e6;
     /// Largest admitted shape index `p0`.
     pub const MAX_P0: f64 = 100.0;
+    /// Largest admitted `|Lambda|` (line tension).
+    pub const MAX_LINE_TENSION: f64 = 1e6;
 }
 
 /// A non-physical parameter value, or per-cell values that do not match
@@ -120,6 +128,10 @@ fn check(name: &'static str, value: f64, cell: Option<usize>) -> Result<(), Para
             (0.0..=MAX_MODULUS).contains(&value),
             "must be finite and in [0, 1e6]",
         ),
+        "Lambda" => (
+            (-MAX_LINE_TENSION..=MAX_LINE_TENSION).contains(&value),
+            "must be finite and in [-1e6, 1e6]",
+        ),
         _ => (
             value > 0.0 && value <= MAX_P0,
             "must be finite and in (0, 100]",
@@ -148,7 +160,16 @@ impl ModelParams {
         check("K", self.k, None)?;
         check("A0", self.a0, None)?;
         check("Gamma", self.gamma, None)?;
-        check("p0", self.p0, None)
+        check("p0", self.p0, None)?;
+        check("Lambda", self.line_tension, None)
+    }
+
+    /// With a different line tension `Lambda`.
+    pub fn with_line_tension(self, line_tension: f64) -> Self {
+        ModelParams {
+            line_tension,
+            ..self
+        }
     }
 
     /// Preferred perimeter `P0 = p0 sqrt(A0)`.
@@ -169,6 +190,12 @@ pub struct CellParams {
     pub gamma: Vec<f64>,
     /// Preferred perimeters `P_C0` (not shape indices).
     pub p0: Vec<f64>,
+    /// Line tensions `Lambda_C` (`K A0^{3/2}`): a junction between cells `C`
+    /// and `C'` has the tension `(Lambda_C + Lambda_C')/2`. Empty when read
+    /// from a file without it (version 1), which
+    /// [`CellParams::fill_defaults`] turns into zeros.
+    #[serde(default)]
+    pub line_tension: Vec<f64>,
 }
 
 impl CellParams {
@@ -179,6 +206,15 @@ impl CellParams {
             a0: vec![m.a0; n],
             gamma: vec![m.gamma; n],
             p0: vec![m.preferred_perimeter(); n],
+            line_tension: vec![m.line_tension; n],
+        }
+    }
+
+    /// Give parameters absent from older files their defaults for `n`
+    /// cells (no line tension).
+    pub fn fill_defaults(&mut self, n: usize) {
+        if self.line_tension.is_empty() {
+            self.line_tension = vec![0.0; n];
         }
     }
 
@@ -195,17 +231,19 @@ impl CellParams {
     /// The uniform parameters, if all cells share them.
     pub fn as_uniform(&self) -> Option<ModelParams> {
         let first = |v: &[f64]| v.first().copied().filter(|x| v.iter().all(|y| y == x));
-        let (k, a0, gamma, p0) = (
+        let (k, a0, gamma, p0, line_tension) = (
             first(&self.k)?,
             first(&self.a0)?,
             first(&self.gamma)?,
             first(&self.p0)?,
+            first(&self.line_tension)?,
         );
         Some(ModelParams {
             k,
             a0,
             gamma,
             p0: p0 / a0.sqrt(),
+            line_tension,
         })
     }
 
@@ -224,6 +262,7 @@ impl CellParams {
             ("A0", &self.a0),
             ("Gamma", &self.gamma),
             ("P0", &self.p0),
+            ("Lambda", &self.line_tension),
         ] {
             if v.len() != n_cells {
                 return Err(ParamError::Length {
@@ -237,6 +276,7 @@ impl CellParams {
             check("K", self.k[c], Some(c))?;
             check("A0", self.a0[c], Some(c))?;
             check("Gamma", self.gamma[c], Some(c))?;
+            check("Lambda", self.line_tension[c], Some(c))?;
             let p = self.p0[c];
             if !(p > 0.0 && p <= ranges::MAX_P0 * self.a0[c].sqrt()) {
                 return Err(ParamError::Value {

@@ -15,6 +15,11 @@
 //! `sigma_C = K (A_C - A0) I + 1/(2 A_C) sum_{e in C} [Gamma_C (P_C - P0C)
 //! + Gamma_C' (P_C' - P0C')] l_e (x) l_e / |l_e|`,
 //!
+//! in general (any terms, [`super::terms`]) with `-de/dA` of the cell for
+//! the pressure and the sum of `de/dP` of the two cells for the junction
+//! tension (with line tension, `Lambda_j = (Lambda_C + Lambda_C')/2` is part
+//! of that sum),
+//!
 //! whose area-weighted average equals the virial stress exactly (test
 //! `average_of_cell_stresses_is_virial` and the finite-difference tests in
 //! `tests/model_derivatives.rs`). See `docs/paper-notes.md`.
@@ -22,7 +27,8 @@
 //! Sign convention: tension positive; the pressure is `-(sxx + syy)/2`.
 
 use super::cell::CellCorners;
-use super::energy::{energy_forces_stress, Workspace};
+use super::energy::{energy_forces_stress_of, Workspace};
+use super::terms::{Derivatives, EnergyTerm, Measures, MODEL};
 use crate::geometry::Mat2;
 use crate::tissue::Tissue;
 
@@ -56,33 +62,52 @@ impl CellMeasures {
             .collect()
     }
 
-    /// Cell pressures `Pi_C = -K_C (A_C - A_C0)`.
+    /// Cell pressures `Pi_C = -de/dA` (`-K_C (A_C - A_C0)`).
     pub fn pressure(&self, t: &Tissue) -> Vec<f64> {
-        self.area
-            .iter()
-            .enumerate()
-            .map(|(c, a)| -t.params.k[c] * (a - t.params.a0[c]))
+        (0..self.area.len())
+            .map(|c| -self.derivatives(&MODEL, t, c).d_area)
             .collect()
+    }
+
+    /// The derivatives of the terms `terms` for cell `c`.
+    pub fn derivatives<T: EnergyTerm>(&self, terms: &T, t: &Tissue, c: usize) -> Derivatives {
+        let m = Measures {
+            area: self.area[c],
+            perimeter: self.perimeter[c],
+        };
+        terms.derivatives(&t.params, c, m)
     }
 }
 
 /// Area-weighted average stress, equal to the virial `(1/V) dE/d(strain)`
 /// (units `K A0`, tension positive).
 pub fn average_stress(t: &Tissue) -> Mat2 {
-    let mut ws = Workspace::new();
-    let mut f = vec![[0.0; 2]; t.n_vertices()];
-    energy_forces_stress(t, &mut ws, &mut f).1
+    average_stress_of(&MODEL, t)
 }
 
 /// Per-cell stress tensors, in the reading documented in the module docs.
 pub fn cell_stresses(t: &Tissue) -> Vec<Mat2> {
+    cell_stresses_of(&MODEL, t)
+}
+
+/// [`average_stress`] of the terms `terms` alone.
+pub fn average_stress_of<T: EnergyTerm>(terms: &T, t: &Tissue) -> Mat2 {
+    let mut ws = Workspace::new();
+    let mut f = vec![[0.0; 2]; t.n_vertices()];
+    energy_forces_stress_of(terms, t, &mut ws, &mut f).1
+}
+
+/// [`cell_stresses`] of the terms `terms` alone.
+pub fn cell_stresses_of<T: EnergyTerm>(terms: &T, t: &Tissue) -> Vec<Mat2> {
     let m = CellMeasures::of(t);
-    let tension: Vec<f64> = (0..t.n_cells())
-        .map(|c| t.params.gamma[c] * (m.perimeter[c] - t.params.p0[c]))
+    let d: Vec<Derivatives> = (0..t.n_cells())
+        .map(|c| m.derivatives(terms, t, c))
         .collect();
-    let mut s: Vec<Mat2> = (0..t.n_cells())
-        .map(|c| {
-            let pa = t.params.k[c] * (m.area[c] - t.params.a0[c]);
+    let tension: Vec<f64> = d.iter().map(|d| d.d_perimeter).collect();
+    let mut s: Vec<Mat2> = d
+        .iter()
+        .map(|d| {
+            let pa = d.d_area;
             [[pa, 0.0], [0.0, pa]]
         })
         .collect();

@@ -25,6 +25,9 @@
 //! over whole cycles).
 
 use crate::geometry::{det, inverse, mat_vec, Mat2, StrainMode, Vec2};
+use crate::model::kernel::cell_pass;
+use crate::model::terms::{Model, MODEL};
+use crate::model::CellParams;
 use crate::tissue::Tissue;
 
 /// Oscillatory-strain integrator state (see the module docs).
@@ -34,10 +37,7 @@ pub struct OscillatoryEngine {
     offsets: Vec<usize>,
     vertex: Vec<u32>,
     q_ref: Vec<Vec2>,
-    k: Vec<f64>,
-    a0: Vec<f64>,
-    gamma: Vec<f64>,
-    p0: Vec<f64>,
+    params: CellParams,
     volume0: f64,
     w: Vec<Vec2>,
     strain: f64,
@@ -64,16 +64,12 @@ impl OscillatoryEngine {
             max_m = max_m.max(cs.len());
             offsets.push(vertex.len());
         }
-        let p = &t.params;
         OscillatoryEngine {
             mode,
             offsets,
             vertex,
             q_ref,
-            k: p.k.clone(),
-            a0: p.a0.clone(),
-            gamma: p.gamma.clone(),
-            p0: p.p0.clone(),
+            params: t.params.clone(),
             volume0: t.pbox.area(),
             w: vec![[0.0; 2]; t.n_vertices()],
             strain: 0.0,
@@ -168,67 +164,39 @@ impl OscillatoryEngine {
         &self.forces
     }
 
-    /// Energy, forces (into `self.forces`) and stress tensor at deformation
-    /// gradient `f` of the state `F (R + w)`.
+    /// Forces (into `self.forces`) and stress tensor at deformation
+    /// gradient `f` of the state `F (R + w)`, from the same per-cell kernel
+    /// as the tissue's force loop ([`crate::model::energy`]).
     fn kernel<const STRESS: bool>(&mut self, f: &Mat2) -> Mat2 {
         for fv in self.forces.iter_mut() {
             *fv = [0.0; 2];
         }
-        let (mut sxx, mut sxy, mut syy) = (0.0, 0.0, 0.0);
+        let mut virial = [0.0; 3];
         for c in 0..self.offsets.len() - 1 {
             let (lo, hi) = (self.offsets[c], self.offsets[c + 1]);
             let m = hi - lo;
             let vs = &self.vertex[lo..hi];
             let w0 = self.w[vs[0] as usize];
             let q = &mut self.q[..m];
-            let u = &mut self.u[..m];
             for k in 0..m {
                 let wk = self.w[vs[k] as usize];
                 let qr = self.q_ref[lo + k];
                 q[k] = mat_vec(f, [qr[0] + (wk[0] - w0[0]), qr[1] + (wk[1] - w0[1])]);
             }
-            let mut area2 = 0.0;
-            let mut perim = 0.0;
-            let (mut txx, mut txy, mut tyy) = (0.0, 0.0, 0.0);
-            for k in 0..m {
-                let a = q[k];
-                let b = q[if k + 1 == m { 0 } else { k + 1 }];
-                area2 += a[0] * b[1] - a[1] * b[0];
-                let e = [b[0] - a[0], b[1] - a[1]];
-                let l = (e[0] * e[0] + e[1] * e[1]).sqrt();
-                perim += l;
-                let inv = 1.0 / l;
-                u[k] = [e[0] * inv, e[1] * inv];
-                if STRESS {
-                    txx += e[0] * e[0] * inv;
-                    txy += e[0] * e[1] * inv;
-                    tyy += e[1] * e[1] * inv;
-                }
-            }
-            let area = 0.5 * area2;
-            let da = area - self.a0[c];
-            let dp = perim - self.p0[c];
-            let ta = 0.5 * self.k[c] * da;
-            let tp = self.gamma[c] * dp;
-            if STRESS {
-                let pa = self.k[c] * da * area;
-                sxx += pa + tp * txx;
-                syy += pa + tp * tyy;
-                sxy += tp * txy;
-            }
-            let mut prev = m - 1;
-            for k in 0..m {
-                let next = if k + 1 == m { 0 } else { k + 1 };
-                let (qp, qn) = (q[prev], q[next]);
-                let (up, uk) = (u[prev], u[k]);
-                let fv = &mut self.forces[vs[k] as usize];
-                fv[0] -= ta * (qn[1] - qp[1]) + tp * (up[0] - uk[0]);
-                fv[1] -= ta * (qp[0] - qn[0]) + tp * (up[1] - uk[1]);
-                prev = k;
-            }
+            cell_pass::<STRESS, Model>(
+                &MODEL,
+                &self.params,
+                c,
+                q,
+                &mut self.u[..m],
+                |k| vs[k] as usize,
+                &mut self.forces,
+                &mut virial,
+            );
         }
         if STRESS {
             let v = self.volume0 * det(f);
+            let [sxx, sxy, syy] = virial;
             [[sxx / v, sxy / v], [sxy / v, syy / v]]
         } else {
             [[0.0; 2]; 2]

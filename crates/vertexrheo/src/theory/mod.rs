@@ -134,7 +134,14 @@ impl HexParams {
             p0: check_positive("p0", p0)?,
         };
         // the model's admitted ranges, so closed forms stay finite
-        crate::model::ModelParams { k, a0, gamma, p0 }.validate()?;
+        crate::model::ModelParams {
+            k,
+            a0,
+            gamma,
+            p0,
+            line_tension: 0.0,
+        }
+        .validate()?;
         Ok(p)
     }
 

@@ -1,0 +1,165 @@
+//! The terms of the energy, each written once.
+//!
+//! Every term is a function of the measures of one cell, its area `A_C`
+//! and perimeter `P_C` ([`Measures`]), and of that cell's parameters. A
+//! term states its energy and its first and second derivatives with
+//! respect to the measures ([`EnergyTerm`]); everything else is chain rule
+//! through the geometry of the cell, written once for all terms:
+//!
+//! | quantity | from the term | geometry (shared) |
+//! |---|---|---|
+//! | forces `-dE/dr` | `dE/dA`, `dE/dP` | `dA/dq`, `dP/dq` ([`super::energy`], [`crate::rheology::OscillatoryEngine`]) |
+//! | Hessian blocks | the above and `d2E/dA2`, `d2E/dA dP`, `d2E/dP2` | `d2A/dq2`, `d2P/dq2` ([`super::cell::CellCorners::energy_hessian`]) |
+//! | `Xi`, affine moduli | the cell Hessian and gradient | `G q` ([`super::hessian`]) |
+//! | average stress | `dE/dA A I + dE/dP sum_e l_e (x) l_e / l_e` | ([`super::energy`]) |
+//! | per-cell stress | pressure `-dE/dA`, tension `dE/dP` | ([`super::stress`]) |
+//!
+//! so the force loop, the oscillatory engine, the Hessian and the stresses
+//! all evaluate the same [`EnergyTerm::derivatives`] and cannot disagree.
+//!
+//! The model is the tuple [`Model`] of all terms; a tuple of terms is a term
+//! whose derivatives are the sums, monomorphised and inlined (no dynamic
+//! dispatch in the force loop). The kernels are generic in the term, so a
+//! single term can be evaluated on its own (`*_of` functions, used by the
+//! finite-difference tests of every term).
+//!
+//! Adding a term (see `docs/developing.md`): a file here with a unit struct
+//! implementing [`EnergyTerm`], its entry in [`Model`], its parameter in
+//! [`super::CellParams`] / [`super::ModelParams`], and its CLI and study
+//! field.
+
+mod area;
+mod line_tension;
+mod perimeter;
+
+pub use area::AreaElasticity;
+pub use line_tension::LineTension;
+pub use perimeter::PerimeterElasticity;
+
+use super::CellParams;
+
+/// The measures of one cell every term is a function of.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Measures {
+    /// Area `A_C` (positive for counter-clockwise loops).
+    pub area: f64,
+    /// Perimeter `P_C`.
+    pub perimeter: f64,
+}
+
+/// A term's energy of one cell and its derivatives with respect to the
+/// cell's [`Measures`].
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Derivatives {
+    /// Energy `e_C` (units `K A0^2`).
+    pub energy: f64,
+    /// `de/dA`, minus the cell's pressure (units `K A0`).
+    pub d_area: f64,
+    /// `de/dP`, the tension the cell adds to each of its junctions (units
+    /// `K A0^{3/2}`).
+    pub d_perimeter: f64,
+}
+
+/// A term's second derivatives with respect to the cell's [`Measures`].
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Curvature {
+    /// `d2e/dA2`.
+    pub aa: f64,
+    /// `d2e/dA dP`.
+    pub ap: f64,
+    /// `d2e/dP2`.
+    pub pp: f64,
+}
+
+/// One term of the energy `E = sum_C e(A_C, P_C; parameters of C)`.
+///
+/// Implementations are small (unit structs reading their parameters from
+/// [`CellParams`]) and must be consistent: `derivatives` and `curvature`
+/// are the first and second derivatives of `derivatives().energy`, which the
+/// finite-difference tests (`tests/energy_terms.rs`) check for every term.
+pub trait EnergyTerm {
+    /// Short name (for messages and tests).
+    fn name(&self) -> &'static str;
+
+    /// Energy of cell `c` and its first derivatives.
+    fn derivatives(&self, p: &CellParams, c: usize, m: Measures) -> Derivatives;
+
+    /// Second derivatives for cell `c`.
+    fn curvature(&self, p: &CellParams, c: usize, m: Measures) -> Curvature;
+}
+
+/// Every term of the model, in the order they are summed.
+pub type Model = (AreaElasticity, PerimeterElasticity, LineTension);
+
+/// The model's terms (see [`Model`]).
+pub const MODEL: Model = (AreaElasticity, PerimeterElasticity, LineTension);
+
+impl<A: EnergyTerm, B: EnergyTerm> EnergyTerm for (A, B) {
+    fn name(&self) -> &'static str {
+        "sum"
+    }
+
+    #[inline(always)]
+    fn derivatives(&self, p: &CellParams, c: usize, m: Measures) -> Derivatives {
+        let (a, b) = (self.0.derivatives(p, c, m), self.1.derivatives(p, c, m));
+        Derivatives {
+            energy: a.energy + b.energy,
+            d_area: a.d_area + b.d_area,
+            d_perimeter: a.d_perimeter + b.d_perimeter,
+        }
+    }
+
+    #[inline(always)]
+    fn curvature(&self, p: &CellParams, c: usize, m: Measures) -> Curvature {
+        let (a, b) = (self.0.curvature(p, c, m), self.1.curvature(p, c, m));
+        Curvature {
+            aa: a.aa + b.aa,
+            ap: a.ap + b.ap,
+            pp: a.pp + b.pp,
+        }
+    }
+}
+
+impl<A: EnergyTerm, B: EnergyTerm, C: EnergyTerm> EnergyTerm for (A, B, C) {
+    fn name(&self) -> &'static str {
+        "sum"
+    }
+
+    #[inline(always)]
+    fn derivatives(&self, p: &CellParams, c: usize, m: Measures) -> Derivatives {
+        let ab = (&self.0, &self.1).derivatives(p, c, m);
+        let z = self.2.derivatives(p, c, m);
+        Derivatives {
+            energy: ab.energy + z.energy,
+            d_area: ab.d_area + z.d_area,
+            d_perimeter: ab.d_perimeter + z.d_perimeter,
+        }
+    }
+
+    #[inline(always)]
+    fn curvature(&self, p: &CellParams, c: usize, m: Measures) -> Curvature {
+        let ab = (&self.0, &self.1).curvature(p, c, m);
+        let z = self.2.curvature(p, c, m);
+        Curvature {
+            aa: ab.aa + z.aa,
+            ap: ab.ap + z.ap,
+            pp: ab.pp + z.pp,
+        }
+    }
+}
+
+impl<T: EnergyTerm + ?Sized> EnergyTerm for &T {
+    fn name(&self) -> &'static str {
+        (**self).name()
+    }
+
+    #[inline(always)]
+    fn derivatives(&self, p: &CellParams, c: usize, m: Measures) -> Derivatives {
+        (**self).derivatives(p, c, m)
+    }
+
+    #[inline(always)]
+    fn curvature(&self, p: &CellParams, c: usize, m: Measures) -> Curvature {
+        (**self).curvature(p, c, m)
+    }
+}
