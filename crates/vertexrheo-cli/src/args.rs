@@ -23,6 +23,17 @@ pub fn non_negative(s: &str) -> Result<f64, String> {
     }
 }
 
+/// A junction line tension `Lambda`: finite, `|Lambda| <= 1e6`
+/// ([`vertexrheo::model::param_ranges::MAX_LINE_TENSION`]).
+pub fn line_tension(s: &str) -> Result<f64, String> {
+    let x = number(s)?;
+    if x.abs() <= vertexrheo::model::param_ranges::MAX_LINE_TENSION {
+        Ok(x)
+    } else {
+        Err("must be finite and in [-1e6, 1e6]".into())
+    }
+}
+
 /// A whole number `>= 1`.
 pub fn count(s: &str) -> Result<usize, String> {
     match s.trim().parse::<usize>() {

@@ -68,6 +68,32 @@ fn hex_relax_measure_pipeline() {
     }
 }
 
+/// `--line-tension` takes a negative value and is stored in the tissue
+/// file (version 2), which reads back.
+#[test]
+fn hex_line_tension_is_stored_and_negative_values_parse() {
+    let dir = tempfile::tempdir().unwrap();
+    let t = dir.path().join("t.json");
+    let (code, _, err) = run(&[
+        "tissue",
+        "hex",
+        "--nx",
+        "3",
+        "--line-tension",
+        "-0.25",
+        "-o",
+        t.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&t).unwrap()).unwrap();
+    assert_eq!(v["version"], 2);
+    assert_eq!(v["parameters"]["uniform"]["line_tension"], -0.25);
+    let (code, out, err) = run(&["measure", t.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let m: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(m["cells"], 12);
+}
+
 #[test]
 fn good_fixture_measures() {
     let (code, out, err) = run(&["measure", &fixture("good_hex_nx3.json")]);

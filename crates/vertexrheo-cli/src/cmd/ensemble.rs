@@ -44,6 +44,10 @@ pub struct GenerateArgs {
     /// Disordered: box side L (input units; A0 = L^2/N).
     #[arg(long = "box", default_value_t = 15.0, value_parser = crate::args::positive)]
     pub side: f64,
+    /// Junction line tension Lambda of generated members (K A0^(3/2); may
+    /// be negative, |Lambda| <= 1e6).
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true, value_parser = crate::args::line_tension)]
+    pub line_tension: f64,
 }
 
 /// Most members of a generated ensemble (each is built, relaxed and probed
@@ -125,6 +129,7 @@ pub fn members(
                 exclusion: None,
                 relax: Some(true),
                 gamma: None,
+                line_tension: (g.line_tension != 0.0).then_some(g.line_tension),
             };
             seeds
                 .into_iter()

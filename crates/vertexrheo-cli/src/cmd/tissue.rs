@@ -42,6 +42,10 @@ pub struct DisorderedArgs {
     /// Perimeter modulus Gamma in K A0 (default 1/(2 sqrt 3)).
     #[arg(long, value_parser = crate::args::positive)]
     pub gamma: Option<f64>,
+    /// Junction line tension Lambda in K A0^(3/2) (energy sum_j Lambda l_j
+    /// over junctions; may be negative, |Lambda| <= 1e6).
+    #[arg(long, default_value_t = 0.0, value_parser = crate::args::line_tension)]
+    pub line_tension: f64,
     /// RSA exclusion distance in input units (default 0.5 L/sqrt(N)).
     #[arg(long, value_parser = crate::args::non_negative)]
     pub exclusion: Option<f64>,
@@ -62,7 +66,9 @@ pub struct DisorderedArgs {
 
 fn run_disordered(a: &DisorderedArgs) -> anyhow::Result<()> {
     crate::budget().check(&resources::tissue(a.cells as u64, "a disordered tiling"))?;
-    let mut model = ModelParams::default().with_p0(a.p0);
+    let mut model = ModelParams::default()
+        .with_p0(a.p0)
+        .with_line_tension(a.line_tension);
     if let Some(g) = a.gamma {
         model.gamma = g;
     }
@@ -105,6 +111,10 @@ pub struct HexArgs {
     /// Perimeter modulus Gamma in K A0 (default 1/(2 sqrt 3)).
     #[arg(long, value_parser = crate::args::positive)]
     pub gamma: Option<f64>,
+    /// Junction line tension Lambda in K A0^(3/2) (energy sum_j Lambda l_j
+    /// over junctions; may be negative, |Lambda| <= 1e6).
+    #[arg(long, default_value_t = 0.0, value_parser = crate::args::line_tension)]
+    pub line_tension: f64,
     /// Standard deviation of the Gaussian vertex perturbation, in sqrt(A0).
     #[arg(long, default_value_t = HexOptions::default().perturb, value_parser = crate::args::non_negative)]
     pub perturb: f64,
@@ -139,7 +149,9 @@ pub fn run(c: &TissueCommand) -> anyhow::Result<()> {
                 resources::hex_cells(a.nx),
                 "a hexagonal tiling",
             ))?;
-            let mut model = ModelParams::default().with_p0(a.p0);
+            let mut model = ModelParams::default()
+                .with_p0(a.p0)
+                .with_line_tension(a.line_tension);
             if let Some(g) = a.gamma {
                 model.gamma = g;
             }

@@ -164,6 +164,9 @@ fn model_params(fam: &TissueFamily, p0: f64) -> ModelParams {
     if let Some(g) = fam.gamma {
         m.gamma = g;
     }
+    if let Some(l) = fam.line_tension {
+        m.line_tension = l;
+    }
     m
 }
 

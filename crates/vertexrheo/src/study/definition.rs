@@ -499,6 +499,31 @@ mod tests {
         assert_eq!(d.path, "tissues.p0");
     }
 
+    /// A line tension enters the tissue definition (an edited study is
+    /// detected); an unset one leaves the definition as it was before the
+    /// key existed (stored studies keep their digests).
+    #[test]
+    fn line_tension_is_part_of_the_definition_only_when_set() {
+        let key = TissueKey {
+            family: "a".into(),
+            p0: 3.6,
+            seed: 0,
+            predeform: None,
+        };
+        let base = "name = \"a\"\nkind = \"hex\"\np0 = [3.6]\nnx = 5\n";
+        let a = tissue_definition(&key, &family(base));
+        assert!(a.value["tissues"].get("line_tension").is_none());
+        assert!(!a.canonical.contains("line_tension"));
+        let b = tissue_definition(&key, &family(&format!("{base}line_tension = 0.1\n")));
+        let d = first_difference(&a.value, &b.value).unwrap();
+        assert_eq!(
+            (d.path.as_str(), d.stored.as_str(), d.asked.as_str()),
+            ("tissues.line_tension", "(absent)", "0.1")
+        );
+        let c = tissue_definition(&key, &family(&format!("{base}line_tension = -0.1\n")));
+        assert_ne!(b.digest, c.digest);
+    }
+
     #[test]
     fn a_stamp_is_accepted_only_with_equal_digest_and_definition() {
         let def = Definition::new(json!({"a": 1}));

@@ -143,6 +143,20 @@ fn positive_opt<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<f64>, D
     }
 }
 
+/// Deserialize an optional line tension (finite, `|x| <= 1e6`).
+fn line_tension_opt<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+    let v: Option<f64> = Option::deserialize(d)?;
+    match v {
+        Some(x) if !(x.abs() <= crate::model::param_ranges::MAX_LINE_TENSION) => {
+            Err(serde::de::Error::custom(format!(
+                "line_tension = {} must be finite and in [-1e6, 1e6]",
+                crate::model::short_number(x)
+            )))
+        }
+        _ => Ok(v),
+    }
+}
+
 /// Deserialize a count of at least one.
 fn at_least_one<'de, D: serde::Deserializer<'de>>(d: D) -> Result<usize, D::Error> {
     let n = usize::deserialize(d)?;
@@ -293,6 +307,15 @@ pub struct TissueFamily {
     /// Perimeter modulus `Gamma` (default 1/(2 sqrt 3)).
     #[serde(default, deserialize_with = "positive_opt")]
     pub gamma: Option<f64>,
+    /// Junction line tension `Lambda` in `K A0^{3/2}` (default 0; may be
+    /// negative, `|Lambda| <= 1e6`). Left out of the tissue definition when
+    /// unset, so studies without it keep their digests.
+    #[serde(
+        default,
+        deserialize_with = "line_tension_opt",
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub line_tension: Option<f64>,
 }
 
 /// Probing method.
