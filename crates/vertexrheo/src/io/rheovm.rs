@@ -43,7 +43,7 @@
 use super::tissue_file::Provenance;
 use super::{IoError, TissueFileError};
 use crate::geometry::PeriodicBox;
-use crate::model::CellParams;
+use crate::model::{CellParams, ModelParams};
 use crate::tissue::Tissue;
 use crate::topology::{Corner, Topology};
 use serde_json::{json, Value};
@@ -152,13 +152,8 @@ pub fn tissue_from_rheovm(
     let pbox = PeriodicBox::new(matrix)
         .ok_or_else(|| parse_error(origin, "the box is degenerate or flipped"))?;
     let mut cells = Vec::new();
-    let mut params = CellParams {
-        k: Vec::new(),
-        a0: Vec::new(),
-        gamma: Vec::new(),
-        p0: Vec::new(),
-        line_tension: Vec::new(),
-    };
+    // RheoVM's face parameters; every other parameter takes its default
+    let mut params = CellParams::uniform(0, &ModelParams::default());
     for (c, f) in faces.iter().enumerate() {
         let ids = f["vertices"]
             .as_array()
@@ -235,8 +230,8 @@ pub fn tissue_from_rheovm(
         params.a0.push(a0 / a0_ref);
         params.gamma.push(gamma / (kappa_ref * a0_ref));
         params.p0.push(p0 / l);
-        params.line_tension.push(0.0);
     }
+    params.fill_defaults(faces.len());
     let positions: Vec<[f64; 2]> = positions.iter().map(|r| [r[0] / l, r[1] / l]).collect();
     let matrix = [
         [matrix[0][0] / l, matrix[0][1] / l],

@@ -210,8 +210,8 @@ impl CellParams {
         }
     }
 
-    /// Give parameters absent from older files their defaults for `n`
-    /// cells (no line tension).
+    /// Give parameters absent from older files (or left empty by a reader of
+    /// a foreign format) their defaults for `n` cells (no line tension).
     pub fn fill_defaults(&mut self, n: usize) {
         if self.line_tension.is_empty() {
             self.line_tension = vec![0.0; n];

@@ -19,6 +19,8 @@
 //! predeform = ["uniaxial:0.95"]        # optional list of pre-deformations
 //! stress_free = false                  # hex: rescale by alpha
 //! relax = true                         # FIRE (with T1s for disordered) before probing
+//! # gamma = 0.2887                     # perimeter modulus (K A0)
+//! # line_tension = 0.0                 # junction line tension Lambda (K A0^{3/2})
 //! # disordered: cells = 200, box = 15.0, exclusion = 0.53
 //!
 //! [analysis]

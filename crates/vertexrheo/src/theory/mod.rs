@@ -139,7 +139,7 @@ impl HexParams {
             a0,
             gamma,
             p0,
-            line_tension: 0.0,
+            ..crate::model::ModelParams::default()
         }
         .validate()?;
         Ok(p)
