@@ -108,6 +108,9 @@ fn relax_detached(
 ///     Target shape index ``P0 / sqrt(A0)``.
 /// gamma : float, optional
 ///     Perimeter modulus ``Gamma`` in ``K A0`` (default ``1/(2 sqrt 3)``).
+/// line_tension : float
+///     Junction line tension ``Lambda`` in ``K A0^(3/2)`` (default 0; may be
+///     negative, ``|Lambda| <= 1e6``).
 /// perturb : float
 ///     Standard deviation of a Gaussian vertex perturbation, ``sqrt(A0)``.
 /// seed : int
@@ -119,13 +122,14 @@ fn relax_detached(
 /// relax : bool
 ///     Relax afterwards with the default relaxation (topology fixed).
 #[pyfunction]
-#[pyo3(signature = (nx = HexOptions::default().nx, p0 = ModelParams::default().p0, *, gamma = None, perturb = HexOptions::default().perturb, seed = HexOptions::default().seed, predeform = None, stress_free = false, relax = false))]
+#[pyo3(signature = (nx = HexOptions::default().nx, p0 = ModelParams::default().p0, *, gamma = None, line_tension = 0.0, perturb = HexOptions::default().perturb, seed = HexOptions::default().seed, predeform = None, stress_free = false, relax = false))]
 #[allow(clippy::too_many_arguments)]
 pub fn hexagonal(
     py: Python<'_>,
     nx: usize,
     p0: f64,
     gamma: Option<f64>,
+    line_tension: f64,
     perturb: f64,
     seed: u64,
     predeform: Option<&str>,
@@ -133,7 +137,9 @@ pub fn hexagonal(
     relax: bool,
 ) -> PyResult<PyTissue> {
     let predeform = predeformation(predeform)?;
-    let mut model = ModelParams::default().with_p0(p0);
+    let mut model = ModelParams::default()
+        .with_p0(p0)
+        .with_line_tension(line_tension);
     if let Some(g) = gamma {
         model.gamma = g;
     }
@@ -192,6 +198,8 @@ pub fn hexagonal(
 ///     Target shape index.
 /// gamma : float, optional
 ///     Perimeter modulus in ``K A0`` (default ``1/(2 sqrt 3)``).
+/// line_tension : float
+///     Junction line tension ``Lambda`` in ``K A0^(3/2)`` (default 0).
 /// exclusion : float, optional
 ///     RSA exclusion distance in input units (default ``0.5 L/sqrt(N)``).
 /// max_attempts : int
@@ -199,7 +207,7 @@ pub fn hexagonal(
 /// relax : bool
 ///     Relax afterwards with the default relaxation (T1 transitions on).
 #[pyfunction]
-#[pyo3(signature = (cells = DisorderedOptions::default().cells, r#box = DisorderedOptions::default().side, seed = DisorderedOptions::default().seed, p0 = ModelParams::default().p0, *, gamma = None, exclusion = None, max_attempts = DisorderedOptions::default().max_attempts, relax = false))]
+#[pyo3(signature = (cells = DisorderedOptions::default().cells, r#box = DisorderedOptions::default().side, seed = DisorderedOptions::default().seed, p0 = ModelParams::default().p0, *, gamma = None, line_tension = 0.0, exclusion = None, max_attempts = DisorderedOptions::default().max_attempts, relax = false))]
 #[allow(clippy::too_many_arguments)]
 pub fn disordered(
     py: Python<'_>,
@@ -208,11 +216,14 @@ pub fn disordered(
     seed: u64,
     p0: f64,
     gamma: Option<f64>,
+    line_tension: f64,
     exclusion: Option<f64>,
     max_attempts: u64,
     relax: bool,
 ) -> PyResult<PyTissue> {
-    let mut model = ModelParams::default().with_p0(p0);
+    let mut model = ModelParams::default()
+        .with_p0(p0)
+        .with_line_tension(line_tension);
     if let Some(g) = gamma {
         model.gamma = g;
     }

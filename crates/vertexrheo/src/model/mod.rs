@@ -1,7 +1,7 @@
 //! The vertex model: energy, forces, stress, and second derivatives.
 //!
-//! `E = sum_C K_C/2 (A_C - A_C0)^2 + Gamma_C/2 (P_C - P_C0)^2
-//! + sum_j Lambda_j l_j`, one file per term in [`terms`].
+//! `E = sum_C [K_C/2 (A_C - A_C0)^2 + Gamma_C/2 (P_C - P_C0)^2] + sum_j Lambda_j l_j`
+//! (one file per term in [`terms`]).
 //! Forces `F_i = -dE/dr_i`. Stress is tension-positive and equals the virial
 //! `(1/V) dE/d(strain)`; see [`stress`] for the per-cell reading of the
 //! paper's formula.

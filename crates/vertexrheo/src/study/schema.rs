@@ -149,7 +149,7 @@ fn positive_opt<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<f64>, D
 fn line_tension_opt<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
     let v: Option<f64> = Option::deserialize(d)?;
     match v {
-        Some(x) if !(x.abs() <= crate::model::param_ranges::MAX_LINE_TENSION) => {
+        Some(x) if !x.is_finite() || x.abs() > crate::model::param_ranges::MAX_LINE_TENSION => {
             Err(serde::de::Error::custom(format!(
                 "line_tension = {} must be finite and in [-1e6, 1e6]",
                 crate::model::short_number(x)
