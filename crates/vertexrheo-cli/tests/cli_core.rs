@@ -205,6 +205,14 @@ fn theory_prints_closed_forms() {
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert!((v["p_c"].as_f64().unwrap() - 1.05 * pc).abs() < 1e-12);
     assert_one_line_error(&["theory", "--p0", "-2"], "p0");
+    // with a line tension: the closed forms at p0 - Lambda/(2 Gamma)
+    let (code, out, err) = run(&["theory", "--p0", "3.6", "--line-tension", "-0.1"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let gamma = 0.5 / 3f64.sqrt();
+    let g = 3.0 * 3f64.sqrt() * gamma * (1.0 - 3.6 / pc) - 3.0 * 3f64.sqrt() / (2.0 * pc) * 0.1;
+    assert!((v["shear_modulus_affine"].as_f64().unwrap() - g).abs() < 1e-14);
+    assert!((v["p0_critical"].as_f64().unwrap() - (pc - 0.1 / (2.0 * gamma))).abs() < 1e-14);
     assert_one_line_error(
         &["theory", "--p0", "3.6", "--predeform", "biaxial:0"],
         "must be in [0.1, 10]",

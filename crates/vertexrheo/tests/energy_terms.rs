@@ -411,3 +411,38 @@ fn hexagonal_dynamic_modulus_with_line_tension_is_the_shifted_sls() {
         }
     }
 }
+
+/// `theory --line-tension`: the report at the effective shape index equals
+/// the closed forms above and the numerics of the tiling with line tension.
+#[test]
+fn theory_report_with_line_tension_matches_numerics() {
+    let gamma = ModelParams::default().gamma;
+    for (p0, lambda) in [(3.6, 0.1), (3.7, -0.15)] {
+        let r = theory::theory_report_with_line_tension(p0, gamma, 1.0, 1.0, lambda, None).unwrap();
+        assert_eq!((r.p0, r.line_tension), (p0, lambda));
+        assert!((r.p0_effective - (p0 - lambda / (2.0 * gamma))).abs() < 1e-15);
+        assert!((r.p0_critical - (theory::p_c() + lambda / (2.0 * gamma))).abs() < 1e-15);
+        let t = regular(p0, gamma, 1.0, lambda);
+        let g = second_derivatives(&t, StrainMode::Shear).affine_modulus;
+        let b = second_derivatives(&t, StrainMode::Bulk).affine_modulus;
+        assert!(rel_err(r.shear_modulus_affine, g, 1e-12) < 1e-9);
+        assert!(rel_err(r.bulk_modulus, b, 1e-12) < 1e-9);
+        let sp = Spectrum::compute(&t, StrainMode::Shear, &SpectrumOptions::default()).unwrap();
+        assert!(
+            rel_err(
+                r.shear_modulus_relaxed.unwrap(),
+                sp.equilibrium_modulus(),
+                1e-12
+            ) < 1e-9
+        );
+    }
+    let r = theory::theory_report(3.6, gamma, 1.0, 1.0, None).unwrap();
+    assert_eq!(
+        (r.line_tension, r.p0_effective, r.p0_critical),
+        (0.0, 3.6, theory::p_c())
+    );
+    let err = theory::theory_report_with_line_tension(3.6, gamma, 1.0, 1.0, 10.0, None)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("effective shape index"), "{err}");
+}

@@ -55,7 +55,7 @@ pub use predeformed::{
     bulk_modulus_affine_predeformed, p_c_predeformed, predeformed_cell, predeformed_vertex_force,
     shear_modulus_affine_predeformed, DeformedHexagon,
 };
-pub use report::{theory_report, TheoryReport};
+pub use report::{theory_report, theory_report_with_line_tension, TheoryReport};
 pub use sls::{
     hex_dynamic_shear_modulus, hex_shear_relaxation_rate, hex_shear_relaxation_stiffness,
     hex_shear_relaxation_stiffness_scaled, hex_shear_relaxed_modulus,
@@ -87,6 +87,10 @@ pub enum TheoryError {
     /// ([`crate::model::param_ranges`]).
     #[error(transparent)]
     Range(#[from] crate::model::ParamError),
+    /// The line tension moves the effective shape index
+    /// `p0 - Lambda/(2 Gamma sqrt(A0))` out of `(0, 100]`.
+    #[error("the effective shape index p0 - Lambda/(2 Gamma sqrt(A0)) = {} is not in (0, 100]", crate::model::short_number(*.0))]
+    EffectiveShapeIndex(f64),
 }
 
 /// Check that `value` is finite and strictly positive.

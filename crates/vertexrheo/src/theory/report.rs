@@ -33,10 +33,25 @@ use serde::Serialize;
 ///   values; for uniaxial and pure shear the affine state is not
 ///   force-balanced (`vertex_force != 0`), so no linear response about it
 ///   exists and they are `None`.
+///
+/// With a junction line tension `Lambda` ([`theory_report_with_line_tension`])
+/// every closed form is evaluated at the effective shape index
+/// `p0_effective = p0 - Lambda/(2 Gamma sqrt(A0))`, which is exact for a
+/// uniform `Lambda` (`docs/paper-notes.md`, "Line tension"); `p_c` is still
+/// the shape index of the regular hexagon, and `p0_critical` the target
+/// shape index at which the tiling loses rigidity.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct TheoryReport {
     /// Target shape index.
     pub p0: f64,
+    /// Junction line tension `Lambda` (`K A0^{3/2}`).
+    pub line_tension: f64,
+    /// Effective shape index `p0 - Lambda/(2 Gamma sqrt(A0))` the closed
+    /// forms are evaluated at (`p0` without line tension).
+    pub p0_effective: f64,
+    /// Target shape index at which the affine shear modulus vanishes,
+    /// `p_c + Lambda/(2 Gamma sqrt(A0))`.
+    pub p0_critical: f64,
     /// Perimeter modulus `Gamma`.
     pub gamma: f64,
     /// Area modulus `K`.
@@ -86,7 +101,36 @@ pub fn theory_report(
     a0: f64,
     predeform: Option<Predeformation>,
 ) -> Result<TheoryReport, TheoryError> {
-    let params = HexParams::new(k, a0, gamma, p0)?;
+    theory_report_with_line_tension(p0, gamma, k, a0, 0.0, predeform)
+}
+
+/// [`theory_report`] with a uniform junction line tension `Lambda`
+/// (`K A0^{3/2}`, `|Lambda| <= 1e6`): the closed forms at
+/// `p0_eff = p0 - Lambda/(2 Gamma sqrt(A0))`. Errors as [`theory_report`],
+/// and when `p0_eff` is not in the admitted range `(0, 100]`.
+pub fn theory_report_with_line_tension(
+    p0: f64,
+    gamma: f64,
+    k: f64,
+    a0: f64,
+    line_tension: f64,
+    predeform: Option<Predeformation>,
+) -> Result<TheoryReport, TheoryError> {
+    let given = HexParams::new(k, a0, gamma, p0)?;
+    crate::model::ModelParams {
+        k,
+        a0,
+        gamma,
+        p0,
+        line_tension,
+    }
+    .validate()?;
+    let shift = line_tension / (2.0 * gamma * a0.sqrt());
+    let p0_eff = given.p0 - shift;
+    if !(p0_eff > 0.0 && p0_eff <= crate::model::param_ranges::MAX_P0) {
+        return Err(TheoryError::EffectiveShapeIndex(p0_eff));
+    }
+    let params = HexParams::new(k, a0, gamma, p0_eff)?;
     let friction = 1.0;
     let alpha = rescaling_factor_alpha(&params)?;
     let e2_quasistatic = e2_quasistatic_murisic(&params)?;
@@ -125,6 +169,9 @@ pub fn theory_report(
     };
     Ok(TheoryReport {
         p0,
+        line_tension,
+        p0_effective: p0_eff,
+        p0_critical: p_c_value + shift,
         gamma,
         k,
         a0,
