@@ -446,3 +446,30 @@ fn theory_report_with_line_tension_matches_numerics() {
         .to_string();
     assert!(err.contains("effective shape index"), "{err}");
 }
+
+/// The oscillatory engine evaluates the same terms through the same
+/// per-cell kernel: with per-cell line tensions (and all other parameters
+/// per cell) its forces and stress equal the model's, at zero strain and
+/// after an affine strain.
+#[test]
+fn engine_agrees_with_the_model_with_line_tension() {
+    use vertexrheo::model::{average_stress, energy_and_forces};
+    use vertexrheo::rheology::OscillatoryEngine;
+    let t = heterogeneous();
+    for mode in [StrainMode::Shear, StrainMode::Bulk] {
+        let mut eng = OscillatoryEngine::new(&t, mode);
+        for e in [0.0, 1e-3] {
+            eng.step(e, 0.0, 1.0);
+            let u = strained(&t, mode, e);
+            let s = mode.conjugate_stress(&average_stress(&u));
+            assert!((eng.stress() - s).abs() < 1e-13, "{} vs {s}", eng.stress());
+            let mut f = vec![[0.0; 2]; u.n_vertices()];
+            energy_and_forces(&u, &mut Workspace::new(), &mut f);
+            // the engine's forces are in the current frame (before the
+            // F^{-1} of its update)
+            for (a, b) in eng.forces().iter().flatten().zip(f.iter().flatten()) {
+                assert!((a - b).abs() < 1e-13, "{a} vs {b}");
+            }
+        }
+    }
+}
