@@ -1,7 +1,7 @@
 //! Energy and analytic forces: the hot loop of every solver.
 //!
 //! The loop gathers each cell's unwrapped corners and hands them to the
-//! shared per-cell kernel ([`super::kernel`]), which evaluates the terms of
+//! shared per-cell kernel (`model/kernel.rs`), which evaluates the terms of
 //! the model ([`super::terms::MODEL`]).
 
 use super::kernel::cell_pass;

@@ -8,11 +8,11 @@
 //!
 //! | quantity | from the term | geometry (shared) |
 //! |---|---|---|
-//! | forces `-dE/dr` | `dE/dA`, `dE/dP` | `dA/dq`, `dP/dq` ([`super::energy`], [`crate::rheology::OscillatoryEngine`]) |
+//! | forces `-dE/dr` | `dE/dA`, `dE/dP` | `dA/dq`, `dP/dq` (`model/kernel.rs`, used by [`super::energy`](mod@super::energy) and [`crate::rheology::OscillatoryEngine`]) |
 //! | Hessian blocks | the above and `d2E/dA2`, `d2E/dA dP`, `d2E/dP2` | `d2A/dq2`, `d2P/dq2` ([`super::cell::CellCorners::energy_hessian`]) |
-//! | `Xi`, affine moduli | the cell Hessian and gradient | `G q` ([`super::hessian`]) |
-//! | average stress | `dE/dA A I + dE/dP sum_e l_e (x) l_e / l_e` | ([`super::energy`]) |
-//! | per-cell stress | pressure `-dE/dA`, tension `dE/dP` | ([`super::stress`]) |
+//! | `Xi`, affine moduli | the cell Hessian and gradient | `G q` ([`super::hessian`](mod@super::hessian)) |
+//! | average stress | `dE/dA A I + dE/dP sum_e l_e (x) l_e / len(l_e)` over the cell's edge vectors `l_e` | (`model/kernel.rs`) |
+//! | per-cell stress | pressure `-dE/dA`, tension `dE/dP` | ([`super::stress`](mod@super::stress)) |
 //!
 //! so the force loop, the oscillatory engine, the Hessian and the stresses
 //! all evaluate the same [`EnergyTerm::derivatives`] and cannot disagree.
