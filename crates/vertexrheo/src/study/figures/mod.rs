@@ -48,6 +48,15 @@ pub(super) fn selected(p: &PlotSpec, family: &str) -> bool {
     p.tissues.is_empty() || p.tissues.iter().any(|t| t == family)
 }
 
+/// The shift `Lambda/(2 Gamma sqrt(A0))` of the shape index by the line
+/// tension of a family (`A0 = 1` in study tilings): the closed forms of the
+/// hexagonal tiling hold at `p0 - shift`, and its transition is at
+/// `p_c + shift` (`docs/paper-notes.md`, "Line tension").
+pub(super) fn line_tension_shift(fam: &super::schema::TissueFamily) -> f64 {
+    let gamma = fam.gamma.unwrap_or(crate::model::DEFAULT_GAMMA);
+    fam.line_tension.unwrap_or(0.0) / (2.0 * gamma)
+}
+
 fn symbol(mode: StrainMode) -> &'static str {
     match mode {
         StrainMode::Shear => "G",
@@ -512,18 +521,23 @@ fn closed_form_springs(
         return Vec::new();
     };
     let gamma = fam.gamma.unwrap_or(crate::model::DEFAULT_GAMMA);
-    let pc = theory::p_c();
+    // with a line tension, the closed forms at the effective shape index
+    let shift = line_tension_shift(fam);
+    let pc = theory::p_c() + shift;
     let lo = hexes
         .iter()
         .flat_map(|t| t.p0.iter())
         .cloned()
         .fold(f64::INFINITY, f64::min);
-    if lo >= pc {
-        // no solid in the figure: the closed forms of the solid do not apply
+    if lo >= pc || lo - shift <= 0.0 {
+        // no solid in the figure (or no admitted effective shape index):
+        // the closed forms of the solid do not apply
         return Vec::new();
     }
     let p0s: Vec<f64> = (0..50).map(|i| lo + (pc - lo) * i as f64 / 49.0).collect();
-    let hp = |p0: f64| HexParams::new(1.0, 1.0, gamma, p0).expect("valid closed-form parameters");
+    let hp = |p0: f64| {
+        HexParams::new(1.0, 1.0, gamma, p0 - shift).expect("valid closed-form parameters")
+    };
     let curve = |name: &str, f: &dyn Fn(&HexParams) -> f64, c: usize| {
         Series::new(
             name.to_string(),

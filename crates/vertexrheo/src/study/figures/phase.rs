@@ -95,9 +95,17 @@ pub(super) fn phase_diagram(
             .iter()
             .filter(|r| r.0 == kind || r.0 == "none")
             .collect();
+        // a line tension moves the boundary by Lambda/(2 Gamma) (that of the
+        // first selected family)
+        let shift = input
+            .study
+            .tissues
+            .iter()
+            .find(|t| selected(spec, &t.name))
+            .map_or(0.0, super::line_tension_shift);
         let closed = |a: f64| match with_factor(kind, a) {
-            Some(pd) => p_c_predeformed(&pd).unwrap_or(f64::NAN),
-            None => p_c(),
+            Some(pd) => p_c_predeformed(&pd).unwrap_or(f64::NAN) + shift,
+            None => p_c() + shift,
         };
         for r in &mine {
             let _ = writeln!(
@@ -185,7 +193,7 @@ pub(super) fn phase_diagram(
             });
             if let Some(p) = key {
                 let t = super::load_tissue(input.store, &p.key.tissue)?;
-                relaxed.push((*a, mean_shape_index(&t)));
+                relaxed.push((*a, mean_shape_index(&t) + shift));
             }
         }
         let mut agree = (0, 0);
@@ -199,8 +207,10 @@ pub(super) fn phase_diagram(
                 agree.0 += usize::from(inside(pc));
                 agree.1 += usize::from(pr.is_some_and(inside));
                 notes.push(format!(
-                    "{kind} a = {a}: Hessian boundary in ({hi_stable}, {lo_unstable}]; closed form (affine) p_c(a) = {pc:.5}{}; relaxed-tiling P/sqrt(A0) = {}",
+                    "{kind} a = {a}: Hessian boundary in ({hi_stable}, {lo_unstable}]; closed form (affine) p_c(a){} = {pc:.5}{}; relaxed-tiling P/sqrt(A0){} = {}",
+                    if shift == 0.0 { "" } else { " + Lambda/(2 Gamma)" },
                     if inside(pc) { "" } else { " (outside)" },
+                    if shift == 0.0 { "" } else { " + Lambda/(2 Gamma)" },
                     pr.map_or("-".into(), |x| format!("{x:.5}{}", if inside(x) { "" } else { " (outside)" }))
                 ));
             }
@@ -211,8 +221,13 @@ pub(super) fn phase_diagram(
         ));
         if !relaxed.is_empty() {
             let last = panels.len() - 1;
+            let label = if shift == 0.0 {
+                "P/sqrt(A0) of the relaxed stable tiling"
+            } else {
+                "P/sqrt(A0) + Lambda/(2 Gamma) of the relaxed stable tiling"
+            };
             panels[last].series.push(Series::new(
-                "P/sqrt(A0) of the relaxed stable tiling",
+                label,
                 relaxed.iter().map(|r| r.1).collect(),
                 relaxed.iter().map(|r| r.0).collect(),
                 SeriesStyle::line_markers(2, Marker::Square),
