@@ -38,7 +38,12 @@ use std::fmt::Write;
 /// whenever a change of the code changes any tissue or point (history: 1 =
 /// first cache; 2 = trust-region Newton polish in `solvers::relax`; 3 =
 /// settling time in the steady-state test of the time-domain protocol,
-/// which changes points of the time method).
+/// which changes points of the time method). The energy terms of
+/// `model::terms` (with the line tension) did not bump it: without a line
+/// tension every tissue and point is bitwise the same as before (the term
+/// adds exact zeros; checked on relaxed hexagonal and disordered tissues,
+/// linear and time-domain sweeps and spectra), and a line tension is part
+/// of the tissue definition when set.
 pub const NUMERICS_VERSION: u32 = 3;
 
 /// A definition with its canonical text and digest.
