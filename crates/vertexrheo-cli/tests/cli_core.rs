@@ -68,6 +68,32 @@ fn hex_relax_measure_pipeline() {
     }
 }
 
+/// `--line-tension` takes a negative value and is stored in the tissue
+/// file (version 2), which reads back.
+#[test]
+fn hex_line_tension_is_stored_and_negative_values_parse() {
+    let dir = tempfile::tempdir().unwrap();
+    let t = dir.path().join("t.json");
+    let (code, _, err) = run(&[
+        "tissue",
+        "hex",
+        "--nx",
+        "3",
+        "--line-tension",
+        "-0.25",
+        "-o",
+        t.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&t).unwrap()).unwrap();
+    assert_eq!(v["version"], 2);
+    assert_eq!(v["parameters"]["uniform"]["line_tension"], -0.25);
+    let (code, out, err) = run(&["measure", t.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let m: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(m["cells"], 12);
+}
+
 #[test]
 fn good_fixture_measures() {
     let (code, out, err) = run(&["measure", &fixture("good_hex_nx3.json")]);
@@ -179,6 +205,14 @@ fn theory_prints_closed_forms() {
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert!((v["p_c"].as_f64().unwrap() - 1.05 * pc).abs() < 1e-12);
     assert_one_line_error(&["theory", "--p0", "-2"], "p0");
+    // with a line tension: the closed forms at p0 - Lambda/(2 Gamma)
+    let (code, out, err) = run(&["theory", "--p0", "3.6", "--line-tension", "-0.1"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let gamma = 0.5 / 3f64.sqrt();
+    let g = 3.0 * 3f64.sqrt() * gamma * (1.0 - 3.6 / pc) - 3.0 * 3f64.sqrt() / (2.0 * pc) * 0.1;
+    assert!((v["shear_modulus_affine"].as_f64().unwrap() - g).abs() < 1e-14);
+    assert!((v["p0_critical"].as_f64().unwrap() - (pc - 0.1 / (2.0 * gamma))).abs() < 1e-14);
     assert_one_line_error(
         &["theory", "--p0", "3.6", "--predeform", "biaxial:0"],
         "must be in [0.1, 10]",

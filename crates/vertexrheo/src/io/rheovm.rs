@@ -33,12 +33,17 @@
 //! | force | `/ (kappa* A0*^{3/2})` |
 //!
 //! Writing uses our units as RheoVM's (`l = 1`, `kappa* = 1`), with
-//! `lambda = Gamma P0`.
+//! `lambda = Gamma P0 - Lambda_C/2`: our line tension (`Lambda_C/2` per cell
+//! and junction side, [`crate::model::terms::LineTension`]) lowers the
+//! junction tension `gamma P - lambda` by that much, so it is folded into
+//! `lambda` (read back, it becomes `P0 = lambda/gamma` and no line tension:
+//! the same forces). RheoVM has no separate line tension; reading sets it
+//! to 0.
 
 use super::tissue_file::Provenance;
 use super::{IoError, TissueFileError};
 use crate::geometry::PeriodicBox;
-use crate::model::CellParams;
+use crate::model::{CellParams, ModelParams};
 use crate::tissue::Tissue;
 use crate::topology::{Corner, Topology};
 use serde_json::{json, Value};
@@ -147,12 +152,8 @@ pub fn tissue_from_rheovm(
     let pbox = PeriodicBox::new(matrix)
         .ok_or_else(|| parse_error(origin, "the box is degenerate or flipped"))?;
     let mut cells = Vec::new();
-    let mut params = CellParams {
-        k: Vec::new(),
-        a0: Vec::new(),
-        gamma: Vec::new(),
-        p0: Vec::new(),
-    };
+    // RheoVM's face parameters; every other parameter takes its default
+    let mut params = CellParams::uniform(0, &ModelParams::default());
     for (c, f) in faces.iter().enumerate() {
         let ids = f["vertices"]
             .as_array()
@@ -230,6 +231,7 @@ pub fn tissue_from_rheovm(
         params.gamma.push(gamma / (kappa_ref * a0_ref));
         params.p0.push(p0 / l);
     }
+    params.fill_defaults(faces.len());
     let positions: Vec<[f64; 2]> = positions.iter().map(|r| [r[0] / l, r[1] / l]).collect();
     let matrix = [
         [matrix[0][0] / l, matrix[0][1] / l],
@@ -286,7 +288,7 @@ pub fn tissue_to_rheovm(t: &Tissue) -> String {
                 "kappa": p.k[c],
                 "A0": p.a0[c],
                 "gamma": p.gamma[c],
-                "lambda": p.gamma[c] * p.p0[c],
+                "lambda": p.gamma[c] * p.p0[c] - 0.5 * p.line_tension[c],
                 "P0": p.p0[c],
             })
         })

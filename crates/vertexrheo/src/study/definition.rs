@@ -38,7 +38,12 @@ use std::fmt::Write;
 /// whenever a change of the code changes any tissue or point (history: 1 =
 /// first cache; 2 = trust-region Newton polish in `solvers::relax`; 3 =
 /// settling time in the steady-state test of the time-domain protocol,
-/// which changes points of the time method).
+/// which changes points of the time method). The energy terms of
+/// `model::terms` (with the line tension) did not bump it: without a line
+/// tension every tissue and point is bitwise the same as before (the term
+/// adds exact zeros; checked on relaxed hexagonal and disordered tissues,
+/// linear and time-domain sweeps and spectra), and a line tension is part
+/// of the tissue definition when set.
 pub const NUMERICS_VERSION: u32 = 3;
 
 /// A definition with its canonical text and digest.
@@ -497,6 +502,31 @@ mod tests {
         )
         .unwrap();
         assert_eq!(d.path, "tissues.p0");
+    }
+
+    /// A line tension enters the tissue definition (an edited study is
+    /// detected); an unset one leaves the definition as it was before the
+    /// key existed (stored studies keep their digests).
+    #[test]
+    fn line_tension_is_part_of_the_definition_only_when_set() {
+        let key = TissueKey {
+            family: "a".into(),
+            p0: 3.6,
+            seed: 0,
+            predeform: None,
+        };
+        let base = "name = \"a\"\nkind = \"hex\"\np0 = [3.6]\nnx = 5\n";
+        let a = tissue_definition(&key, &family(base));
+        assert!(a.value["tissues"].get("line_tension").is_none());
+        assert!(!a.canonical.contains("line_tension"));
+        let b = tissue_definition(&key, &family(&format!("{base}line_tension = 0.1\n")));
+        let d = first_difference(&a.value, &b.value).unwrap();
+        assert_eq!(
+            (d.path.as_str(), d.stored.as_str(), d.asked.as_str()),
+            ("tissues.line_tension", "(absent)", "0.1")
+        );
+        let c = tissue_definition(&key, &family(&format!("{base}line_tension = -0.1\n")));
+        assert_ne!(b.digest, c.digest);
     }
 
     #[test]

@@ -19,6 +19,8 @@
 //! predeform = ["uniaxial:0.95"]        # optional list of pre-deformations
 //! stress_free = false                  # hex: rescale by alpha
 //! relax = true                         # FIRE (with T1s for disordered) before probing
+//! # gamma = 0.2887                     # perimeter modulus (K A0)
+//! # line_tension = 0.0                 # junction line tension Lambda (K A0^{3/2})
 //! # disordered: cells = 200, box = 15.0, exclusion = 0.53
 //!
 //! [analysis]
@@ -139,6 +141,20 @@ fn positive_opt<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<f64>, D
             "{} must be finite and > 0",
             crate::model::short_number(x)
         ))),
+        _ => Ok(v),
+    }
+}
+
+/// Deserialize an optional line tension (finite, `|x| <= 1e6`).
+fn line_tension_opt<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+    let v: Option<f64> = Option::deserialize(d)?;
+    match v {
+        Some(x) if !x.is_finite() || x.abs() > crate::model::param_ranges::MAX_LINE_TENSION => {
+            Err(serde::de::Error::custom(format!(
+                "line_tension = {} must be finite and in [-1e6, 1e6]",
+                crate::model::short_number(x)
+            )))
+        }
         _ => Ok(v),
     }
 }
@@ -330,6 +346,15 @@ pub struct TissueFamily {
     /// paper's code's: a four-fold vertex, split later by a force test).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub t1_rule: Option<crate::t1::T1Rule>,
+    /// Junction line tension `Lambda` in `K A0^{3/2}` (default 0; may be
+    /// negative, `|Lambda| <= 1e6`). Left out of the tissue definition when
+    /// unset, so studies without it keep their digests.
+    #[serde(
+        default,
+        deserialize_with = "line_tension_opt",
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub line_tension: Option<f64>,
 }
 
 /// Probing method.
