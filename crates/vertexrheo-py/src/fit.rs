@@ -62,7 +62,9 @@ fn moduli_data(omega: Vec<f64>, storage: Vec<f64>, loss: Vec<f64>) -> Result<Mod
 /// ``E`` in ``K A0``, ``eta`` in ``gamma``), ``errors`` (standard errors,
 /// the same keys; ``None`` where ``J^T J`` is singular), ``timescales``
 /// (``tauK = etaK/EK``, ``gamma/(K A0)``), ``aic``, ``bic``,
-/// ``rms_log_residual``, ``converged``, ``termination``, ``n_points``,
+/// ``quality`` (rms relative residual per channel, ``good`` when both are
+/// at most 0.05), ``rms_log_residual``, ``converged``, ``termination``,
+/// ``n_points``,
 /// ``candidates`` (the models compared by an automatic choice).
 /// Calling it, ``fit(omega)``, gives the model's complex modulus
 /// ``G' + i G''`` (complex128).
@@ -113,6 +115,13 @@ impl PyFit {
     fn rms_log_residual(&self) -> f64 {
         self.result.rms_log_residual
     }
+    /// ``{"storage": ..., "loss": ..., "good": ...}``: rms relative
+    /// residual per channel on the scale ``|G*|``, and whether both are
+    /// within the threshold (0.05).
+    #[getter]
+    fn quality<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        to_py(py, &self.result.quality)
+    }
     #[getter]
     fn converged(&self) -> bool {
         self.result.converged
@@ -155,8 +164,8 @@ impl PyFit {
     }
 }
 
-/// Fit a viscoelastic model jointly to ``G'`` and ``G''`` (log residuals),
-/// as ``vertexrheo fit``.
+/// Fit a viscoelastic model jointly to ``G'`` and ``G''`` (relative error
+/// of ``G*``, both channels on the scale ``|G*|``), as ``vertexrheo fit``.
 ///
 /// Parameters
 /// ----------

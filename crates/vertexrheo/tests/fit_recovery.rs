@@ -20,6 +20,11 @@ fn assert_exact(model: Model, truth: &[f64]) {
         "{model}: rms {}",
         r.rms_log_residual
     );
+    assert!(
+        r.quality.good && r.quality.worst() < 1e-8,
+        "{model}: {:?}",
+        r.quality
+    );
 }
 
 #[test]
@@ -55,12 +60,23 @@ fn assert_within_3_sigma(model: Model, truth: &[f64], seed: u64) {
             "{model} {name}: fitted {v} +- {se}, true {t}"
         );
     }
-    // 1% noise: the rms log residual is close to 0.01.
+    // 1% noise in each channel: the relative error of G* (the minimised
+    // residual, both channels together) is close to 0.01 in rms
+    let q = r.quality;
     assert!(
-        (r.rms_log_residual - 0.01).abs() < 0.003,
-        "rms {}",
-        r.rms_log_residual
+        (q.storage.hypot(q.loss) - 0.01).abs() < 0.003,
+        "quality {q:?}"
     );
+    // and so is the rms log residual where no channel is negligible; the
+    // fractional model's G'' falls to 1% of |G*| at the ends of the window,
+    // where the balanced objective (rightly) gives its 1% noise no weight
+    if model != Model::Fractional {
+        assert!(
+            (r.rms_log_residual - 0.01).abs() < 0.003,
+            "rms {}",
+            r.rms_log_residual
+        );
+    }
 }
 
 #[test]

@@ -1,12 +1,22 @@
 //! Data-derived initial guesses for the fits.
 //!
-//! Ingredients: the low- and high-frequency plateaus of `G'` (first and last
-//! positive storage values), the positions of the loss peaks (interior local
-//! maxima of `G''`, a Maxwell element of time `tau` peaks at `omega = 1/tau`
-//! with height `E/2`), the low-frequency slope `G''/omega` (the total
+//! Ingredients, the limits the data fix: the low- and high-frequency
+//! plateaus of `G'` (first and last positive storage values, `G'(0)` and
+//! `G'(inf)` of the model), the positions and heights of the loss peaks
+//! (interior local maxima of `G''`; a Maxwell element of time `tau` peaks at
+//! `omega = 1/tau` with height `E/2`), the frequency where `G'` is half-way
+//! between its plateaus, the low-frequency slope `G''/omega` (the total
 //! viscosity of a fluid, `eta1` of an SLS), and, for several sets of trial
 //! relaxation times, the spring constants from the linear least-squares
-//! problem that remains once the times are fixed (`G*` is linear in the `E`).
+//! problem that remains once the times are fixed (`G*` is linear in the
+//! `E`), weighted as the objective of [`super::lm`] (residuals over `|G*|`).
+//!
+//! Multi-start: the SLS starts from the plateaus with the time of the loss
+//! peak and of the half-way point of `G'`, and from `G'(0)` with the
+//! element's `E1` set by the peak height (`2 G''_max`); the Burgers from
+//! `G'(inf)` split so that the fast element carries the loss peak, the slow
+//! one the low-frequency viscosity; every model from the three sets of
+//! trial times. [`super::lm`] also perturbs each start.
 
 use super::csv::ModuliData;
 use super::models::Model;
@@ -20,6 +30,10 @@ struct Features {
     gp_hi: f64,
     /// Frequencies of interior loss maxima, by decreasing height.
     peaks: Vec<f64>,
+    /// Height of the highest interior loss maximum.
+    peak_height: Option<f64>,
+    /// Frequency at which `G'` crosses the mean of its plateaus.
+    w_half: Option<f64>,
     /// `G''/omega` at the lowest frequency with positive loss.
     eta_lo: Option<f64>,
     /// `(omega, G'')` of the two lowest positive loss points.
@@ -46,11 +60,21 @@ fn features(d: &ModuliData) -> Features {
         .take(2)
         .map(|i| (d.omega[i], d.loss[i]))
         .collect();
+    let gp_lo = gp_pos.first().copied();
+    let gp_hi = gp_pos.last().copied().unwrap_or(gmax);
+    let w_half = gp_lo.and_then(|lo| {
+        let mid = 0.5 * (lo + gp_hi);
+        (1..n)
+            .find(|&i| d.storage[i - 1] < mid && d.storage[i] >= mid)
+            .map(|i| (d.omega[i - 1] * d.omega[i]).sqrt())
+    });
     Features {
         w_min: d.omega[0],
         w_max: d.omega[n - 1],
-        gp_lo: gp_pos.first().copied(),
-        gp_hi: gp_pos.last().copied().unwrap_or(gmax),
+        gp_lo,
+        gp_hi,
+        peak_height: peaks.first().map(|p| p.0),
+        w_half,
         peaks: peaks.into_iter().map(|p| p.1).collect(),
         eta_lo: low_loss.first().map(|&(w, g)| g / w),
         low_loss,
@@ -86,7 +110,8 @@ fn peak_taus(f: &Features, n: usize) -> Vec<f64> {
     taus
 }
 
-/// Spring constants for fixed times by relative linear least squares.
+/// Spring constants for fixed times by linear least squares with the
+/// residuals of the objective (over `|G*|` of each frequency).
 fn springs_for_taus(
     d: &ModuliData,
     taus: &[f64],
@@ -99,6 +124,10 @@ fn springs_for_taus(
     let mut rhs = Vec::new();
     for i in 0..d.len() {
         let w = d.omega[i];
+        let scale = d.storage[i].hypot(d.loss[i]);
+        if scale.is_nan() || scale <= 0.0 {
+            continue;
+        }
         if d.storage[i] > 0.0 {
             let mut r = vec![0.0; ncol];
             if spring {
@@ -107,16 +136,16 @@ fn springs_for_taus(
             for (k, t) in taus.iter().enumerate() {
                 r[o + k] = super::models::maxwell_element(1.0, *t, w).0;
             }
-            rows.push(r.into_iter().map(|v| v / d.storage[i]).collect());
-            rhs.push(1.0);
+            rows.push(r.into_iter().map(|v| v / scale).collect());
+            rhs.push(d.storage[i] / scale);
         }
         if d.loss[i] > 0.0 {
             let mut r = vec![0.0; ncol];
             for (k, t) in taus.iter().enumerate() {
                 r[o + k] = super::models::maxwell_element(1.0, *t, w).1;
             }
-            rows.push(r.into_iter().map(|v| v / d.loss[i]).collect());
-            rhs.push(1.0);
+            rows.push(r.into_iter().map(|v| v / scale).collect());
+            rhs.push(d.loss[i] / scale);
         }
     }
     let a = DMatrix::from_fn(rows.len(), ncol, |i, j| rows[i][j]);
@@ -185,7 +214,14 @@ pub(crate) fn initial_guesses(model: &Model, data: &ModuliData) -> Vec<Vec<f64>>
             Some(w) => e1 / w,
             None => f.eta_lo.unwrap_or(e1 / f.w_min),
         };
-        out.push(assemble(model, Some(e2), &[e1], &[eta1 / e1]));
+        let tau = eta1 / e1;
+        out.push(assemble(model, Some(e2), &[e1], &[tau]));
+        if let Some(w) = f.w_half {
+            out.push(assemble(model, Some(e2), &[e1], &[1.0 / w]));
+        }
+        if let Some(h) = f.peak_height {
+            out.push(assemble(model, Some(e2), &[(2.0 * h).max(f.floor)], &[tau]));
+        }
     }
     if !spring && n == 2 {
         if let (Some(eta), Some(&(w0, _))) = (f.eta_lo, f.low_loss.first()) {
@@ -200,6 +236,15 @@ pub(crate) fn initial_guesses(model: &Model, data: &ModuliData) -> Vec<Vec<f64>>
             let tau2 = f.peaks.iter().copied().fold(f.w_min, f64::max).recip();
             let tau1 = (eta / e1).max(tau2);
             out.push(assemble(model, None, &[e1, e2], &[tau1, tau2]));
+            // the fast element carries the loss peak, the slow one the
+            // rest of G'(inf) and of the viscosity
+            if let (Some(h), Some(&wp)) = (f.peak_height, f.peaks.first()) {
+                let e2 = (2.0 * h).clamp(f.floor, 0.9 * f.gp_hi);
+                let e1 = (f.gp_hi - e2).max(f.floor);
+                let tau2 = 1.0 / wp;
+                let tau1 = ((eta - e2 * tau2) / e1).max(10.0 * tau2);
+                out.push(assemble(model, None, &[e1, e2], &[tau1, tau2]));
+            }
         }
     }
     out

@@ -1,29 +1,55 @@
-//! Least-squares driver: log residuals, reparametrisation, Levenberg–Marquardt
-//! from several starts, and the statistics of the optimum.
+//! Least-squares driver: the balanced objective, reparametrisation and
+//! bounds, Levenberg–Marquardt from several starts, and the statistics of
+//! the optimum.
 //!
-//! Residuals: for every frequency, `ln(G'_model/G'_data)` and
-//! `ln(G''_model/G''_data)`, a joint fit with relative errors. A data value
-//! is skipped (for that channel only) if it is `<= TINY_RELATIVE` times the
-//! largest value of its channel (this drops zero, negative and round-off
-//! values, e.g. `G''` of a purely elastic response).
+//! **Objective.** For every frequency `omega_i`, the residuals of the two
+//! channels are measured on one scale, the magnitude of the data's complex
+//! modulus `|G*_i| = sqrt(G'_i^2 + G''_i^2)`:
+//! `r'_i = (G'_model - G'_i)/|G*_i|` and `r''_i = (G''_model - G''_i)/|G*_i|`,
+//! so that `r'^2 + r''^2 = |G*_model - G*_i|^2/|G*_i|^2` is the squared
+//! relative error of the complex modulus. Every frequency weighs the same,
+//! and within a frequency the channel that carries the response weighs the
+//! most. The former objective, `ln(G_model/G_data)` in each channel, weighed
+//! a relative error of `G''` of a solid at low frequency (a few per mille
+//! of `|G*|` there) as much as one of `G'`, so that on a disordered tiling,
+//! whose `G''` no 3- or 4-parameter model follows over four decades, the
+//! `G''` misfit decided the constants and the nearly flat `G'` was missed by
+//! a factor 2–3 (see docs/paper-notes.md, "Viscoelastic fits"). Like the
+//! log residuals, the relative error of `G*` is dimensionless and unchanged
+//! by the unit of modulus; unlike them it gives a channel the weight of its
+//! share of `|G*|`, so a channel at a few per mille of the other cannot
+//! decide the fit.
 //!
-//! Internal parameters: `ln p` for every positive parameter, and
-//! `logit(alpha)` for the fractional exponent, so that every point of the
-//! search space is admissible. The Jacobian is analytic.
+//! A data value is skipped (for that channel only) if it is `<=
+//! TINY_RELATIVE` times the largest value of its channel (this drops zero,
+//! negative and round-off values, e.g. `G''` of a purely elastic response).
 //!
-//! Statistics at the optimum (`m` residuals, `n` parameters, `RSS` the sum of
-//! squared residuals, `J` the Jacobian in the internal parameters):
+//! **Parameters and bounds.** Internally `ln p` for every positive
+//! parameter, and `logit(alpha)` for the fractional exponent, so every
+//! constant stays positive (and `0 < alpha < 1`). Every iterate is projected
+//! into the data-derived box of [`super::bounds`] (springs within
+//! `[1e-9, 1e2] max|G*|`, relaxation times within two decades beyond the
+//! sampled frequencies). The Jacobian is analytic.
+//!
+//! **Quality.** [`super::Quality`]: the rms of `r'` and of `r''` separately, i.e.
+//! the rms relative residual of each channel on the scale `|G*|`; the log
+//! residual `ln(G_model/G_data)` is kept as a diagnostic
+//! (`rms_log_residual`), it is no longer minimised.
+//!
+//! **Statistics** at the optimum (`m` residuals, `n` parameters, `RSS` the
+//! sum of squared residuals, `J` the Jacobian in the internal parameters):
 //! covariance `C = s^2 (J^T J)^-1`, `s^2 = RSS/(m - n)`; standard errors
 //! `stderr(p) = p sqrt(C_ii)` for log parameters and
 //! `alpha (1 - alpha) sqrt(C_ii)` for `alpha` (first-order propagation).
 //! Gaussian log-likelihood of the residuals with the maximum-likelihood
-//! variance `v = max(RSS/m, LOG_RESIDUAL_FLOOR^2)`:
+//! variance `v = max(RSS/m, RESIDUAL_FLOOR^2)`:
 //! `ln L = -(m/2) (ln(2 pi v) + 1)`; with `k = n + 1` (the variance counts as
 //! a parameter), `AIC = 2k - 2 ln L`, `BIC = k ln m - 2 ln L`. The floor
 //! (`1e-9`, a relative precision no simulated or printed modulus exceeds)
 //! keeps models that all fit to round-off from being ranked by how well they
 //! fit the round-off: among such fits the one with fewer parameters wins.
 
+use super::bounds::Bounds;
 use super::csv::ModuliData;
 use super::models::{Layout, Model};
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
@@ -33,21 +59,22 @@ use nalgebra::{storage::Owned, Complex, DMatrix, DVector, Dyn};
 /// left out of the fit.
 pub const TINY_RELATIVE: f64 = 1e-12;
 
-/// Smallest rms log residual the information criteria resolve (see module docs).
-pub const LOG_RESIDUAL_FLOOR: f64 = 1e-9;
-
-/// Bound on the internal (log) parameters.
-const THETA_MAX: f64 = 200.0;
+/// Smallest rms relative residual the information criteria resolve (see
+/// module docs).
+pub const RESIDUAL_FLOOR: f64 = 1e-9;
 
 /// Levenberg–Marquardt patience: at most `PATIENCE (n + 1)` evaluations per start.
 const PATIENCE: usize = 100;
 
-/// The points entering the fit: `(omega, is_loss, ln data)`.
+/// The points entering the fit: `(omega, is_loss, data, |G*| of the data)`.
 #[derive(Debug, Clone)]
 pub(crate) struct Points {
     pub omega: Vec<f64>,
     pub loss: Vec<bool>,
-    pub ln_data: Vec<f64>,
+    /// The data value of the point's channel.
+    pub data: Vec<f64>,
+    /// `|G*| = sqrt(G'^2 + G''^2)` of the data at the point's frequency.
+    pub scale: Vec<f64>,
 }
 
 impl Points {
@@ -55,16 +82,19 @@ impl Points {
         let mut p = Points {
             omega: Vec::new(),
             loss: Vec::new(),
-            ln_data: Vec::new(),
+            data: Vec::new(),
+            scale: Vec::new(),
         };
         let smax = d.storage.iter().fold(0.0f64, |a, &b| a.max(b));
         let lmax = d.loss.iter().fold(0.0f64, |a, &b| a.max(b));
         for i in 0..d.len() {
+            let scale = d.storage[i].hypot(d.loss[i]);
             for (is_loss, v, vmax) in [(false, d.storage[i], smax), (true, d.loss[i], lmax)] {
                 if v > 0.0 && v > TINY_RELATIVE * vmax {
                     p.omega.push(d.omega[i]);
                     p.loss.push(is_loss);
-                    p.ln_data.push(v.ln());
+                    p.data.push(v);
+                    p.scale.push(scale);
                 }
             }
         }
@@ -174,11 +204,11 @@ fn evaluate(
         let grad = jac.is_some().then_some(dg.as_mut_slice());
         let (gp, gpp) = value_and_grad(model, lay.as_ref(), &p, pts.omega[i], grad);
         let g = if pts.loss[i] { gpp } else { gp };
-        let g = g.max(f64::MIN_POSITIVE);
-        r[i] = g.ln() - pts.ln_data[i];
+        let scale = pts.scale[i];
+        r[i] = (g - pts.data[i]) / scale;
         if let Some(jac) = jac.as_mut() {
             for j in 0..n {
-                jac[(i, j)] = if pts.loss[i] { dg[j].1 } else { dg[j].0 } / g;
+                jac[(i, j)] = if pts.loss[i] { dg[j].1 } else { dg[j].0 } / scale;
             }
         }
     }
@@ -198,6 +228,7 @@ pub(crate) fn residuals_and_jacobian(
 struct Problem<'a> {
     model: Model,
     pts: &'a Points,
+    bounds: Bounds,
     theta: DVector<f64>,
 }
 
@@ -208,9 +239,9 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_> {
 
     fn set_params(&mut self, x: &DVector<f64>) {
         self.theta.copy_from(x);
-        // Keep runaway directions (an element whose E -> 0 or tau -> inf)
-        // finite; |ln p| <= 200 is far outside any physical range.
-        self.theta.apply(|v| *v = v.clamp(-THETA_MAX, THETA_MAX));
+        // runaway directions (an element whose E -> 0 or tau -> inf) end
+        // at the bounds
+        self.bounds.project(&self.model, self.theta.as_mut_slice());
     }
 
     fn params(&self) -> DVector<f64> {
@@ -236,6 +267,8 @@ pub(crate) struct Optimum {
     pub stderr: Vec<Option<f64>>,
     pub rss: f64,
     pub m: usize,
+    /// Rms of `ln(G_model/G_data)` over the points (a diagnostic).
+    pub rms_log: f64,
     pub converged: bool,
     pub termination: String,
 }
@@ -275,19 +308,27 @@ fn perturbed(theta: &[f64]) -> Vec<Vec<f64>> {
     ]
 }
 
-/// Minimise from every guess and its perturbations; keep the lowest RSS.
-pub(crate) fn minimize(model: &Model, pts: &Points, guesses: &[Vec<f64>]) -> Option<Optimum> {
+/// Minimise from every guess and its perturbations (each projected into
+/// the bounds); keep the lowest RSS.
+pub(crate) fn minimize(
+    model: &Model,
+    pts: &Points,
+    bounds: &Bounds,
+    guesses: &[Vec<f64>],
+) -> Option<Optimum> {
     let n = model.n_params();
     let lm = LevenbergMarquardt::new().with_patience(PATIENCE);
     let mut best: Option<(f64, Vec<f64>, String, bool)> = None;
     for g in guesses {
-        for start in perturbed(&to_internal(model, g)) {
+        for mut start in perturbed(&to_internal(model, g)) {
             if start.iter().any(|v| !v.is_finite()) {
                 continue;
             }
+            bounds.project(model, &mut start);
             let prob = Problem {
                 model: *model,
                 pts,
+                bounds: *bounds,
                 theta: DVector::from_vec(start),
             };
             let (prob, report) = lm.minimize(prob);
@@ -324,20 +365,34 @@ pub(crate) fn minimize(model: &Model, pts: &Points, guesses: &[Vec<f64>]) -> Opt
             (sd.is_finite()).then_some(f * sd)
         })
         .collect();
+    let rms_log = rms_log_residual(model, pts, &params);
     Some(Optimum {
         params,
         stderr,
         rss,
         m,
+        rms_log,
         converged,
         termination,
     })
 }
 
+/// Rms of `ln(G_model/G_data)` of `params` over the points.
+fn rms_log_residual(model: &Model, pts: &Points, params: &[f64]) -> f64 {
+    let sum: f64 = (0..pts.len())
+        .map(|i| {
+            let (gp, gpp) = model.modulus(params, pts.omega[i]);
+            let g = if pts.loss[i] { gpp } else { gp };
+            (g.max(f64::MIN_POSITIVE) / pts.data[i]).ln().powi(2)
+        })
+        .sum();
+    (sum / pts.len().max(1) as f64).sqrt()
+}
+
 /// `(ln L, AIC, BIC)` of an optimum with `n` model parameters (see module docs).
 pub(crate) fn information_criteria(rss: f64, m: usize, n: usize) -> (f64, f64, f64) {
     let mf = m as f64;
-    let var = (rss / mf).max(LOG_RESIDUAL_FLOOR * LOG_RESIDUAL_FLOOR);
+    let var = (rss / mf).max(RESIDUAL_FLOOR * RESIDUAL_FLOOR);
     let ln_l = -0.5 * mf * ((2.0 * std::f64::consts::PI * var).ln() + 1.0);
     let k = (n + 1) as f64;
     (ln_l, 2.0 * k - 2.0 * ln_l, k * mf.ln() - 2.0 * ln_l)

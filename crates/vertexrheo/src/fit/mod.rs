@@ -16,17 +16,24 @@
 //!
 //! * [`csv`]: moduli CSV reader ([`read_moduli_csv`]).
 //! * [`models`]: SLS, Burgers, generalised Maxwell and fractional models.
-//! * [`guess`](self) / [`lm`]: data-derived starts and the least-squares fit.
+//! * [`guess`](self) / [`lm`]: data-derived starts and the least-squares fit
+//!   (objective: relative error of the complex modulus, both channels on
+//!   the scale `|G*|` of each frequency).
+//! * [`bounds`]: the box that keeps every constant physical.
+//! * [`quality`]: rms relative residual per channel, and the threshold
+//!   ([`QUALITY_THRESHOLD`]) above which a fit is marked as poor.
 //! * [`select`]: choice of model by BIC (`auto`, `maxwell:auto`).
 //! * [`collapse`]: rescaled moduli of the paper's collapse figures.
 //! * [`slopes`]: local exponents `d ln G / d ln omega`.
 
+pub mod bounds;
 pub mod choice;
 pub mod collapse;
 pub mod csv;
 mod guess;
 pub mod lm;
 pub mod models;
+pub mod quality;
 mod result;
 pub mod select;
 pub mod slopes;
@@ -37,6 +44,7 @@ pub use csv::{parse_moduli_csv, read_moduli_csv, CsvError, CsvProblem, ModuliDat
 pub use models::{
     burgers_pq_modulus, maxwell_element, sls_modulus, Model, ModelSpec, ParseModelError,
 };
+pub use quality::{Quality, QUALITY_THRESHOLD};
 pub use result::{Candidate, FitResult, Named};
 pub use select::fit;
 pub use slopes::{local_slopes, write_slopes_csv, Slopes};
@@ -59,7 +67,7 @@ pub enum FitError {
     NoSpring(String),
     #[error("need at least 2 frequencies, got {0}")]
     TooFewFrequencies(usize),
-    #[error("{channel} is <= 0 (or negligible) at every frequency: a log-residual fit needs positive moduli in both channels (fit a spring, or check the data)")]
+    #[error("{channel} is <= 0 (or negligible) at every frequency: the fit needs positive moduli in both channels (fit a spring, or check the data)")]
     UnusableChannel { channel: &'static str },
     #[error("{channel} is <= 0 at omega = {omega:e} ({value:e}): the local exponent d ln G/d ln omega needs positive moduli")]
     NonPositive {
@@ -88,9 +96,13 @@ pub fn fit_model(data: &ModuliData, model: Model) -> Result<FitResult, FitError>
         });
     }
     let guesses = guess::initial_guesses(&model, data);
-    let opt = lm::minimize(&model, &pts, &guesses)
+    let bounds = bounds::Bounds::new(data);
+    let opt = lm::minimize(&model, &pts, &bounds, &guesses)
         .ok_or_else(|| FitError::NoFiniteStart(model.to_string()))?;
-    Ok(FitResult::from_optimum(model, data.len(), opt))
+    let quality = Quality::measure(&data.omega, &data.storage, &data.loss, |w| {
+        model.modulus(&opt.params, w)
+    });
+    Ok(FitResult::from_optimum(model, data.len(), opt, quality))
 }
 
 #[cfg(test)]

@@ -2,6 +2,7 @@
 
 use super::lm::{information_criteria, Optimum};
 use super::models::Model;
+use super::quality::Quality;
 use serde::ser::{Serialize, SerializeMap, Serializer};
 
 /// Values keyed by name, serialised as a JSON object in the stored order.
@@ -30,6 +31,7 @@ impl<T: Serialize> Serialize for Named<T> {
 pub struct Candidate {
     pub model: String,
     pub rms_log_residual: f64,
+    pub quality: Quality,
     pub aic: f64,
     pub bic: f64,
     pub converged: bool,
@@ -42,7 +44,11 @@ pub struct Candidate {
 /// `fractional`) and units (`E` in `K A0`, `eta` in `gamma`); `timescales`
 /// are `tauK = etaK/EK` in `gamma/(K A0)` (for `fractional`,
 /// `tau1 = (V1/E1)^(1/alpha)`). `stderr` is `null` where `J^T J` is singular.
-/// `n_points` counts frequencies, `n_residuals` the log residuals used.
+/// `n_points` counts frequencies, `n_residuals` the residuals used.
+/// `quality`: rms relative residual per channel and whether the fit is good
+/// (both at most [`super::QUALITY_THRESHOLD`]; see [`super::quality`]);
+/// `rms_log_residual`: rms of `ln(G_model/G_data)`, a diagnostic (the fit
+/// minimises the relative error of `G*`, see [`super::lm`]).
 /// `aic`/`bic`: see [`super::lm`]. `candidates` lists the models compared by
 /// an automatic choice (absent otherwise).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -50,6 +56,7 @@ pub struct FitResult {
     pub model: String,
     pub parameters: Named<f64>,
     pub stderr: Named<Option<f64>>,
+    pub quality: Quality,
     pub rms_log_residual: f64,
     pub aic: f64,
     pub bic: f64,
@@ -69,7 +76,12 @@ pub struct FitResult {
 }
 
 impl FitResult {
-    pub(crate) fn from_optimum(model: Model, n_points: usize, o: Optimum) -> FitResult {
+    pub(crate) fn from_optimum(
+        model: Model,
+        n_points: usize,
+        o: Optimum,
+        quality: Quality,
+    ) -> FitResult {
         let names = model.param_names();
         let n = names.len();
         let (_, aic, bic) = information_criteria(o.rss, o.m, n);
@@ -95,7 +107,8 @@ impl FitResult {
                     .collect(),
             ),
             stderr: Named(names.into_iter().zip(o.stderr.iter().copied()).collect()),
-            rms_log_residual: (o.rss / o.m as f64).sqrt(),
+            quality,
+            rms_log_residual: o.rms_log,
             aic,
             bic,
             timescales: Named(timescales),

@@ -43,6 +43,7 @@ pub fn fit(data: &ModuliData, spec: ModelSpec) -> Result<FitResult, FitError> {
                 tried.push(Candidate {
                     model: r.model.clone(),
                     rms_log_residual: r.rms_log_residual,
+                    quality: r.quality,
                     aic: r.aic,
                     bic: r.bic,
                     converged: r.converged,

@@ -580,11 +580,13 @@ impl<C, DB: DrawingBackend> Drawable<DB> for Glyph<C> {
             Marker::OpenCircle => {
                 backend.draw_circle(centre, r as u32, &stroke, false)?;
             }
-            Marker::Square => {
+            Marker::Square | Marker::OpenSquare => {
                 let s = (f64::from(r) * 0.9).round() as i32;
-                backend.draw_rect((cx - s, cy - s), (cx + s, cy + s), &colour.filled(), true)?;
+                let filled = self.style.marker == Marker::Square;
+                let st = if filled { colour.filled() } else { stroke };
+                backend.draw_rect((cx - s, cy - s), (cx + s, cy + s), &st, filled)?;
             }
-            Marker::Triangle => {
+            Marker::Triangle | Marker::OpenTriangle => {
                 let rf = f64::from(r) * 1.2;
                 let pts = [
                     (cx, cy - rf.round() as i32),
@@ -597,7 +599,11 @@ impl<C, DB: DrawingBackend> Drawable<DB> for Glyph<C> {
                         cy + (rf * 0.5).round() as i32,
                     ),
                 ];
-                backend.fill_polygon(pts, &colour.filled())?;
+                if self.style.marker == Marker::Triangle {
+                    backend.fill_polygon(pts, &colour.filled())?;
+                } else {
+                    backend.draw_path([pts[0], pts[1], pts[2], pts[0]], &stroke)?;
+                }
             }
         }
         Ok(())

@@ -69,6 +69,22 @@ pub enum Marker {
     Square,
     /// A filled upward triangle.
     Triangle,
+    /// An open (hollow) square.
+    OpenSquare,
+    /// An open (hollow) upward triangle.
+    OpenTriangle,
+}
+
+impl Marker {
+    /// The open (hollow) marker of the same shape (itself if open or none).
+    pub fn open(self) -> Marker {
+        match self {
+            Marker::Circle => Marker::OpenCircle,
+            Marker::Square => Marker::OpenSquare,
+            Marker::Triangle => Marker::OpenTriangle,
+            m => m,
+        }
+    }
 }
 
 /// Colour, line and marker of a series.

@@ -2,7 +2,7 @@
 
 use super::points::{PointKey, TissueKey};
 use super::schema::{Analysis, Method, Study, TilingKind, TissueFamily};
-use crate::fit::{fit, FitChoice, FitResult, ModuliData};
+use crate::fit::{fit, FitChoice, FitResult, ModuliData, Quality};
 use crate::geometry::{Predeformation, StrainMode};
 use crate::io::{tissue_from_json, tissue_to_json, Provenance};
 use crate::model::ModelParams;
@@ -30,8 +30,13 @@ pub struct FitSummary {
     pub stderr: BTreeMap<String, Option<f64>>,
     /// `tau_k = eta_k / E_k`.
     pub timescales: BTreeMap<String, f64>,
-    /// RMS of the log residuals.
+    /// RMS of the log residuals `ln(G_fit/G_data)` (a diagnostic; for
+    /// `spring`, `max G'' / E`).
     pub rms_log_residual: f64,
+    /// Rms relative residual per channel on the scale `|G*|`, and whether
+    /// both are within [`crate::fit::QUALITY_THRESHOLD`] (see
+    /// [`crate::fit::quality`]).
+    pub quality: Quality,
 }
 
 impl FitSummary {
@@ -42,6 +47,7 @@ impl FitSummary {
             stderr: r.stderr.0.iter().cloned().collect(),
             timescales: r.timescales.0.iter().cloned().collect(),
             rms_log_residual: r.rms_log_residual,
+            quality: r.quality,
         }
     }
 }
@@ -66,6 +72,7 @@ pub fn fit_moduli(
                 timescales: BTreeMap::new(),
                 rms_log_residual: (loss.iter().cloned().fold(0.0, f64::max)
                     / mean.abs().max(f64::MIN_POSITIVE)),
+                quality: Quality::measure(omega, storage, loss, |_| (mean, 0.0)),
             }))
         }
         FitChoice::Model(spec) => {

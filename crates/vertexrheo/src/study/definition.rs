@@ -3,7 +3,7 @@
 //!
 //! A **definition** is a JSON object of everything a result depends on:
 //! ```json
-//! {"vertexrheo_version": "0.1.0", "numerics_version": 3,
+//! {"vertexrheo_version": "0.1.0", "numerics_version": 4,
 //!  "tissues": {"kind": "hex", "nx": 15, "perturb": null, ..., "p0": 3.6, "seed": 0, "predeform": null},
 //!  "mode": "shear",                                                      // points only
 //!  "analysis": {"method": "linear", "fit_solid": {"shear": "sls"}, "fit_fluid": {"shear": "burgers"}},
@@ -38,8 +38,10 @@ use std::fmt::Write;
 /// whenever a change of the code changes any tissue or point (history: 1 =
 /// first cache; 2 = trust-region Newton polish in `solvers::relax`; 3 =
 /// settling time in the steady-state test of the time-domain protocol,
-/// which changes points of the time method).
-pub const NUMERICS_VERSION: u32 = 3;
+/// which changes points of the time method; 4 = balanced fit objective
+/// (relative error of `G*`), bounds and data-derived starts in `fit`, and
+/// the fit quality stored with every point's fit).
+pub const NUMERICS_VERSION: u32 = 4;
 
 /// A definition with its canonical text and digest.
 #[derive(Debug, Clone, PartialEq)]

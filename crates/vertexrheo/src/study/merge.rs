@@ -184,7 +184,9 @@ pub fn fits_csv(fits: &[EnsembleFit], family: &str, mode: crate::geometry::Strai
         .filter_map(|f| f.fit.as_ref())
         .flat_map(|f| f.parameters.keys().chain(f.timescales.keys()).cloned())
         .collect();
-    let mut s = String::from("p0,predeform,phase,members,model,rms_log_residual");
+    let mut s = String::from(
+        "p0,predeform,phase,members,model,rms_log_residual,rms_rel_storage,rms_rel_loss,good_fit",
+    );
     for n in &names {
         let _ = write!(s, ",{n},{n}_stderr");
     }
@@ -192,8 +194,14 @@ pub fn fits_csv(fits: &[EnsembleFit], family: &str, mode: crate::geometry::Strai
     for f in sel {
         let e = &f.ensemble;
         let (model, rms) = match &f.fit {
-            Some(ft) => (ft.model.clone(), ft.rms_log_residual.to_string()),
-            None => ("none".into(), String::new()),
+            Some(ft) => (
+                ft.model.clone(),
+                format!(
+                    "{},{},{},{}",
+                    ft.rms_log_residual, ft.quality.storage, ft.quality.loss, ft.quality.good
+                ),
+            ),
+            None => ("none".into(), ",,,".into()),
         };
         let _ = write!(
             s,

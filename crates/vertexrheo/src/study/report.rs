@@ -115,13 +115,26 @@ pub fn report(
             PlotKind::Dos => {}
             _ => {
                 let mode = spec.mode.unwrap_or(crate::geometry::StrainMode::Shear);
-                let _ = writeln!(s, "| family | p0 | pre-deformation | phase | members | model | parameters |\n|---|---|---|---|---|---|---|");
+                let _ = writeln!(s, "| family | p0 | pre-deformation | phase | members | model | fit quality | parameters |\n|---|---|---|---|---|---|---|---|");
+                let mut poor = 0;
                 for e in fits.iter().filter(|e| {
                     e.ensemble.mode == mode
                         && (spec.tissues.is_empty() || spec.tissues.contains(&e.ensemble.family))
                         && (spec.phase.is_none() || e.ensemble.phase == spec.phase)
                 }) {
                     let en = &e.ensemble;
+                    let quality = match &e.fit {
+                        Some(ft) => {
+                            poor += usize::from(!ft.quality.good);
+                            format!(
+                                "{} (G' {}, G'' {})",
+                                if ft.quality.good { "good" } else { "**poor**" },
+                                fmt(ft.quality.storage),
+                                fmt(ft.quality.loss)
+                            )
+                        }
+                        None => String::new(),
+                    };
                     let (model, params) = match &e.fit {
                         Some(ft) => (
                             ft.model.clone(),
@@ -136,16 +149,22 @@ pub fn report(
                     };
                     let _ = writeln!(
                         s,
-                        "| {} | {} | {} | {} | {} | {} | {} |",
+                        "| {} | {} | {} | {} | {} | {} | {} | {} |",
                         en.family,
                         en.p0,
                         en.predeform.as_deref().unwrap_or("none"),
                         en.phase.map(phase_name).unwrap_or("unknown"),
                         en.members.len(),
                         model,
+                        quality,
                         params
                     );
                 }
+                let _ = writeln!(
+                    s,
+                    "\nFit quality: rms relative residual of G' and G'' on the scale |G*| of each frequency; a fit is poor when either exceeds {} ({poor} here; drawn with open markers in the constants figures, its constants are not to be read as the data's).",
+                    crate::fit::QUALITY_THRESHOLD
+                );
                 s.push('\n');
             }
         }

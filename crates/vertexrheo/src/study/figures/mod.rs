@@ -177,7 +177,39 @@ pub fn figure(input: &FigureInput, spec: &PlotSpec, stem: &str) -> Result<Option
         PlotKind::Fits => return models::fits(input, spec),
         _ => {}
     }
-    Ok(point_figure(input, spec).map(|f| (f, Vec::new())))
+    let notes = match spec.kind {
+        PlotKind::Springs | PlotKind::Dashpots | PlotKind::Timescales => {
+            poor_fit_notes(input, spec)
+        }
+        _ => Vec::new(),
+    };
+    Ok(point_figure(input, spec).map(|f| (f, notes)))
+}
+
+/// One note per selected fit whose quality is above the threshold (drawn
+/// with open markers by the constants figures).
+fn poor_fit_notes(input: &FigureInput, spec: &PlotSpec) -> Vec<String> {
+    let mode = spec.mode.unwrap_or(StrainMode::Shear);
+    input
+        .fits
+        .iter()
+        .filter(|f| f.ensemble.mode == mode && selected(spec, &f.ensemble.family))
+        .filter(|f| spec.phase.is_none() || f.ensemble.phase == spec.phase)
+        .filter_map(|f| {
+            let ft = f.fit.as_ref()?;
+            (!ft.quality.good).then(|| {
+                format!(
+                    "poor fit (open markers): `{}` {}, {}: rms relative residual G' {:.3}, G'' {:.3} (threshold {})",
+                    f.ensemble.family,
+                    f.ensemble.label(),
+                    ft.model,
+                    ft.quality.storage,
+                    ft.quality.loss,
+                    crate::fit::QUALITY_THRESHOLD
+                )
+            })
+        })
+        .collect()
 }
 
 /// The figures drawn from points and fits alone.
@@ -354,27 +386,45 @@ fn point_figure(input: &FigureInput, spec: &PlotSpec) -> Option<Figure> {
                             (1, false) => Marker::Square,
                             _ => Marker::Triangle,
                         };
-                        let mut x = Vec::new();
-                        let mut y = Vec::new();
-                        let mut err = Vec::new();
+                        // good fits joined by a line; poor ones (quality
+                        // above the threshold) as open markers only
+                        let mut good = (Vec::new(), Vec::new(), Vec::new());
+                        let mut poor = (Vec::new(), Vec::new(), Vec::new());
                         for f in &group {
                             let Some(ft) = &f.fit else { continue };
                             let v = ft.parameters.get(*name).or(ft.timescales.get(*name));
                             if let Some(v) = v {
-                                x.push(f.ensemble.p0);
-                                y.push(*v);
-                                err.push(ft.stderr.get(*name).copied().flatten().unwrap_or(0.0));
+                                let to = if ft.quality.good {
+                                    &mut good
+                                } else {
+                                    &mut poor
+                                };
+                                to.0.push(f.ensemble.p0);
+                                to.1.push(*v);
+                                to.2.push(ft.stderr.get(*name).copied().flatten().unwrap_or(0.0));
                             }
                         }
-                        if !x.is_empty() {
+                        if !good.0.is_empty() {
                             series.push(
                                 Series::new(
                                     format!("{name} {fam}{suffix}"),
-                                    x,
-                                    y,
+                                    good.0,
+                                    good.1,
                                     SeriesStyle::line_markers(colour, marker),
                                 )
-                                .with_err(err),
+                                .with_err(good.2),
+                            );
+                            drawn = true;
+                        }
+                        if !poor.0.is_empty() {
+                            series.push(
+                                Series::new(
+                                    format!("{name} {fam}{suffix}, poor fit"),
+                                    poor.0,
+                                    poor.1,
+                                    SeriesStyle::markers(colour, marker.open()),
+                                )
+                                .with_err(poor.2),
                             );
                             drawn = true;
                         }
