@@ -81,15 +81,16 @@ fn study_writes_data_figures_and_report() {
     // the hexagonal solid is an exact SLS with E2 = 2/3 G_affine
     let fits = std::fs::read_to_string(root.join("data/solid-shear-fits.csv")).unwrap();
     assert!(
-        fits.starts_with("p0,predeform,phase,members,model,rms_log_residual,rms_rel_storage,rms_rel_loss,good_fit,E1,E1_stderr,E2,"),
+        fits.starts_with("p0,predeform,phase,members,model,rms_log_residual,rms_rel_storage,rms_rel_loss,peak_error,good_fit,E1,E1_stderr,E2,"),
         "{fits}"
     );
     // an exact fit is a good one
     for row in fits.lines().skip(1) {
         let cols: Vec<&str> = row.split(',').collect();
-        assert_eq!(cols[8], "true", "{row}");
-        assert!(cols[6].parse::<f64>().unwrap() < 1e-6, "{row}");
-        assert!(cols[7].parse::<f64>().unwrap() < 1e-6, "{row}");
+        assert_eq!(cols[9], "true", "{row}");
+        for c in &cols[6..=8] {
+            assert!(c.parse::<f64>().unwrap() < 1e-6, "{row}");
+        }
     }
     let phases = std::fs::read_to_string(root.join("data/phases.csv")).unwrap();
     assert!(phases.contains("solid,3.5,none,1,0,0,0"), "{phases}");

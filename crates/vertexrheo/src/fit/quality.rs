@@ -1,22 +1,32 @@
-//! The quality of a fit: rms relative residual per channel.
+//! The quality of a fit: rms relative residual per channel, and the error
+//! of the loss peak.
 //!
 //! For data `G'_i, G''_i` at frequencies `omega_i` and a fitted model,
 //! `storage = sqrt(mean_i ((G'_model - G'_i)/|G*_i|)^2)` and
 //! `loss = sqrt(mean_i ((G''_model - G''_i)/|G*_i|)^2)`, with
 //! `|G*_i| = sqrt(G'_i^2 + G''_i^2)` and the mean over every frequency with
 //! `|G*_i| > 0`: the two channels of the objective of [`super::lm`], each
-//! on the scale of the modulus at that frequency. A fit is **good** when
-//! both are at most [`QUALITY_THRESHOLD`]; the study figures draw the
-//! constants of other fits with open markers and the report lists them.
+//! on the scale of the modulus at that frequency (so `storage` sees a
+//! missed `G'(0)` or `G'(inf)` at the ends of the window). As `G''` is a
+//! small part of `|G*|` wherever `G'` is large (a bulk modulus: `B'' <
+//! 0.05 |B*|`), a misfit of the loss peak hardly shows in `loss`; hence
+//! `peak = |max_i G''_model(omega_i) / max_i G''_i - 1|`, the relative error
+//! of the loss peak height on the sampled frequencies (`0` when the data
+//! have no loss above `1e-12 max |G*|`, e.g. an elastic response).
 //!
-//! The threshold, `0.05`: a fitted curve that misses the data by 5% of
-//! `|G*|` in rms is visibly off on a log-log plot of the moduli and its
-//! limits `G'(0)`, `G'(inf)` or loss peak are off by about as much (the
-//! checks in `tests/fit_disordered.rs`); the exact SLS of the hexagonal
-//! solid has `1e-10`, a generalised Maxwell fit of a disordered ensemble
-//! below `0.01`, and the SLS or Burgers fit of a disordered ensemble
-//! `0.02`–`0.1`, the upper end where a single relaxation time cannot follow
-//! a broad spectrum (docs/paper-notes.md, "Viscoelastic fits").
+//! A fit is **good** when all three are at most [`QUALITY_THRESHOLD`]; the
+//! study figures draw the constants of other fits with open markers and the
+//! report lists them.
+//!
+//! The threshold, `0.05`, is the tolerance of the checks the fits are held
+//! to (`tests/fit_disordered.rs`): `G'(0)`, `G'(inf)` and the loss peak
+//! height of the data within 5%. Measured: the exact SLS of the hexagonal
+//! solid has `1e-10`; a generalised Maxwell fit (`maxwell:auto`) of a
+//! disordered ensemble below `1e-3`; the SLS or Burgers fit of a disordered
+//! ensemble `0.004`–`0.3` in the channels but a loss peak `15`–`70%` off,
+//! since a single relaxation time cannot follow the broad spectrum of a
+//! disordered tiling (an SLS through both plateaus peaks at
+//! `(G'(inf) - G'(0))/2`; docs/paper-notes.md, "Viscoelastic fits").
 
 use serde::{Deserialize, Serialize};
 
@@ -30,7 +40,9 @@ pub struct Quality {
     pub storage: f64,
     /// Rms of `(G''_model - G''_data)/|G*_data|`.
     pub loss: f64,
-    /// Both at most [`QUALITY_THRESHOLD`].
+    /// Relative error of the loss peak height.
+    pub peak: f64,
+    /// All three at most [`QUALITY_THRESHOLD`].
     pub good: bool,
 }
 
@@ -43,32 +55,44 @@ impl Quality {
         model: impl Fn(f64) -> (f64, f64),
     ) -> Quality {
         let (mut s, mut l, mut n) = (0.0, 0.0, 0usize);
+        let (mut peak_data, mut peak_model, mut gmax) = (0.0f64, 0.0f64, 0.0f64);
         for i in 0..omega.len() {
             let scale = storage[i].hypot(loss[i]);
             if !(scale > 0.0 && scale.is_finite()) {
                 continue;
             }
             let (gp, gpp) = model(omega[i]);
+            peak_data = peak_data.max(loss[i]);
+            peak_model = peak_model.max(gpp);
+            gmax = gmax.max(scale);
             s += ((gp - storage[i]) / scale).powi(2);
             l += ((gpp - loss[i]) / scale).powi(2);
             n += 1;
         }
         let n = n.max(1) as f64;
-        Quality::new((s / n).sqrt(), (l / n).sqrt())
+        let peak = if peak_data > 1e-12 * gmax {
+            (peak_model / peak_data - 1.0).abs()
+        } else {
+            0.0
+        };
+        Quality::new((s / n).sqrt(), (l / n).sqrt(), peak)
     }
 
-    /// From the two rms values.
-    pub fn new(storage: f64, loss: f64) -> Quality {
+    /// From the two rms values and the peak error.
+    pub fn new(storage: f64, loss: f64, peak: f64) -> Quality {
         Quality {
             storage,
             loss,
-            good: storage <= QUALITY_THRESHOLD && loss <= QUALITY_THRESHOLD,
+            peak,
+            good: [storage, loss, peak]
+                .iter()
+                .all(|&q| q <= QUALITY_THRESHOLD),
         }
     }
 
-    /// The larger of the two channels.
+    /// The largest of the three.
     pub fn worst(&self) -> f64 {
-        self.storage.max(self.loss)
+        self.storage.max(self.loss).max(self.peak)
     }
 }
 
@@ -88,10 +112,27 @@ mod tests {
         });
         assert!((q.storage - (0.01f64 / 2.0).sqrt()).abs() < 1e-15);
         assert_eq!(q.loss, 0.0);
+        assert_eq!(q.peak, 0.0);
         assert!(!q.good);
-        assert!(Quality::new(0.05, 0.01).good);
-        assert!(!Quality::new(0.01, 0.0500001).good);
+        assert!(Quality::new(0.05, 0.01, 0.0).good);
+        assert!(!Quality::new(0.01, 0.0500001, 0.0).good);
+        assert!(!Quality::new(0.01, 0.01, 0.06).good);
         // a NaN never counts as good
-        assert!(!Quality::new(f64::NAN, 0.0).good);
+        assert!(!Quality::new(f64::NAN, 0.0, 0.0).good);
+    }
+
+    #[test]
+    fn a_missed_loss_peak_is_seen_even_where_loss_is_small() {
+        // G'' is 1% of |G*|: the fit's peak 20% high costs 0.002 in `loss`
+        let q = Quality::measure(&[1.0, 2.0], &[1.0, 1.0], &[0.01, 0.005], |w| {
+            (1.0, if w == 1.0 { 0.012 } else { 0.005 })
+        });
+        assert!(q.loss < 0.002, "{q:?}");
+        assert!((q.peak - 0.2).abs() < 1e-12, "{q:?}");
+        assert!(!q.good);
+        // no loss in the data: no peak to miss
+        let q = Quality::measure(&[1.0], &[1.0], &[0.0], |_| (1.0, 0.0));
+        assert_eq!(q.peak, 0.0);
+        assert!(q.good);
     }
 }

@@ -185,7 +185,7 @@ pub fn fits_csv(fits: &[EnsembleFit], family: &str, mode: crate::geometry::Strai
         .flat_map(|f| f.parameters.keys().chain(f.timescales.keys()).cloned())
         .collect();
     let mut s = String::from(
-        "p0,predeform,phase,members,model,rms_log_residual,rms_rel_storage,rms_rel_loss,good_fit",
+        "p0,predeform,phase,members,model,rms_log_residual,rms_rel_storage,rms_rel_loss,peak_error,good_fit",
     );
     for n in &names {
         let _ = write!(s, ",{n},{n}_stderr");
@@ -197,11 +197,15 @@ pub fn fits_csv(fits: &[EnsembleFit], family: &str, mode: crate::geometry::Strai
             Some(ft) => (
                 ft.model.clone(),
                 format!(
-                    "{},{},{},{}",
-                    ft.rms_log_residual, ft.quality.storage, ft.quality.loss, ft.quality.good
+                    "{},{},{},{},{}",
+                    ft.rms_log_residual,
+                    ft.quality.storage,
+                    ft.quality.loss,
+                    ft.quality.peak,
+                    ft.quality.good
                 ),
             ),
-            None => ("none".into(), ",,,".into()),
+            None => ("none".into(), ",,,,".into()),
         };
         let _ = write!(
             s,

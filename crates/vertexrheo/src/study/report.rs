@@ -127,10 +127,11 @@ pub fn report(
                         Some(ft) => {
                             poor += usize::from(!ft.quality.good);
                             format!(
-                                "{} (G' {}, G'' {})",
+                                "{} (G' {}, G'' {}, peak {})",
                                 if ft.quality.good { "good" } else { "**poor**" },
                                 fmt(ft.quality.storage),
-                                fmt(ft.quality.loss)
+                                fmt(ft.quality.loss),
+                                fmt(ft.quality.peak)
                             )
                         }
                         None => String::new(),
@@ -162,7 +163,7 @@ pub fn report(
                 }
                 let _ = writeln!(
                     s,
-                    "\nFit quality: rms relative residual of G' and G'' on the scale |G*| of each frequency; a fit is poor when either exceeds {} ({poor} here; drawn with open markers in the constants figures, its constants are not to be read as the data's).",
+                    "\nFit quality: rms relative residual of G' and G'' on the scale |G*| of each frequency, and the relative error of the loss peak height; a fit is poor when one of them exceeds {} ({poor} here; drawn with open markers in the constants figures, its constants are not to be read as the data's).",
                     crate::fit::QUALITY_THRESHOLD
                 );
                 s.push('\n');

@@ -199,12 +199,13 @@ fn poor_fit_notes(input: &FigureInput, spec: &PlotSpec) -> Vec<String> {
             let ft = f.fit.as_ref()?;
             (!ft.quality.good).then(|| {
                 format!(
-                    "poor fit (open markers): `{}` {}, {}: rms relative residual G' {:.3}, G'' {:.3} (threshold {})",
+                    "poor fit (open markers): `{}` {}, {}: rms relative residual G' {:.3}, G'' {:.3}, loss peak error {:.3} (threshold {})",
                     f.ensemble.family,
                     f.ensemble.label(),
                     ft.model,
                     ft.quality.storage,
                     ft.quality.loss,
+                    ft.quality.peak,
                     crate::fit::QUALITY_THRESHOLD
                 )
             })
