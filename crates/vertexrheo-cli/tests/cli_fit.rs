@@ -51,6 +51,13 @@ fn fit_sls_prints_json_and_writes_collapse() {
     for key in ["rms_log_residual", "aic", "bic"] {
         assert!(v[key].is_number(), "{key}");
     }
+    // an exact fit: rms relative residual per channel and loss-peak error
+    // at round-off, a good fit
+    for key in ["storage", "loss", "peak"] {
+        let q = v["quality"][key].as_f64().unwrap();
+        assert!((0.0..1e-8).contains(&q), "quality {key} = {q}");
+    }
+    assert_eq!(v["quality"]["good"], true);
     assert!(v["termination"].is_string());
 
     let json = dir.path().join("fit.json");

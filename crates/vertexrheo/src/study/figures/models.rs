@@ -65,12 +65,17 @@ pub(super) fn fits(input: &FigureInput, spec: &PlotSpec) -> Result<Option<Built>
                 .map(|(k, v)| format!("{k} = {v:.4e}"))
                 .collect::<Vec<_>>()
                 .join(", ");
+            let q = &fit.quality;
             notes.push(format!(
-                "`{}` p0 = {} ({} members), {m}: rms log residual {:.4}; {params}",
+                "`{}` p0 = {} ({} members), {m}: rms log residual {:.4}; quality {} (rms relative residual G' {:.4}, G'' {:.4}, loss peak error {:.4}); {params}",
                 ens.ensemble.family,
                 ens.ensemble.p0,
                 ens.ensemble.members.len(),
-                fit.rms_log_residual
+                fit.rms_log_residual,
+                if q.good { "good" } else { "poor" },
+                q.storage,
+                q.loss,
+                q.peak
             ));
             let many = ens.ensemble.members.len() > 1;
             let c = ModuliCurve {
@@ -84,8 +89,10 @@ pub(super) fn fits(input: &FigureInput, spec: &PlotSpec) -> Result<Option<Built>
             };
             panels.push(moduli_panel_for(
                 &format!(
-                    "{} {m} (rms log residual {:.3})",
-                    fam.name, fit.rms_log_residual
+                    "{} {m} (rms log residual {:.3}{})",
+                    fam.name,
+                    fit.rms_log_residual,
+                    if fit.quality.good { "" } else { ", poor fit" }
                 ),
                 &[c],
                 sym,
