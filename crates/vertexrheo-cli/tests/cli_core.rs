@@ -144,7 +144,15 @@ fn run_without_arguments_runs_the_quickstart_study() {
     let root = dir.path().join("quickstart");
     let report = std::fs::read_to_string(root.join("report.md")).unwrap();
     // the hexagonal solid at p0 = 3.6 is an exact SLS: E1 = G_aff/3, E2 = 2 G_aff/3
-    assert!(report.contains("| hex-solid | 3.6 | none | solid | 1 | sls | E1 = 0.01644, E2 = 0.03289, eta1 = 0.04811"), "{report}");
+    // (and a good fit, its quality at round-off)
+    let row = report
+        .lines()
+        .find(|l| l.starts_with("| hex-solid | 3.6 | none | solid | 1 | sls | good ("))
+        .unwrap_or_else(|| panic!("{report}"));
+    assert!(
+        row.contains(") | E1 = 0.01644, E2 = 0.03289, eta1 = 0.04811"),
+        "{row}"
+    );
     assert!(
         report.contains("| hex-fluid | 3.8 | none | fluid | 3 | burgers |"),
         "{report}"
