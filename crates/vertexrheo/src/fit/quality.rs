@@ -8,8 +8,9 @@
 //! `|G*_i| > 0`: the two channels of the objective of [`super::lm`], each
 //! on the scale of the modulus at that frequency (so `storage` sees a
 //! missed `G'(0)` or `G'(inf)` at the ends of the window). As `G''` is a
-//! small part of `|G*|` wherever `G'` is large (a bulk modulus: `B'' <
-//! 0.05 |B*|`), a misfit of the loss peak hardly shows in `loss`; hence
+//! small part of `|G*|` wherever `G'` is large (disordered tilings in bulk:
+//! `B''` at its peak is 3–25% of `|B*|`), a misfit of the loss peak hardly
+//! shows in `loss`; hence
 //! `peak = |max_i G''_model(omega_i) / max_i G''_i - 1|`, the relative error
 //! of the loss peak height on the sampled frequencies (`0` when the data
 //! have no loss above `1e-12 max |G*|`, e.g. an elastic response).
@@ -21,16 +22,18 @@
 //! The threshold, `0.05`, is the tolerance of the checks the fits are held
 //! to (`tests/fit_disordered.rs`): `G'(0)`, `G'(inf)` and the loss peak
 //! height of the data within 5%. Measured: the exact SLS of the hexagonal
-//! solid has `1e-10`; a generalised Maxwell fit (`maxwell:auto`) of a
-//! disordered ensemble below `1e-3`; the SLS or Burgers fit of a disordered
-//! ensemble `0.004`–`0.3` in the channels but a loss peak `15`–`70%` off,
-//! since a single relaxation time cannot follow the broad spectrum of a
-//! disordered tiling (an SLS through both plateaus peaks at
-//! `(G'(inf) - G'(0))/2`; docs/paper-notes.md, "Viscoelastic fits").
+//! solid is at round-off (`2e-16`); a generalised Maxwell fit (`maxwell:auto`) of the
+//! 30-cell disordered ensembles of that test below `1e-3` (of 200-cell
+//! ensembles at p0 = 3.88–3.90 in shear, a peak error up to `0.1`); the SLS
+//! or Burgers fit of a disordered ensemble `0.002`–`0.3` in the channels but
+//! a loss peak `14`–`70%` off, since a single relaxation time cannot follow
+//! the broad spectrum of a disordered tiling (an SLS through both plateaus
+//! peaks at `(G'(inf) - G'(0))/2`; docs/paper-notes.md, "Viscoelastic
+//! fits").
 
 use serde::{Deserialize, Serialize};
 
-/// Largest rms relative residual (either channel) of a good fit.
+/// Largest value of each of the three measures of a good fit.
 pub const QUALITY_THRESHOLD: f64 = 0.05;
 
 /// Rms relative residuals of a fit, per channel (see module docs).
