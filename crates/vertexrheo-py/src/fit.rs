@@ -62,8 +62,8 @@ fn moduli_data(omega: Vec<f64>, storage: Vec<f64>, loss: Vec<f64>) -> Result<Mod
 /// ``E`` in ``K A0``, ``eta`` in ``gamma``), ``errors`` (standard errors,
 /// the same keys; ``None`` where ``J^T J`` is singular), ``timescales``
 /// (``tauK = etaK/EK``, ``gamma/(K A0)``), ``aic``, ``bic``,
-/// ``quality`` (rms relative residual per channel, ``good`` when both are
-/// at most 0.05), ``rms_log_residual``, ``converged``, ``termination``,
+/// ``quality`` (rms relative residual per channel and loss-peak error,
+/// ``good`` when all three are at most 0.05), ``rms_log_residual``, ``converged``, ``termination``,
 /// ``n_points``,
 /// ``candidates`` (the models compared by an automatic choice).
 /// Calling it, ``fit(omega)``, gives the model's complex modulus
@@ -115,9 +115,10 @@ impl PyFit {
     fn rms_log_residual(&self) -> f64 {
         self.result.rms_log_residual
     }
-    /// ``{"storage": ..., "loss": ..., "good": ...}``: rms relative
-    /// residual per channel on the scale ``|G*|``, and whether both are
-    /// within the threshold (0.05).
+    /// ``{"storage": ..., "loss": ..., "peak": ..., "good": ...}``: rms
+    /// relative residual per channel on the scale ``|G*|``, the relative
+    /// error of the loss peak height, and whether all three are within the
+    /// threshold (0.05).
     #[getter]
     fn quality<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         to_py(py, &self.result.quality)

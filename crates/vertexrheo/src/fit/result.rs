@@ -45,8 +45,9 @@ pub struct Candidate {
 /// are `tauK = etaK/EK` in `gamma/(K A0)` (for `fractional`,
 /// `tau1 = (V1/E1)^(1/alpha)`). `stderr` is `null` where `J^T J` is singular.
 /// `n_points` counts frequencies, `n_residuals` the residuals used.
-/// `quality`: rms relative residual per channel and whether the fit is good
-/// (both at most [`super::QUALITY_THRESHOLD`]; see [`super::quality`]);
+/// `quality`: rms relative residual per channel, the relative error of the
+/// loss peak height, and whether the fit is good (all three at most
+/// [`super::QUALITY_THRESHOLD`]; see [`super::quality`]);
 /// `rms_log_residual`: rms of `ln(G_model/G_data)`, a diagnostic (the fit
 /// minimises the relative error of `G*`, see [`super::lm`]).
 /// `aic`/`bic`: see [`super::lm`]. `candidates` lists the models compared by

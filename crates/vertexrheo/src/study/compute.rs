@@ -33,9 +33,9 @@ pub struct FitSummary {
     /// RMS of the log residuals `ln(G_fit/G_data)` (a diagnostic; for
     /// `spring`, `max G'' / E`).
     pub rms_log_residual: f64,
-    /// Rms relative residual per channel on the scale `|G*|`, and whether
-    /// both are within [`crate::fit::QUALITY_THRESHOLD`] (see
-    /// [`crate::fit::quality`]).
+    /// Rms relative residual per channel on the scale `|G*|`, the relative
+    /// error of the loss peak, and whether all three are within
+    /// [`crate::fit::QUALITY_THRESHOLD`] (see [`crate::fit::quality`]).
     pub quality: Quality,
 }
 
