@@ -178,7 +178,7 @@ pub fn figure(input: &FigureInput, spec: &PlotSpec, stem: &str) -> Result<Option
         _ => {}
     }
     let notes = match spec.kind {
-        PlotKind::Springs | PlotKind::Dashpots | PlotKind::Timescales => {
+        PlotKind::Springs | PlotKind::Dashpots | PlotKind::Timescales | PlotKind::Moduli => {
             poor_fit_notes(input, spec)
         }
         _ => Vec::new(),
@@ -187,7 +187,8 @@ pub fn figure(input: &FigureInput, spec: &PlotSpec, stem: &str) -> Result<Option
 }
 
 /// One note per selected fit whose quality is above the threshold (drawn
-/// with open markers by the constants figures).
+/// with open markers by the constants figures, labelled in the legend of
+/// the moduli figures).
 fn poor_fit_notes(input: &FigureInput, spec: &PlotSpec) -> Vec<String> {
     let mode = spec.mode.unwrap_or(StrainMode::Shear);
     input
@@ -199,7 +200,7 @@ fn poor_fit_notes(input: &FigureInput, spec: &PlotSpec) -> Vec<String> {
             let ft = f.fit.as_ref()?;
             (!ft.quality.good).then(|| {
                 format!(
-                    "poor fit (open markers): `{}` {}, {}: rms relative residual G' {:.3}, G'' {:.3}, loss peak error {:.3} (threshold {})",
+                    "poor fit (constants: open markers): `{}` {}, {}: rms relative residual G' {:.3}, G'' {:.3}, loss peak error {:.3} (threshold {})",
                     f.ensemble.family,
                     f.ensemble.label(),
                     ft.model,
@@ -249,8 +250,15 @@ fn point_figure(input: &FigureInput, spec: &PlotSpec) -> Option<Figure> {
                             (g, s, l)
                         })
                     });
+                    // a fit curve that misses the data says so in the legend
+                    let poor = f.fit.as_ref().is_some_and(|ft| !ft.quality.good);
                     ModuliCurve {
-                        label: format!("{} {}", e.family, e.label()),
+                        label: format!(
+                            "{} {}{}",
+                            e.family,
+                            e.label(),
+                            if poor { " (poor fit)" } else { "" }
+                        ),
                         omega: e.omega().to_vec(),
                         storage: f.storage.clone(),
                         loss: f.loss.clone(),
