@@ -580,16 +580,18 @@ impl<C, DB: DrawingBackend> Drawable<DB> for Glyph<C> {
             Marker::OpenCircle => {
                 backend.draw_circle(centre, r as u32, &stroke, false)?;
             }
-            Marker::Square => {
+            Marker::Square | Marker::OpenSquare => {
                 let s = (f64::from(r) * 0.9).round() as i32;
-                backend.draw_rect((cx - s, cy - s), (cx + s, cy + s), &colour.filled(), true)?;
-                // a light square (the white swatch of four-neighbour cells)
-                // would vanish on white: outline it
+                let filled = self.style.marker == Marker::Square;
+                let st = if filled { colour.filled() } else { stroke };
+                backend.draw_rect((cx - s, cy - s), (cx + s, cy + s), &st, filled)?;
+                // a light filled square (the white swatch of four-neighbour
+                // cells) would vanish on white: outline it
                 let c = self.style.colour;
                 let luminance =
                     (0.2126 * f64::from(c.r) + 0.7152 * f64::from(c.g) + 0.0722 * f64::from(c.b))
                         / 255.0;
-                if luminance > 0.8 {
+                if filled && luminance > 0.8 {
                     backend.draw_rect(
                         (cx - s, cy - s),
                         (cx + s, cy + s),
@@ -598,7 +600,7 @@ impl<C, DB: DrawingBackend> Drawable<DB> for Glyph<C> {
                     )?;
                 }
             }
-            Marker::Triangle => {
+            Marker::Triangle | Marker::OpenTriangle => {
                 let rf = f64::from(r) * 1.2;
                 let pts = [
                     (cx, cy - rf.round() as i32),
@@ -611,7 +613,11 @@ impl<C, DB: DrawingBackend> Drawable<DB> for Glyph<C> {
                         cy + (rf * 0.5).round() as i32,
                     ),
                 ];
-                backend.fill_polygon(pts, &colour.filled())?;
+                if self.style.marker == Marker::Triangle {
+                    backend.fill_polygon(pts, &colour.filled())?;
+                } else {
+                    backend.draw_path([pts[0], pts[1], pts[2], pts[0]], &stroke)?;
+                }
             }
         }
         Ok(())
