@@ -62,6 +62,9 @@ fn a_stopped_relaxation_is_an_error_naming_the_iterations() {
 
 #[test]
 fn a_stopped_linear_sweep_is_interrupted_on_every_path() {
+    // bitwise comparisons below: faer's parallel reductions may round
+    // differently from run to run (the studies run it sequentially too)
+    faer::set_global_parallelism(faer::Par::Seq);
     let t = hexagonal(&HexOptions {
         nx: 4,
         ..Default::default()
