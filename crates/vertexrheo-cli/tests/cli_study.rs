@@ -78,6 +78,18 @@ fn study_writes_data_figures_and_report() {
         report.contains("| solid | 3.6 | none | solid | 1 | sls |"),
         "{report}"
     );
+    // the moduli figure says what its error bars are (default: as the paper)
+    assert!(
+        report.contains(
+            "- Error bars: standard deviation across the members (seeds) of each ensemble."
+        ),
+        "{report}"
+    );
+    let means = std::fs::read_to_string(root.join("data/solid-shear-mean.csv")).unwrap();
+    assert!(
+        means.starts_with("omega,storage,loss,storage_sem,loss_sem,p0,predeform,phase,members,storage_sd,loss_sd\n"),
+        "{means}"
+    );
     // the hexagonal solid is an exact SLS with E2 = 2/3 G_affine
     let fits = std::fs::read_to_string(root.join("data/solid-shear-fits.csv")).unwrap();
     assert!(

@@ -17,23 +17,29 @@ pub struct MeanSem {
     /// Standard error of the mean (`sd / sqrt(n)`, sample sd with `n - 1`;
     /// 0 for a single member).
     pub sem: Vec<f64>,
+    /// Sample standard deviation across the members (`n - 1`; 0 for a
+    /// single member).
+    pub sd: Vec<f64>,
 }
 
-/// Mean and SEM across `series` (all of the same length).
+/// Mean, SEM and standard deviation across `series` (all of the same
+/// length).
 pub fn mean_sem(series: &[&[f64]]) -> MeanSem {
     let n = series.len();
     let len = series.first().map(|s| s.len()).unwrap_or(0);
     let mut mean = vec![0.0; len];
     let mut sem = vec![0.0; len];
+    let mut sd = vec![0.0; len];
     for i in 0..len {
         let m = series.iter().map(|s| s[i]).sum::<f64>() / n as f64;
         mean[i] = m;
         if n > 1 {
             let var = series.iter().map(|s| (s[i] - m).powi(2)).sum::<f64>() / (n - 1) as f64;
             sem[i] = (var / n as f64).sqrt();
+            sd[i] = var.sqrt();
         }
     }
-    MeanSem { mean, sem }
+    MeanSem { mean, sem, sd }
 }
 
 /// One ensemble: the members of a group that share a phase.
@@ -165,6 +171,9 @@ mod tests {
         // sd of {1, 3} is sqrt(2); sem = sqrt(2)/sqrt(2) = 1
         assert!((m.sem[0] - 1.0).abs() < 1e-15);
         assert_eq!(m.sem[1], 0.0);
+        assert!((m.sd[0] - 2f64.sqrt()).abs() < 1e-15);
+        assert_eq!(m.sd[1], 0.0);
         assert_eq!(mean_sem(&[&a]).sem, vec![0.0, 0.0]);
+        assert_eq!(mean_sem(&[&a]).sd, vec![0.0, 0.0]);
     }
 }

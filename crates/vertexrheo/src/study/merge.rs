@@ -27,10 +27,32 @@ pub struct EnsembleFit<'a> {
     pub loss: Vec<f64>,
     /// Its SEM.
     pub loss_sem: Vec<f64>,
+    /// Standard deviation of the storage modulus across the members.
+    pub storage_sd: Vec<f64>,
+    /// Standard deviation of the loss modulus across the members.
+    pub loss_sd: Vec<f64>,
     /// Fit of the mean (phase's model).
     pub fit: Option<FitSummary>,
     /// Why the fit failed.
     pub fit_error: Option<String>,
+}
+
+impl EnsembleFit<'_> {
+    /// Error bars of the storage modulus: standard deviation or SEM.
+    pub fn storage_bars(&self, bars: super::schema::ErrorBars) -> &[f64] {
+        match bars {
+            super::schema::ErrorBars::Sd => &self.storage_sd,
+            super::schema::ErrorBars::Sem => &self.storage_sem,
+        }
+    }
+
+    /// Error bars of the loss modulus: standard deviation or SEM.
+    pub fn loss_bars(&self, bars: super::schema::ErrorBars) -> &[f64] {
+        match bars {
+            super::schema::ErrorBars::Sd => &self.loss_sd,
+            super::schema::ErrorBars::Sem => &self.loss_sem,
+        }
+    }
 }
 
 /// Check the definitions of the study's stored tissues (an absent tissue is
@@ -103,8 +125,10 @@ pub fn fit_ensembles<'a>(study: &Study, pts: &'a [PointResult]) -> Vec<EnsembleF
             EnsembleFit {
                 storage: s.mean,
                 storage_sem: s.sem,
+                storage_sd: s.sd,
                 loss: l.mean,
                 loss_sem: l.sem,
+                loss_sd: l.sd,
                 fit,
                 fit_error,
                 ensemble: e,
@@ -145,10 +169,12 @@ pub fn raw_csv(pts: &[PointResult], family: &str, mode: crate::geometry::StrainM
     s
 }
 
-/// Ensemble means with standard errors.
+/// Ensemble means with standard errors and standard deviations across the
+/// members.
 pub fn mean_csv(fits: &[EnsembleFit], family: &str, mode: crate::geometry::StrainMode) -> String {
-    let mut s =
-        String::from("omega,storage,loss,storage_sem,loss_sem,p0,predeform,phase,members\n");
+    let mut s = String::from(
+        "omega,storage,loss,storage_sem,loss_sem,p0,predeform,phase,members,storage_sd,loss_sd\n",
+    );
     for f in fits
         .iter()
         .filter(|f| f.ensemble.family == family && f.ensemble.mode == mode)
@@ -157,7 +183,7 @@ pub fn mean_csv(fits: &[EnsembleFit], family: &str, mode: crate::geometry::Strai
         for i in 0..e.omega().len() {
             let _ = writeln!(
                 s,
-                "{},{},{},{},{},{},{},{},{}",
+                "{},{},{},{},{},{},{},{},{},{},{}",
                 e.omega()[i],
                 f.storage[i],
                 f.loss[i],
@@ -166,7 +192,9 @@ pub fn mean_csv(fits: &[EnsembleFit], family: &str, mode: crate::geometry::Strai
                 e.p0,
                 pd(&e.predeform),
                 phase_str(e.phase),
-                e.members.len()
+                e.members.len(),
+                f.storage_sd[i],
+                f.loss_sd[i]
             );
         }
     }

@@ -120,7 +120,11 @@ pub fn report(
         for n in &d.notes {
             let _ = writeln!(s, "- {n}");
         }
-        if !d.notes.is_empty() {
+        let bars = matches!(spec.kind, PlotKind::Moduli | PlotKind::Fits);
+        if bars {
+            let _ = writeln!(s, "- {}", spec.error_bars.caption());
+        }
+        if !d.notes.is_empty() || bars {
             s.push('\n');
         }
         match spec.kind {

@@ -425,6 +425,28 @@ impl ModeModels {
     }
 }
 
+/// What the error bars of ensemble means show.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ErrorBars {
+    /// The standard deviation across the members (seeds), as in the paper
+    /// (default).
+    #[default]
+    Sd,
+    /// The standard error of the mean (`sd / sqrt(members)`).
+    Sem,
+}
+
+impl ErrorBars {
+    /// The sentence the report gives under a figure with error bars.
+    pub fn caption(self) -> &'static str {
+        match self {
+            ErrorBars::Sd => "Error bars: standard deviation across the members (seeds) of each ensemble.",
+            ErrorBars::Sem => "Error bars: standard error of the mean across the members (seeds) of each ensemble.",
+        }
+    }
+}
+
 /// Kinds of figures.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -529,6 +551,11 @@ pub struct PlotSpec {
     /// `maxwell:2`, `maxwell:3`).
     #[serde(default, deserialize_with = "model_list")]
     pub models: Vec<String>,
+    /// Moduli, fits: what the error bars of ensemble means show, `"sd"`
+    /// (standard deviation across seeds, as in the paper; default) or
+    /// `"sem"` (standard error of the mean). The report says which.
+    #[serde(default)]
+    pub error_bars: ErrorBars,
     /// Collapse: the fitted spring that scales the moduli (default `E1`;
     /// `E2` with `timescale = "tau2"` gives the high-frequency collapse of
     /// the fluid).

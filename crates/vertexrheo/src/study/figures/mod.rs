@@ -271,8 +271,8 @@ fn point_figure(input: &FigureInput, spec: &PlotSpec) -> Option<Figure> {
                         omega: e.omega().to_vec(),
                         storage: f.storage.clone(),
                         loss: f.loss.clone(),
-                        storage_err: err.then(|| f.storage_sem.clone()),
-                        loss_err: err.then(|| f.loss_sem.clone()),
+                        storage_err: err.then(|| f.storage_bars(spec.error_bars).to_vec()),
+                        loss_err: err.then(|| f.loss_bars(spec.error_bars).to_vec()),
                         fit,
                     }
                 })

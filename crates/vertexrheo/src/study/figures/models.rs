@@ -83,8 +83,8 @@ pub(super) fn fits(input: &FigureInput, spec: &PlotSpec) -> Result<Option<Built>
                 omega: omega.clone(),
                 storage: ens.storage.clone(),
                 loss: ens.loss.clone(),
-                storage_err: many.then(|| ens.storage_sem.clone()),
-                loss_err: many.then(|| ens.loss_sem.clone()),
+                storage_err: many.then(|| ens.storage_bars(spec.error_bars).to_vec()),
+                loss_err: many.then(|| ens.loss_bars(spec.error_bars).to_vec()),
                 fit: curve.map(|(s, l)| (grid.clone(), s, l)),
             };
             panels.push(moduli_panel_for(
