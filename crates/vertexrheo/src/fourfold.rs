@@ -30,7 +30,8 @@
 //! leave one of the four cells non-simple is not carried out.
 
 use crate::geometry::{sub, Vec2};
-use crate::model::{energy_and_forces, Workspace};
+use crate::model::terms::Measures;
+use crate::model::{energy_and_forces, EnergyTerm, Workspace, MODEL};
 use crate::t1::{is_simple_ccw, merge_junction, short_edges, T1Event, T1Outcome, T1Params};
 use crate::tissue::Tissue;
 use crate::topology::{Corner, Topology};
@@ -41,9 +42,14 @@ type Ring = [(u32, usize); 4];
 
 /// Vertices shared by exactly four distinct cells (each holding it once).
 pub fn four_fold_vertices(t: &Tissue) -> Vec<u32> {
+    rings(t).into_iter().map(|(v, _)| v).collect()
+}
+
+/// The four-fold vertices with their rings (one pass over the corners).
+fn rings(t: &Tissue) -> Vec<(u32, Ring)> {
     let vc = t.topology.vertex_cells();
     (0..t.n_vertices() as u32)
-        .filter(|&v| vc[v as usize].len() == 4 && ring(t, v).is_some())
+        .filter_map(|v| ring_of(t, v, &vc[v as usize]).map(|r| (v, r)))
         .collect()
 }
 
@@ -62,21 +68,30 @@ fn centroid_from(t: &Tissue, c: u32, k: usize) -> Vec2 {
 
 /// The ring of `v`, if `v` is in exactly four distinct cells, once each.
 fn ring(t: &Tissue, v: u32) -> Option<Ring> {
+    let cells: Vec<u32> = (0..t.n_cells() as u32)
+        .filter(|&c| t.topology.cell(c as usize).iter().any(|ck| ck.vertex == v))
+        .collect();
+    ring_of(t, v, &cells)
+}
+
+/// The ring of `v` from the cells holding it (`cells`, as listed by
+/// `Topology::vertex_cells`, with multiplicity).
+fn ring_of(t: &Tissue, v: u32, cells: &[u32]) -> Option<Ring> {
+    if cells.len() != 4 {
+        return None;
+    }
     let mut found: Vec<(u32, usize)> = Vec::with_capacity(4);
-    for c in 0..t.n_cells() {
-        let cell = t.topology.cell(c);
-        let hits: Vec<usize> = (0..cell.len()).filter(|&k| cell[k].vertex == v).collect();
-        match hits.len() {
-            0 => {}
-            1 => found.push((c as u32, hits[0])),
-            _ => return None,
-        }
-        if found.len() > 4 {
+    for &c in cells {
+        if found.iter().any(|f| f.0 == c) {
+            // a small periodic cell holding v twice
             return None;
         }
-    }
-    if found.len() != 4 {
-        return None;
+        let k = t
+            .topology
+            .cell(c as usize)
+            .iter()
+            .position(|ck| ck.vertex == v)?;
+        found.push((c, k));
     }
     // counter-clockwise by the direction of each cell's centroid from v
     let mut keyed: Vec<(f64, (u32, usize))> = found
@@ -165,8 +180,91 @@ pub fn split_vertex(
 }
 
 /// Separation tendency `tau = (F_v' - F_v) . e` of splitting `v` with
-/// `pairing` (`K A0^{3/2}`), `None` if that split is impossible.
+/// `pairing` (`K A0^{3/2}`), `None` if `v` is not four-fold.
 pub fn separation_tendency(t: &Tissue, v: u32, pairing: usize, length: f64) -> Option<f64> {
+    Some(tendency(t, &ring(t, v)?, pairing, length))
+}
+
+/// The tendency from the four cells of the ring alone: the forces on `v`
+/// and `v'` are sums over the cells holding them, which are these four, so
+/// the trial split needs neither a copy of the tissue nor a new topology
+/// (the force test runs at every T1 check, for every four-fold vertex).
+/// Equal to the tendency from the forces of the whole split tissue
+/// (`tendency_is_local`).
+fn tendency(t: &Tissue, q: &Ring, pairing: usize, length: f64) -> f64 {
+    let pick = |i: usize| q[(pairing + i) % 4];
+    let (keep, give) = (pick(1), pick(3));
+    let d = sub(
+        centroid_from(t, give.0, give.1),
+        centroid_from(t, keep.0, keep.1),
+    );
+    let norm = d[0].hypot(d[1]);
+    if norm.is_nan() || norm <= 0.0 {
+        return f64::NEG_INFINITY;
+    }
+    let e = [d[0] / norm, d[1] / norm];
+    let h = 0.5 * length;
+    let (pv, pw) = ([-h * e[0], -h * e[1]], [h * e[0], h * e[1]]);
+    // which corners are v (0) and v' (1), per trial polygon
+    let mut fv = [0.0; 2];
+    let mut fw = [0.0; 2];
+    for i in 0..4 {
+        let (c, k) = pick(i);
+        let cell = t.topology.cell(c as usize);
+        let origin = t.corner_position(cell[k]);
+        let mut poly: Vec<(Vec2, u8)> = Vec::with_capacity(cell.len() + 1);
+        for (n, &ck) in cell.iter().enumerate() {
+            if n != k {
+                poly.push((sub(t.corner_position(ck), origin), 2));
+                continue;
+            }
+            match i {
+                1 => poly.push((pv, 0)),
+                3 => poly.push((pw, 1)),
+                _ if shares_edge(t, c, k, -1, give.0, give.1) => {
+                    poly.push((pw, 1));
+                    poly.push((pv, 0));
+                }
+                _ => {
+                    poly.push((pv, 0));
+                    poly.push((pw, 1));
+                }
+            }
+        }
+        let m = poly.len();
+        let r: Vec<Vec2> = poly.iter().map(|p| p.0).collect();
+        let area = 0.5
+            * (0..m)
+                .map(|a| r[a][0] * r[(a + 1) % m][1] - r[(a + 1) % m][0] * r[a][1])
+                .sum::<f64>();
+        let perimeter: f64 = (0..m)
+            .map(|a| {
+                let s = sub(r[(a + 1) % m], r[a]);
+                s[0].hypot(s[1])
+            })
+            .sum();
+        let der = MODEL.derivatives(&t.params, c as usize, Measures { area, perimeter });
+        for a in 0..m {
+            let which = poly[a].1;
+            if which == 2 {
+                continue;
+            }
+            let (prev, next) = (r[(a + m - 1) % m], r[(a + 1) % m]);
+            let ga = [0.5 * (next[1] - prev[1]), 0.5 * (prev[0] - next[0])];
+            let (ep, en) = (sub(r[a], prev), sub(next, r[a]));
+            let (lp, ln) = (ep[0].hypot(ep[1]), en[0].hypot(en[1]));
+            let gp = [ep[0] / lp - en[0] / ln, ep[1] / lp - en[1] / ln];
+            let f = if which == 0 { &mut fv } else { &mut fw };
+            f[0] -= der.d_area * ga[0] + der.d_perimeter * gp[0];
+            f[1] -= der.d_area * ga[1] + der.d_perimeter * gp[1];
+        }
+    }
+    (fw[0] - fv[0]) * e[0] + (fw[1] - fv[1]) * e[1]
+}
+
+/// Separation tendency from the forces of the whole split tissue (the
+/// definition; [`separation_tendency`] is its local evaluation).
+pub fn separation_tendency_global(t: &Tissue, v: u32, pairing: usize, length: f64) -> Option<f64> {
     let mut trial = t.clone();
     let (w, e) = split_vertex(&mut trial, v, pairing, length).ok()?;
     let mut f = vec![[0.0; 2]; trial.n_vertices()];
@@ -178,18 +276,6 @@ pub fn separation_tendency(t: &Tissue, v: u32, pairing: usize, length: f64) -> O
     Some((fw[0] - fv[0]) * e[0] + (fw[1] - fv[1]) * e[1])
 }
 
-fn cells_of(t: &Tissue, v: u32) -> [u32; 4] {
-    let mut out = [u32::MAX; 4];
-    let mut n = 0;
-    for c in 0..t.n_cells() {
-        if n < 4 && t.topology.cell(c).iter().any(|ck| ck.vertex == v) {
-            out[n] = c as u32;
-            n += 1;
-        }
-    }
-    out
-}
-
 /// One sweep of the two-stage rule: split the four-fold vertices that are
 /// unstable (force test), then merge every junction shorter than
 /// `params.threshold` into a four-fold vertex (tested from the next sweep
@@ -199,25 +285,40 @@ fn cells_of(t: &Tissue, v: u32) -> [u32; 4] {
 pub fn two_stage_sweep(t: &mut Tissue, params: &T1Params) -> Vec<T1Event> {
     let mut events = Vec::new();
     let length = params.new_length();
-    // stage 2 for the vertices merged in earlier sweeps
-    for v in four_fold_vertices(t) {
-        let best = (0..2)
-            .filter_map(|k| separation_tendency(t, v, k, length).map(|tau| (tau, k)))
-            .filter(|&(tau, _)| tau > 0.0)
-            .max_by(|a, b| a.0.total_cmp(&b.0));
-        if let Some((_, k)) = best {
-            let cells = cells_of(t, v);
-            if let Ok((w, _)) = split_vertex(t, v, k, length) {
-                events.push(T1Event {
-                    vertices: [v, w],
-                    cells,
-                    old_length: 0.0,
-                    new_length: length,
-                    outcome: T1Outcome::Split,
-                    time: 0.0,
-                });
+    // stage 2 for the vertices merged in earlier sweeps. A split inserts a
+    // corner into two cells (shifting the corner indices stored in other
+    // rings) and appends a vertex (no renumbering): the rings are listed
+    // again after each split, and the vertices found stable are skipped
+    let mut stable: Vec<u32> = Vec::new();
+    'split: loop {
+        for (v, q) in rings(t) {
+            if stable.contains(&v) {
+                continue;
+            }
+            let best = (0..2)
+                .map(|k| (tendency(t, &q, k, length), k))
+                .filter(|&(tau, _)| tau > 0.0)
+                .max_by(|a, b| a.0.total_cmp(&b.0));
+            let cells = q.map(|(c, _)| c);
+            match best {
+                Some((_, k)) => match split_vertex(t, v, k, length) {
+                    Ok((w, _)) => {
+                        events.push(T1Event {
+                            vertices: [v, w],
+                            cells,
+                            old_length: 0.0,
+                            new_length: length,
+                            outcome: T1Outcome::Split,
+                            time: 0.0,
+                        });
+                        continue 'split;
+                    }
+                    Err(_) => stable.push(v),
+                },
+                None => stable.push(v),
             }
         }
+        break;
     }
     // stage 1: merges renumber a vertex, so the short junctions are listed
     // again after each; a candidate that cannot merge is remembered by its

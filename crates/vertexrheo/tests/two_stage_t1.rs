@@ -5,7 +5,9 @@
 mod common;
 
 use std::collections::BTreeSet;
-use vertexrheo::fourfold::{four_fold_vertices, separation_tendency, split_vertex};
+use vertexrheo::fourfold::{
+    four_fold_vertices, separation_tendency, separation_tendency_global, split_vertex,
+};
 use vertexrheo::model::{energy, ModelParams};
 use vertexrheo::solvers::{relax, RelaxParams, TilingClass};
 use vertexrheo::t1::{merge_junction, T1Params, T1Rule};
@@ -67,6 +69,8 @@ fn force_test_of_a_solid_honeycomb_restores_the_junction_and_refuses_the_t1() {
     let before = contacts(&t);
     for pairing in 0..2 {
         let tau = separation_tendency(&m, v, pairing, 0.05).unwrap();
+        let global = separation_tendency_global(&m, v, pairing, 0.05).unwrap();
+        assert!((tau - global).abs() < 1e-12, "{tau} vs {global}");
         let mut s = m.clone();
         split_vertex(&mut s, v, pairing, 0.05).unwrap();
         if contacts(&s) == before {
@@ -126,4 +130,23 @@ fn two_stage_relaxation_at_the_paper_codes_lengths_reaches_a_valid_minimum() {
         report.rounds
     );
     assert!(changes > 0, "{report:?}");
+    // the force test's local evaluation (four cells) equals the tendency
+    // from the forces of the whole split tissue, at every four-fold vertex
+    let length = 0.22 / l;
+    let mut tested = 0;
+    for v in four_fold_vertices(&t) {
+        for k in 0..2 {
+            let local = separation_tendency(&t, v, k, length).unwrap();
+            if let Some(global) = separation_tendency_global(&t, v, k, length) {
+                assert!(
+                    (local - global).abs() <= 1e-10 * global.abs().max(1e-3),
+                    "vertex {v} pairing {k}: {local} vs {global}"
+                );
+                tested += 1;
+                // a relaxed minimum keeps only stable four-fold vertices
+                assert!(local <= 0.0, "vertex {v} pairing {k}: tau = {local}");
+            }
+        }
+    }
+    assert!(tested > 0);
 }
