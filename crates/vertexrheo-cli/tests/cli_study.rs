@@ -40,6 +40,9 @@ kind = "springs"
 kind = "fluid-fraction"
 [[plots]]
 kind = "dos"
+[[plots]]
+kind = "slopes"
+tissues = ["solid"]
 "#
     )
 }
@@ -76,6 +79,12 @@ fn study_writes_data_figures_and_report() {
     let report = std::fs::read_to_string(root.join("report.md")).unwrap();
     assert!(
         report.contains("| solid | 3.6 | none | solid | 1 | sls |"),
+        "{report}"
+    );
+    // the local exponent of G'' of the exact SLS falls from 1 to -1 without
+    // an anomalous plateau, and the report says so
+    assert!(
+        report.contains("`solid` p0 = 3.500: no plateau of d ln G''/d ln w"),
         "{report}"
     );
     // the moduli figure says what its error bars are (default: as the paper)

@@ -491,6 +491,10 @@ pub enum PlotKind {
     /// family (its ensemble nearest `p0`), one panel per model (paper Fig.
     /// S11; the fractional model's `alpha` for Fig. S12).
     Fits,
+    /// The local exponent `d ln G''/d ln omega` of ensemble means against
+    /// frequency, with its plateau and crossover in the report (paper Fig.
+    /// S12).
+    Slopes,
 }
 
 impl PlotKind {

@@ -9,6 +9,7 @@
 mod models;
 mod phase;
 mod protocol;
+mod slopes;
 mod snapshots;
 
 use super::compute::PointResult;
@@ -184,6 +185,7 @@ pub fn figure(input: &FigureInput, spec: &PlotSpec, stem: &str) -> Result<Option
         PlotKind::StressSignal => return protocol::stress_signal(input, spec, stem),
         PlotKind::Blocks => return protocol::blocks(input, spec, stem),
         PlotKind::Fits => return models::fits(input, spec),
+        PlotKind::Slopes => return slopes::slopes(input, spec),
         _ => {}
     }
     let notes = match spec.kind {
@@ -514,7 +516,8 @@ fn point_figure(input: &FigureInput, spec: &PlotSpec) -> Option<Figure> {
         | PlotKind::PhaseDiagram
         | PlotKind::StressSignal
         | PlotKind::Blocks
-        | PlotKind::Fits => return None,
+        | PlotKind::Fits
+        | PlotKind::Slopes => return None,
         PlotKind::Dos => {
             let mut series = Vec::new();
             for (i, p) in points
