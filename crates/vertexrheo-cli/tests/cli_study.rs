@@ -43,6 +43,10 @@ kind = "dos"
 [[plots]]
 kind = "slopes"
 tissues = ["solid"]
+[[plots]]
+kind = "springs"
+name = "springs-total"
+total = true
 "#
     )
 }
@@ -87,6 +91,11 @@ fn study_writes_data_figures_and_report() {
         report.contains("`solid` p0 = 3.500: no plateau of d ln G''/d ln w"),
         "{report}"
     );
+    // `total = true` adds E1 + E2 to the springs figure
+    let svg = std::fs::read_to_string(root.join("figures/springs-total.svg")).unwrap();
+    assert!(svg.contains("E1 + E2 solid"), "no E1 + E2 curve");
+    let plain = std::fs::read_to_string(root.join("figures/02-springs-all-shear.svg")).unwrap();
+    assert!(!plain.contains("E1 + E2 solid"));
     // the moduli figure says what its error bars are (default: as the paper)
     assert!(
         report.contains(

@@ -560,6 +560,11 @@ pub struct PlotSpec {
     /// `"sem"` (standard error of the mean). The report says which.
     #[serde(default)]
     pub error_bars: ErrorBars,
+    /// Springs: also draw `E1 + E2`, the instantaneous modulus of an SLS
+    /// (dashed; paper Fig. 7a, where it shows the bulk modulus continuous
+    /// at `p_c`). Default false.
+    #[serde(default)]
+    pub total: bool,
     /// Collapse: the fitted spring that scales the moduli (default `E1`;
     /// `E2` with `timescale = "tau2"` gives the high-frequency collapse of
     /// the fluid).

@@ -225,6 +225,10 @@ fn poor_fit_notes(input: &FigureInput, spec: &PlotSpec) -> Vec<String> {
         .collect()
 }
 
+/// The name of the summed spring `E1 + E2` in springs figures with
+/// `total = true`.
+const TOTAL: &str = "E1 + E2";
+
 /// The figures drawn from points and fits alone.
 fn point_figure(input: &FigureInput, spec: &PlotSpec) -> Option<Figure> {
     let FigureInput {
@@ -357,6 +361,7 @@ fn point_figure(input: &FigureInput, spec: &PlotSpec) -> Option<Figure> {
         }
         PlotKind::Springs | PlotKind::Dashpots | PlotKind::Timescales => {
             let names: &[&str] = match spec.kind {
+                PlotKind::Springs if spec.total => &["E", "E1", "E2", TOTAL],
                 PlotKind::Springs => &["E", "E1", "E2"],
                 PlotKind::Dashpots => &["eta1", "eta2"],
                 _ => &["tau1", "tau2"],
@@ -412,16 +417,34 @@ fn point_figure(input: &FigureInput, spec: &PlotSpec) -> Option<Figure> {
                         let mut poor = (Vec::new(), Vec::new(), Vec::new());
                         for f in &group {
                             let Some(ft) = &f.fit else { continue };
-                            let v = ft.parameters.get(*name).or(ft.timescales.get(*name));
+                            let v = if *name == TOTAL {
+                                // the instantaneous modulus E1 + E2, its
+                                // error from the two independent ones
+                                match (ft.parameters.get("E1"), ft.parameters.get("E2")) {
+                                    (Some(a), Some(b)) => Some(a + b),
+                                    _ => None,
+                                }
+                            } else {
+                                ft.parameters
+                                    .get(*name)
+                                    .or(ft.timescales.get(*name))
+                                    .copied()
+                            };
                             if let Some(v) = v {
                                 let to = if ft.quality.good {
                                     &mut good
                                 } else {
                                     &mut poor
                                 };
+                                let err =
+                                    |n: &str| ft.stderr.get(n).copied().flatten().unwrap_or(0.0);
                                 to.0.push(f.ensemble.p0);
-                                to.1.push(*v);
-                                to.2.push(ft.stderr.get(*name).copied().flatten().unwrap_or(0.0));
+                                to.1.push(v);
+                                to.2.push(if *name == TOTAL {
+                                    err("E1").hypot(err("E2"))
+                                } else {
+                                    err(name)
+                                });
                             }
                         }
                         if !good.0.is_empty() {
@@ -430,7 +453,14 @@ fn point_figure(input: &FigureInput, spec: &PlotSpec) -> Option<Figure> {
                                     format!("{name} {fam}{suffix}"),
                                     good.0,
                                     good.1,
-                                    SeriesStyle::line_markers(colour, marker),
+                                    if *name == TOTAL {
+                                        SeriesStyle {
+                                            line: crate::plot::Line::Dashed,
+                                            ..SeriesStyle::line_markers(colour, Marker::Circle)
+                                        }
+                                    } else {
+                                        SeriesStyle::line_markers(colour, marker)
+                                    },
                                 )
                                 .with_err(good.2),
                             );

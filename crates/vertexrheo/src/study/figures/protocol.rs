@@ -135,7 +135,8 @@ fn finish(
 
 /// The steady-state analysis of one tissue per family: (a) the signal with
 /// the block boundaries, (b) each block's `G*_n` against `n`, with the exact
-/// steady state of the Euler scheme dashed.
+/// steady state of the Euler scheme dashed; the next family's panels are
+/// (c), (d), and so on (letters unique within the figure).
 pub(super) fn blocks(
     input: &FigureInput,
     spec: &PlotSpec,
@@ -150,13 +151,17 @@ pub(super) fn blocks(
     let mut panels = Vec::new();
     let mut rows = Vec::new();
     let mut notes = Vec::new();
-    for (fam, key, t) in picked_tissues(input, spec)? {
+    // panel letters run through the figure: (a), (b) for the first family,
+    // (c), (d) for the second, ...
+    let letter = |i: usize| char::from(b'a' + (i % 26) as u8);
+    for (f, (fam, key, t)) in picked_tissues(input, spec)?.into_iter().enumerate() {
+        let (la, lb) = (letter(2 * f), letter(2 * f + 1));
         let (r, samples) = run(&t, mode, omega, &params)?;
         let per_block = params.samples_per_cycle * params.cycles_per_block;
         // (a): at most the first 4 blocks of the signal
         let shown = samples.len().min(4 * per_block);
         let mut a = signal_panel(
-            format!("(a) {} p0 = {}: signal and blocks", fam.name, key.p0),
+            format!("({la}) {} p0 = {}: signal and blocks", fam.name, key.p0),
             &samples[..shown],
             omega,
             params.amplitude,
@@ -178,7 +183,7 @@ pub(super) fn blocks(
         let flat = |v: f64| vec![v; n.len()];
         let sym = if mode == StrainMode::Shear { "G" } else { "B" };
         let b = xy_panel(
-            &format!("(b) {} p0 = {}: block estimates", fam.name, key.p0),
+            &format!("({lb}) {} p0 = {}: block estimates", fam.name, key.p0),
             "block n",
             &format!("{sym}'_n, {sym}''_n [K A0]"),
             Scale::Linear,
