@@ -28,6 +28,16 @@
 //! so that FIRE relaxes its neighbourhood first. A junction whose end is
 //! not three-fold is not merged (no five-fold vertices); a split that would
 //! leave one of the four cells non-simple is not carried out.
+//!
+//! # Limitations
+//!
+//! At the paper code's lengths (threshold `0.215 sqrt(A0)`) a relaxation can
+//! fail: a junction between a three-fold and a four-fold vertex is not
+//! merged and may shrink to zero (FIRE then stops with a non-finite force),
+//! and a split junction only `1.1` times the threshold long can merge again
+//! (a cycle that is not detected). Both need vertices of any order and the
+//! general split test; see `docs/paper-notes.md` (where the transition
+//! lies).
 
 use crate::geometry::{sub, Vec2};
 use crate::model::terms::Measures;
