@@ -40,8 +40,9 @@
 //! lies).
 
 use crate::geometry::{sub, Vec2};
+use crate::model::cell::CellCorners;
 use crate::model::terms::Measures;
-use crate::model::{energy_and_forces, EnergyTerm, Workspace, MODEL};
+use crate::model::{energy_and_forces, EnergyTerm, Workspace, MAX_SIDES, MODEL};
 use crate::t1::{is_simple_ccw, merge_junction, short_edges, T1Event, T1Outcome, T1Params};
 use crate::tissue::Tissue;
 use crate::topology::{Corner, Topology};
@@ -241,32 +242,37 @@ fn tendency(t: &Tissue, q: &Ring, pairing: usize, length: f64) -> f64 {
                 }
             }
         }
+        // the trial polygon as a cell's corners (relative to its first
+        // corner, as `CellCorners` keeps them): its area, perimeter and
+        // their gradients are the model's own
         let m = poly.len();
-        let r: Vec<Vec2> = poly.iter().map(|p| p.0).collect();
-        let area = 0.5
-            * (0..m)
-                .map(|a| r[a][0] * r[(a + 1) % m][1] - r[(a + 1) % m][0] * r[a][1])
-                .sum::<f64>();
-        let perimeter: f64 = (0..m)
-            .map(|a| {
-                let s = sub(r[(a + 1) % m], r[a]);
-                s[0].hypot(s[1])
-            })
-            .sum();
-        let der = MODEL.derivatives(&t.params, c as usize, Measures { area, perimeter });
-        for a in 0..m {
-            let which = poly[a].1;
-            if which == 2 {
-                continue;
+        if m > MAX_SIDES {
+            return f64::NEG_INFINITY;
+        }
+        let mut corners = CellCorners {
+            m,
+            vertex: [0; MAX_SIDES],
+            q: [[0.0; 2]; MAX_SIDES],
+        };
+        for (a, &(r, _)) in poly.iter().enumerate() {
+            corners.q[a] = sub(r, poly[0].0);
+        }
+        let measures = Measures {
+            area: corners.area(),
+            perimeter: corners.perimeter(),
+        };
+        let der = MODEL.derivatives(&t.params, c as usize, measures);
+        let (mut ga, mut gp) = ([0.0; 2 * MAX_SIDES], [0.0; 2 * MAX_SIDES]);
+        corners.gradients(&mut ga, &mut gp);
+        for (a, &(_, which)) in poly.iter().enumerate() {
+            let f = match which {
+                0 => &mut fv,
+                1 => &mut fw,
+                _ => continue,
+            };
+            for d in 0..2 {
+                f[d] -= der.d_area * ga[2 * a + d] + der.d_perimeter * gp[2 * a + d];
             }
-            let (prev, next) = (r[(a + m - 1) % m], r[(a + 1) % m]);
-            let ga = [0.5 * (next[1] - prev[1]), 0.5 * (prev[0] - next[0])];
-            let (ep, en) = (sub(r[a], prev), sub(next, r[a]));
-            let (lp, ln) = (ep[0].hypot(ep[1]), en[0].hypot(en[1]));
-            let gp = [ep[0] / lp - en[0] / ln, ep[1] / lp - en[1] / ln];
-            let f = if which == 0 { &mut fv } else { &mut fw };
-            f[0] -= der.d_area * ga[0] + der.d_perimeter * gp[0];
-            f[1] -= der.d_area * ga[1] + der.d_perimeter * gp[1];
         }
     }
     (fw[0] - fv[0]) * e[0] + (fw[1] - fv[1]) * e[1]

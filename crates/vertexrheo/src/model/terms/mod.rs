@@ -94,59 +94,60 @@ pub type Model = (AreaElasticity, PerimeterElasticity, LineTension);
 /// The model's terms (see [`Model`]).
 pub const MODEL: Model = (AreaElasticity, PerimeterElasticity, LineTension);
 
-impl<A: EnergyTerm, B: EnergyTerm> EnergyTerm for (A, B) {
-    fn name(&self) -> &'static str {
-        "sum"
-    }
+impl std::ops::Add for Derivatives {
+    type Output = Derivatives;
 
     #[inline(always)]
-    fn derivatives(&self, p: &CellParams, c: usize, m: Measures) -> Derivatives {
-        let (a, b) = (self.0.derivatives(p, c, m), self.1.derivatives(p, c, m));
+    fn add(self, o: Derivatives) -> Derivatives {
         Derivatives {
-            energy: a.energy + b.energy,
-            d_area: a.d_area + b.d_area,
-            d_perimeter: a.d_perimeter + b.d_perimeter,
-        }
-    }
-
-    #[inline(always)]
-    fn curvature(&self, p: &CellParams, c: usize, m: Measures) -> Curvature {
-        let (a, b) = (self.0.curvature(p, c, m), self.1.curvature(p, c, m));
-        Curvature {
-            aa: a.aa + b.aa,
-            ap: a.ap + b.ap,
-            pp: a.pp + b.pp,
+            energy: self.energy + o.energy,
+            d_area: self.d_area + o.d_area,
+            d_perimeter: self.d_perimeter + o.d_perimeter,
         }
     }
 }
 
-impl<A: EnergyTerm, B: EnergyTerm, C: EnergyTerm> EnergyTerm for (A, B, C) {
-    fn name(&self) -> &'static str {
-        "sum"
-    }
+impl std::ops::Add for Curvature {
+    type Output = Curvature;
 
     #[inline(always)]
-    fn derivatives(&self, p: &CellParams, c: usize, m: Measures) -> Derivatives {
-        let ab = (&self.0, &self.1).derivatives(p, c, m);
-        let z = self.2.derivatives(p, c, m);
-        Derivatives {
-            energy: ab.energy + z.energy,
-            d_area: ab.d_area + z.d_area,
-            d_perimeter: ab.d_perimeter + z.d_perimeter,
-        }
-    }
-
-    #[inline(always)]
-    fn curvature(&self, p: &CellParams, c: usize, m: Measures) -> Curvature {
-        let ab = (&self.0, &self.1).curvature(p, c, m);
-        let z = self.2.curvature(p, c, m);
+    fn add(self, o: Curvature) -> Curvature {
         Curvature {
-            aa: ab.aa + z.aa,
-            ap: ab.ap + z.ap,
-            pp: ab.pp + z.pp,
+            aa: self.aa + o.aa,
+            ap: self.ap + o.ap,
+            pp: self.pp + o.pp,
         }
     }
 }
+
+/// A tuple of terms is the term whose energy and derivatives are the sums,
+/// left to right.
+macro_rules! sum_of_terms {
+    ($h:ident . $hi:tt $(, $t:ident . $i:tt)+) => {
+        impl<$h: EnergyTerm, $($t: EnergyTerm),+> EnergyTerm for ($h, $($t,)+) {
+            fn name(&self) -> &'static str {
+                "sum"
+            }
+
+            #[inline(always)]
+            fn derivatives(&self, p: &CellParams, c: usize, m: Measures) -> Derivatives {
+                let d = self.$hi.derivatives(p, c, m);
+                $(let d = d + self.$i.derivatives(p, c, m);)+
+                d
+            }
+
+            #[inline(always)]
+            fn curvature(&self, p: &CellParams, c: usize, m: Measures) -> Curvature {
+                let k = self.$hi.curvature(p, c, m);
+                $(let k = k + self.$i.curvature(p, c, m);)+
+                k
+            }
+        }
+    };
+}
+
+sum_of_terms!(A.0, B.1);
+sum_of_terms!(A.0, B.1, C.2);
 
 impl<T: EnergyTerm + ?Sized> EnergyTerm for &T {
     fn name(&self) -> &'static str {
