@@ -52,6 +52,63 @@ pub fn number(s: &str) -> Result<f64, String> {
     }
 }
 
+/// The dissipation options of `tissue`, `sweep` and `spectrum`: each
+/// unset option keeps the tissue's value (the tissue file's, else the
+/// default of [`vertexrheo::model::Dissipation`]: friction 1, no internal
+/// term, total rates). Units: `gamma0` (the friction unit; time in
+/// `gamma0/(K A0)`), the area viscosity in `gamma0/A0`.
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct DissipationArgs {
+    /// Substrate friction gamma (> 0).
+    #[arg(long, value_parser = positive)]
+    pub friction: Option<f64>,
+    /// Junction viscosity gJ: 1/2 gJ sum_j (dl_j/dt)^2 (>= 0).
+    #[arg(long, value_parser = non_negative)]
+    pub junction_viscosity: Option<f64>,
+    /// Perimeter viscosity gP: 1/2 gP sum_C (dP_C/dt)^2 (>= 0).
+    #[arg(long, value_parser = non_negative)]
+    pub perimeter_viscosity: Option<f64>,
+    /// Area viscosity gA: 1/2 gA sum_C (dA_C/dt)^2 (>= 0).
+    #[arg(long, value_parser = non_negative)]
+    pub area_viscosity: Option<f64>,
+    /// Friction between neighbouring cell centres zeta: 1/2 zeta sum |v_C - v_C'|^2 (>= 0).
+    #[arg(long, value_parser = non_negative)]
+    pub cell_friction: Option<f64>,
+    /// Rates of the internal terms: total (default; the affine flow
+    /// included) or nonaffine (relative to the affine flow, as the paper's
+    /// code).
+    #[arg(long, value_parser = vertexrheo::model::RateReading::parse)]
+    pub dissipation_rates: Option<vertexrheo::model::RateReading>,
+}
+
+impl DissipationArgs {
+    /// The options as overrides of a tissue's dissipation.
+    pub fn overrides(&self) -> vertexrheo::model::DissipationOverrides {
+        vertexrheo::model::DissipationOverrides {
+            friction: self.friction,
+            junction_viscosity: self.junction_viscosity,
+            perimeter_viscosity: self.perimeter_viscosity,
+            area_viscosity: self.area_viscosity,
+            cell_friction: self.cell_friction,
+            rates: self.dissipation_rates,
+        }
+    }
+
+    /// Any internal viscosity given (> 0).
+    pub fn internal(&self) -> bool {
+        self.overrides().internal()
+    }
+
+    /// The tissue `t` with these options applied.
+    pub fn applied(
+        &self,
+        t: &vertexrheo::tissue::Tissue,
+    ) -> anyhow::Result<vertexrheo::tissue::Tissue> {
+        Ok(t.clone()
+            .with_dissipation(self.overrides().apply(t.dissipation))?)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -354,6 +354,7 @@ fn check_sweep_memory(
     budget::check(&resources::linear_sweep(
         method,
         dofs,
+        !t.dissipation.is_substrate_only(),
         points as u64,
         1,
         threads,

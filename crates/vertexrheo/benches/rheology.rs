@@ -64,12 +64,12 @@ fn linear_sweep_2652_cells_sparse(bencher: divan::Bencher) {
 #[divan::bench(args = [15, 51])]
 fn time_domain_step(bencher: divan::Bencher, nx: usize) {
     let t = tissue(nx);
-    let mut eng = OscillatoryEngine::new(&t, StrainMode::Shear);
+    let mut eng = OscillatoryEngine::new(&t, StrainMode::Shear).expect("substrate friction alone");
     let mut k = 0u64;
     bencher
         .counter(divan::counter::ItemsCount::new(t.n_vertices()))
         .bench_local(|| {
             k += 1;
-            eng.step(1e-7 * (0.01 * k as f64).sin(), 0.00866, 1.0);
+            eng.step(1e-7 * (0.01 * k as f64).sin(), 0.00866);
         });
 }

@@ -58,15 +58,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let k = sweep_linear(&t, StrainMode::Shear, &omegas, &opts(LinearMethod::Krylov))?;
     let tk = start.elapsed().as_secs_f64();
     let sd = second_derivatives(&t, StrainMode::Shear);
-    let solver = KrylovResponse::new(&sd, 1.0, &KrylovOptions::default())?;
+    let solver = KrylovResponse::new(&sd, &KrylovOptions::default())?;
     let shifts: Vec<_> = omegas
         .iter()
-        .map(|&w| {
-            (
-                vertexrheo::rheology::C64::new(0.0, w),
-                vertexrheo::rheology::C64::new(1.0, 0.0),
-            )
-        })
+        .map(|&w| vertexrheo::rheology::Shift::continuous(w))
         .collect();
     let sol = solver.responses(&shifts)?;
     println!(

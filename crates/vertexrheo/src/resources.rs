@@ -229,15 +229,22 @@ pub fn dense_spectrum(dofs: u64) -> Estimate {
 }
 
 /// A linear sweep of `points` frequencies over `members` tissues of `dofs`
-/// degrees of freedom each (one at a time per thread, `threads` threads).
+/// degrees of freedom each (one at a time per thread, `threads` threads),
+/// with or without internal dissipation (which decides the path of
+/// [`LinearMethod::Auto`]).
 pub fn linear_sweep(
     method: LinearMethod,
     dofs: u64,
+    internal_dissipation: bool,
     points: u64,
     members: u64,
     threads: u64,
 ) -> Estimate {
-    let solver = match crate::rheology::resolve(method, dofs.min(usize::MAX as u64) as usize) {
+    let solver = match crate::rheology::resolve(
+        method,
+        dofs.min(usize::MAX as u64) as usize,
+        internal_dissipation,
+    ) {
         LinearMethod::Dense => dense_spectrum(dofs).bytes,
         LinearMethod::Sparse => mul(mul(dofs, SPARSE_BYTES_PER_DOF), threads.max(1)),
         LinearMethod::Krylov | LinearMethod::Auto => mul(dofs, KRYLOV_BYTES_PER_DOF),

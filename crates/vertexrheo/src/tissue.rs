@@ -1,7 +1,7 @@
 //! The tissue: box, vertex positions, topology and cell parameters.
 
 use crate::geometry::{mat_vec, Mat2, PeriodicBox, Vec2};
-use crate::model::CellParams;
+use crate::model::{CellParams, Dissipation};
 use crate::topology::Topology;
 
 /// Complete state of a vertex-model tissue.
@@ -15,6 +15,9 @@ pub struct Tissue {
     pub topology: Topology,
     /// Per-cell parameters.
     pub params: CellParams,
+    /// Dissipation: substrate friction and internal viscosities (default
+    /// substrate friction 1 alone).
+    pub dissipation: Dissipation,
 }
 
 /// Errors building a tissue.
@@ -29,6 +32,9 @@ pub enum TissueError {
     /// Bad parameters.
     #[error(transparent)]
     Params(#[from] crate::model::ParamError),
+    /// Bad dissipation parameters.
+    #[error(transparent)]
+    Dissipation(#[from] crate::model::DissipationError),
     /// Degenerate deformation.
     #[error("the deformation gradient makes the box degenerate or flips it")]
     BadDeformation,
@@ -130,9 +136,17 @@ impl Tissue {
             positions,
             topology,
             params,
+            dissipation: Dissipation::default(),
         };
         t.check_geometry()?;
         Ok(t)
+    }
+
+    /// The tissue with dissipation `d` (validated).
+    pub fn with_dissipation(mut self, d: Dissipation) -> Result<Self, TissueError> {
+        d.validate()?;
+        self.dissipation = d;
+        Ok(self)
     }
 
     /// Check the geometry: at most [`crate::model::MAX_SIDES`] sides, no

@@ -457,9 +457,9 @@ fn engine_agrees_with_the_model_with_line_tension() {
     use vertexrheo::rheology::OscillatoryEngine;
     let t = heterogeneous();
     for mode in [StrainMode::Shear, StrainMode::Bulk] {
-        let mut eng = OscillatoryEngine::new(&t, mode);
+        let mut eng = OscillatoryEngine::new(&t, mode).expect("substrate friction alone");
         for e in [0.0, 1e-3] {
-            eng.step(e, 0.0, 1.0);
+            eng.step(e, 0.0);
             let u = strained(&t, mode, e);
             let s = mode.conjugate_stress(&average_stress(&u));
             assert!((eng.stress() - s).abs() < 1e-13, "{} vs {s}", eng.stress());

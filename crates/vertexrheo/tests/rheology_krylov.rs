@@ -15,7 +15,7 @@ fn omegas() -> Vec<f64> {
 }
 
 fn krylov(t: &Tissue, mode: StrainMode) -> KrylovResponse {
-    KrylovResponse::new(&second_derivatives(t, mode), 1.0, &KrylovOptions::default()).unwrap()
+    KrylovResponse::new(&second_derivatives(t, mode), &KrylovOptions::default()).unwrap()
 }
 
 /// Largest `|a - b| / |b|` over the points.
@@ -119,7 +119,7 @@ fn krylov_iteration_limit_is_an_error() {
         max_iterations: 3,
         ..KrylovOptions::default()
     };
-    let err = KrylovResponse::new(&sd, 1.0, &opts)
+    let err = KrylovResponse::new(&sd, &opts)
         .unwrap()
         .moduli(&omegas())
         .unwrap_err();
@@ -143,13 +143,24 @@ fn krylov_iteration_limit_is_an_error() {
 #[test]
 fn auto_uses_krylov_above_dense_limit() {
     assert_eq!(
-        resolve(LinearMethod::Auto, DENSE_MAX_DOFS),
+        resolve(LinearMethod::Auto, DENSE_MAX_DOFS, false),
         LinearMethod::Dense
     );
     assert_eq!(
-        resolve(LinearMethod::Auto, DENSE_MAX_DOFS + 2),
+        resolve(LinearMethod::Auto, DENSE_MAX_DOFS + 2, false),
         LinearMethod::Krylov
     );
-    assert_eq!(resolve(LinearMethod::Sparse, 10), LinearMethod::Sparse);
-    assert_eq!(resolve(LinearMethod::Krylov, 10), LinearMethod::Krylov);
+    // the Krylov path needs D = gamma I: internal dissipation takes the sparse one
+    assert_eq!(
+        resolve(LinearMethod::Auto, DENSE_MAX_DOFS + 2, true),
+        LinearMethod::Sparse
+    );
+    assert_eq!(
+        resolve(LinearMethod::Sparse, 10, false),
+        LinearMethod::Sparse
+    );
+    assert_eq!(
+        resolve(LinearMethod::Krylov, 10, false),
+        LinearMethod::Krylov
+    );
 }

@@ -222,8 +222,10 @@ fn discrete_euler_response_tends_to_continuous() {
     let e2 = rel(s.modulus_dt(w, 5e-4), g);
     assert!(e1 < 1e-3);
     assert!((e1 / e2 - 2.0).abs() < 0.05, "first order: {e1} {e2}");
-    let (z, p) = discrete_euler_factors(w, 1e-9, 1.0);
-    assert!((z - C64::new(0.0, w)).norm() < 1e-8 && (p - C64::new(1.0, 0.0)).norm() < 1e-8);
+    let sh = Shift::discrete(w, 1e-9, SampleOrder::After);
+    let iw = C64::new(0.0, w);
+    assert!((sh.zeta - iw).norm() < 1e-8 && (sh.rate - iw).norm() < 1e-8);
+    assert!((sh.prefactor - C64::new(1.0, 0.0)).norm() < 1e-8);
 }
 
 #[test]

@@ -114,11 +114,11 @@ fn schedule_follows_the_paper() {
 fn engine_stress_matches_the_model() {
     let t = fluid(4, 3.8, 1e-2, 3);
     for mode in [StrainMode::Shear, StrainMode::Bulk] {
-        let mut eng = OscillatoryEngine::new(&t, mode);
+        let mut eng = OscillatoryEngine::new(&t, mode).expect("substrate friction alone");
         let s0 = mode.conjugate_stress(&average_stress(&t));
         assert!((eng.stress() - s0).abs() < 1e-14);
         let e = 1e-3;
-        eng.step(e, 0.0, 1.0);
+        eng.step(e, 0.0);
         let s1 = mode.conjugate_stress(&average_stress(&strained(&t, mode, e)));
         assert!(
             (eng.stress() - s1).abs() < 1e-13,

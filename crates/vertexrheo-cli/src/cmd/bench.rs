@@ -40,12 +40,12 @@ pub fn run(a: &BenchArgs) -> anyhow::Result<()> {
     let vertex_steps_per_second = if a.no_time {
         None
     } else {
-        let mut eng = OscillatoryEngine::new(&t, StrainMode::Shear);
+        let mut eng = OscillatoryEngine::new(&t, StrainMode::Shear)?;
         let steps = (4_000_000 / nv).max(20);
         let start = Instant::now();
         for k in 0..steps {
             let e = 1e-7 * (0.01 * k as f64).sin();
-            eng.step(e, 0.00866, 1.0);
+            eng.step(e, 0.00866);
         }
         Some((steps * nv) as f64 / start.elapsed().as_secs_f64())
     };

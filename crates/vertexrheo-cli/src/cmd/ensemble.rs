@@ -134,6 +134,14 @@ pub fn members(
                 t1_new_length_factor: None,
                 t1_rule: None,
                 line_tension: (g.line_tension != 0.0).then_some(g.line_tension),
+                // the dissipation of generated members is the command's
+                // (`sweep`, `spectrum`), applied to each member
+                friction: None,
+                junction_viscosity: None,
+                perimeter_viscosity: None,
+                area_viscosity: None,
+                cell_friction: None,
+                dissipation_rates: None,
             };
             seeds
                 .into_iter()

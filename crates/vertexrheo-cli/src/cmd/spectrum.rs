@@ -25,6 +25,10 @@ pub struct SpectrumArgs {
     /// Strain mode of the couplings and relaxation spectrum.
     #[arg(long, value_enum, default_value_t = ModeArg::Shear)]
     pub mode: ModeArg,
+    /// Dissipation (each option overrides the tissue's): the modes solve
+    /// H v = lambda (D/gamma) v.
+    #[command(flatten)]
+    pub dissipation: crate::args::DissipationArgs,
     /// Zero-mode tolerance relative to the largest eigenvalue.
     #[arg(long, default_value_t = 1e-8, value_parser = crate::args::positive)]
     pub zero_tolerance: f64,
@@ -46,6 +50,7 @@ pub fn run(a: &SpectrumArgs) -> anyhow::Result<()> {
         let mut rows = Vec::new();
         let (mut solid, mut fluid, mut unstable) = (0, 0, 0);
         for (label, t) in &members {
+            let t = &a.dissipation.applied(t)?;
             require_force_free(t, FORCE_TOLERANCE).with_context(|| label.clone())?;
             let s = Spectrum::compute(t, a.mode.into(), &opts)?;
             check_summary(&s).with_context(|| label.clone())?;
@@ -75,8 +80,7 @@ pub fn run(a: &SpectrumArgs) -> anyhow::Result<()> {
         });
         return emit(a.output.as_deref(), &json(&v)?);
     }
-    let t = &members[0].1;
-    let t = t.clone();
+    let t = a.dissipation.applied(&members[0].1)?;
     require_force_free(&t, FORCE_TOLERANCE)?;
     let s = Spectrum::compute(&t, a.mode.into(), &opts)?;
     check_summary(&s)?;
@@ -91,6 +95,11 @@ pub fn run(a: &SpectrumArgs) -> anyhow::Result<()> {
     })?;
     check_all_finite("spectrum", &tau, |i| format!("relaxation time {i}"))?;
     check_all_finite("spectrum", &weight, |i| format!("relaxation weight {i}"))?;
+    let elements = s.elements();
+    let eta_inf = s.high_frequency_viscosity();
+    check_finite("spectrum", eta_inf, || "high-frequency viscosity".into())?;
+    let parallel: Vec<f64> = elements.iter().map(|e| e[3]).collect();
+    check_all_finite("spectrum", &parallel, |i| format!("parallel dashpot {i}"))?;
     let v = serde_json::json!({
         "mode": s.mode,
         "cells": t.n_cells(),
@@ -109,7 +118,16 @@ pub fn run(a: &SpectrumArgs) -> anyhow::Result<()> {
         "equilibrium_modulus": s.equilibrium_modulus(),
         "dos": { "omega": omega, "cumulative": cumulative },
         "relaxation_spectrum": { "tau": tau, "weight": weight },
-        "units": "eigenvalues K A0; omega sqrt(K A0); tau gamma/(K A0); weight and moduli K A0",
+        "dissipation": t.dissipation,
+        "affine_viscosity": s.affine_viscosity,
+        "high_frequency_viscosity": eta_inf,
+        "elements": {
+            "spring": weight,
+            "series_dashpot": elements.iter().map(|e| e[2]).collect::<Vec<_>>(),
+            "parallel_dashpot": parallel,
+        },
+        "reconstruction": "G* = equilibrium_modulus + i omega high_frequency_viscosity + sum_n spring_n i omega tau_n / (1 + i omega tau_n); high_frequency_viscosity = affine_viscosity + sum_n parallel_dashpot_n",
+        "units": "eigenvalues K A0 (of H v = lambda (D/gamma) v); omega sqrt(K A0); tau gamma0/(K A0); weight, springs and moduli K A0; viscosities and dashpots gamma0",
     });
     emit(a.output.as_deref(), &json(&v)?)
 }

@@ -136,6 +136,9 @@ pub struct SweepArgs {
     /// Generate the members instead of reading files.
     #[command(flatten)]
     pub generate: GenerateArgs,
+    /// Dissipation (each option overrides the tissue's).
+    #[command(flatten)]
+    pub dissipation: crate::args::DissipationArgs,
     /// Ensembles: average solid and fluid members (by non-trivial zero
     /// modes of the Hessian) separately.
     #[arg(long)]
@@ -212,7 +215,14 @@ pub fn run(a: &SweepArgs) -> anyhow::Result<()> {
     };
     let threads = rayon::current_num_threads() as u64;
     let members = members(&a.inputs, &a.generate, |dofs, n| {
-        resources::linear_sweep(method, dofs, a.points as u64, n, threads)
+        resources::linear_sweep(
+            method,
+            dofs,
+            a.dissipation.internal(),
+            a.points as u64,
+            n,
+            threads,
+        )
     })?;
     if members.len() == 1 && a.generate.seeds.is_none() {
         let (csv, blocks, _) = sweep_one(&members[0].1, a)?;
@@ -300,7 +310,7 @@ fn sweep_one(
     t: &vertexrheo::tissue::Tissue,
     a: &SweepArgs,
 ) -> anyhow::Result<(String, Option<String>, Moduli)> {
-    let t = t.clone();
+    let t = a.dissipation.applied(t)?;
     require_force_free(&t, FORCE_TOLERANCE)?;
     let mode: StrainMode = a.mode.into();
     let omegas = log_frequencies(a.omega_min, a.omega_max, a.points)?;

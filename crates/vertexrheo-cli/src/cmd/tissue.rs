@@ -27,6 +27,10 @@ pub enum TissueCommand {
 #[derive(Debug, Args)]
 #[command(allow_negative_numbers = true)]
 pub struct DisorderedArgs {
+    /// Dissipation stored in the tissue file (used by `sweep` and
+    /// `spectrum` unless they override it).
+    #[command(flatten)]
+    pub dissipation: crate::args::DissipationArgs,
     /// Number of cells N (>= 3).
     #[arg(long, default_value_t = DisorderedOptions::default().cells, value_parser = crate::args::count)]
     pub cells: usize,
@@ -95,6 +99,7 @@ fn run_disordered(a: &DisorderedArgs) -> anyhow::Result<()> {
         options,
         ..Provenance::default()
     };
+    let t = a.dissipation.applied(&t)?;
     emit(a.output.as_deref(), &tissue_to_json(&t, &prov))
 }
 
@@ -102,6 +107,10 @@ fn run_disordered(a: &DisorderedArgs) -> anyhow::Result<()> {
 #[derive(Debug, Args)]
 #[command(allow_negative_numbers = true)]
 pub struct HexArgs {
+    /// Dissipation stored in the tissue file (used by `sweep` and
+    /// `spectrum` unless they override it).
+    #[command(flatten)]
+    pub dissipation: crate::args::DissipationArgs,
     /// Cells per row (15 -> 240 cells, 37 -> 1406, 51 -> 2652).
     #[arg(long, default_value_t = HexOptions::default().nx, value_parser = crate::args::count)]
     pub nx: usize,
@@ -176,6 +185,7 @@ pub fn run(c: &TissueCommand) -> anyhow::Result<()> {
                 options,
                 ..Provenance::default()
             };
+            let t = a.dissipation.applied(&t)?;
             emit(a.output.as_deref(), &tissue_to_json(&t, &prov))
         }
     }

@@ -3,11 +3,12 @@
 //! ```json
 //! {
 //!   "format": "vertexrheo-tissue",
-//!   "version": 2,
+//!   "version": 3,
 //!   "box": [[Bxx, Bxy], [Byx, Byy]],          // row-major; columns are the box vectors
 //!   "vertices": [[x, y], ...],                 // units sqrt(A0)
 //!   "cells": [[[v, nx, ny], ...], ...],        // counter-clockwise corners: vertex, image shift
 //!   "parameters": {"uniform": {"k": 1, "a0": 1, "gamma": 0.2887, "p0": 3.6, "line_tension": 0}},
+//!   "dissipation": {"friction": 1, "junction_viscosity": 0.5},  // optional, see below
 //!   "provenance": {"generator": "hex", "command": "...", "seed": 0, "version": "0.1.0", "options": {...}}
 //! }
 //! ```
@@ -17,9 +18,14 @@
 //!
 //! Versions: 2 added the junction line tension `line_tension` (`Lambda`,
 //! [`crate::model::terms::LineTension`]); version 1 files are read as
-//! `Lambda = 0` (they have no such field; one that has it is refused), and
-//! files are always written as version 2. An absent `line_tension` means 0
-//! in version 2 too. Unknown fields of the
+//! `Lambda = 0` (they have no such field; one that has it is refused). An
+//! absent `line_tension` means 0 in later versions too. 3 added the
+//! `dissipation` ([`crate::model::Dissipation`]: `friction`,
+//! `junction_viscosity`, `perimeter_viscosity`, `area_viscosity`,
+//! `cell_friction`, `rates`, each with its default when absent); it is
+//! written only when it differs from substrate friction 1 alone, an absent
+//! one means that default, and version 1 and 2 files that have it are
+//! refused. Files are always written as version 3. Unknown fields of the
 //! geometry and parameters are rejected; unknown `provenance` entries (from
 //! newer versions) are kept and written back, since the format `version`
 //! alone decides what is incompatible. Floats are written in shortest
@@ -35,7 +41,7 @@
 
 use super::IoError;
 use crate::geometry::PeriodicBox;
-use crate::model::{CellParams, ModelParams};
+use crate::model::{CellParams, Dissipation, ModelParams};
 use crate::tissue::Tissue;
 use crate::topology::{Corner, Topology};
 use serde::{Deserialize, Serialize};
@@ -46,9 +52,9 @@ pub const FORMAT: &str = "vertexrheo-tissue";
 /// Largest box entry accepted, in `sqrt(A0)` (a box of 1e12 cells).
 pub const MAX_BOX_ENTRY: f64 = 1e6;
 /// Current version (written; [`READ_VERSIONS`] are read).
-pub const VERSION: u32 = 2;
-/// Versions this build reads: 1 (no line tension) and 2.
-pub const READ_VERSIONS: [u32; 2] = [1, 2];
+pub const VERSION: u32 = 3;
+/// Versions this build reads: 1 (no line tension), 2 (no dissipation) and 3.
+pub const READ_VERSIONS: [u32; 3] = [1, 2, 3];
 
 /// Where a tissue came from.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -97,7 +103,7 @@ pub enum TissueFileError {
     #[error("format is '{0}', expected '{FORMAT}'")]
     Format(String),
     /// The format version is not one this build reads.
-    #[error("unsupported version {0} (this build reads versions 1 and {VERSION})")]
+    #[error("unsupported version {0} (this build reads versions 1 to {VERSION})")]
     Version(u32),
     /// A field the file's version does not have.
     #[error("{field} is not part of version {version} files (it needs version {VERSION})")]
@@ -140,7 +146,7 @@ pub enum StoredParams {
 pub struct TissueFile {
     /// Must be `vertexrheo-tissue`.
     pub format: String,
-    /// Format version (1 or 2).
+    /// Format version (1, 2 or 3).
     pub version: u32,
     /// Box matrix.
     #[serde(rename = "box")]
@@ -151,6 +157,9 @@ pub struct TissueFile {
     pub cells: Vec<Vec<(u32, i32, i32)>>,
     /// Cell parameters.
     pub parameters: StoredParams,
+    /// Dissipation (version 3; absent: substrate friction 1 alone).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dissipation: Option<Dissipation>,
     /// Provenance.
     #[serde(default)]
     pub provenance: Provenance,
@@ -178,6 +187,7 @@ impl TissueFile {
                 })
                 .collect(),
             parameters,
+            dissipation: (t.dissipation != Dissipation::default()).then_some(t.dissipation),
             provenance: provenance.clone(),
         }
     }
@@ -215,6 +225,12 @@ impl TissueFile {
                 version: 1,
             });
         }
+        if self.version < 3 && self.dissipation.is_some() {
+            return Err(TissueFileError::NotInVersion {
+                field: "dissipation",
+                version: self.version,
+            });
+        }
         let params = match &self.parameters {
             StoredParams::Uniform(m) => {
                 m.validate()?;
@@ -226,7 +242,8 @@ impl TissueFile {
                 p
             }
         };
-        Ok(Tissue::new(pbox, self.vertices.clone(), topology, params)?)
+        Ok(Tissue::new(pbox, self.vertices.clone(), topology, params)?
+            .with_dissipation(self.dissipation.unwrap_or_default())?)
     }
 }
 

@@ -30,7 +30,7 @@ pub struct Hessian {
 }
 
 impl Hessian {
-    fn from_triplets(n: usize, mut t: Vec<(usize, usize, f64)>) -> Self {
+    pub(crate) fn from_triplets(n: usize, mut t: Vec<(usize, usize, f64)>) -> Self {
         t.sort_unstable_by_key(|&(r, c, _)| (c, r));
         let mut col_ptr = vec![0usize; n + 1];
         let mut row_idx = Vec::with_capacity(t.len() / 2);
@@ -119,6 +119,9 @@ pub struct SecondDerivatives {
     pub affine_modulus: f64,
     /// Box area `V`.
     pub volume: f64,
+    /// The dissipation's linear-response quantities
+    /// ([`super::dissipation`]).
+    pub dissipation: super::dissipation::DissipationDerivatives,
 }
 
 /// Assemble the Hessian alone.
@@ -166,6 +169,7 @@ pub fn second_derivatives_of<T: EnergyTerm>(
         stress,
         affine_modulus: (d2e + g2) / (c * v) - trace_g * stress,
         volume: v,
+        dissipation: super::dissipation::dissipation_derivatives(t, mode),
     }
 }
 

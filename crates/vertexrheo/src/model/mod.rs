@@ -7,6 +7,7 @@
 //! paper's formula.
 
 pub mod cell;
+pub mod dissipation;
 pub mod energy;
 pub mod hessian;
 pub(crate) mod kernel;
@@ -14,6 +15,9 @@ mod params;
 pub mod stress;
 pub mod terms;
 
+pub use dissipation::{
+    Dissipation, DissipationDerivatives, DissipationError, DissipationOverrides, RateReading,
+};
 pub use energy::{
     energy, energy_and_forces, energy_and_forces_of, energy_forces_stress, energy_forces_stress_of,
     evaluate, force_unit, Workspace,

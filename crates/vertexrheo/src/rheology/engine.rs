@@ -24,7 +24,21 @@
 //! sample (and a residual constant offset drops out of the block transform
 //! over whole cycles).
 
-use crate::geometry::{det, inverse, mat_vec, Mat2, StrainMode, Vec2};
+//!
+//! # Internal dissipation
+//!
+//! With internal dissipation ([`crate::model::dissipation`]) the Euler
+//! step solves `D(r) V = F - beta de/dt` for the velocity `V` relative to
+//! the affine flow ([`super::viscous`]), with the strain rate of the step
+//! `de/dt = (e_{n+1} - e_n)/dt` and `D`, `beta` at the state the forces are
+//! evaluated in, and updates `w <- w + dt F^{-1} V`. The measured stress
+//! adds the dissipative stress of that step's velocity to the elastic one,
+//! in both sampling orders ([`OscillatoryEngine::dissipative_stress`]).
+//! With substrate friction alone the step is the one above, unchanged.
+
+use super::viscous::ViscousSolver;
+use super::RheologyError;
+use crate::geometry::{det, inverse, mat_mul, mat_vec, Mat2, StrainMode, Vec2};
 use crate::model::kernel::cell_pass;
 use crate::model::terms::{Model, MODEL};
 use crate::model::CellParams;
@@ -44,12 +58,17 @@ pub struct OscillatoryEngine {
     forces: Vec<Vec2>,
     q: Vec<Vec2>,
     u: Vec<Vec2>,
+    friction: f64,
+    viscous: Option<Box<ViscousSolver>>,
+    corners: Vec<Vec2>,
 }
 
 impl OscillatoryEngine {
     /// Engine at strain 0 and zero non-affine displacement, with `t` as the
-    /// reference state.
-    pub fn new(t: &Tissue, mode: StrainMode) -> Self {
+    /// reference state and `t.dissipation` as its dissipation. Fails only
+    /// for invalid dissipation parameters (or a dissipation matrix that is
+    /// not positive definite to round-off).
+    pub fn new(t: &Tissue, mode: StrainMode) -> Result<Self, RheologyError> {
         let mut offsets = vec![0usize];
         let mut vertex = Vec::new();
         let mut q_ref = Vec::new();
@@ -64,7 +83,26 @@ impl OscillatoryEngine {
             max_m = max_m.max(cs.len());
             offsets.push(vertex.len());
         }
-        OscillatoryEngine {
+        t.dissipation
+            .validate()
+            .map_err(|e| RheologyError::BadParameter(e.to_string()))?;
+        let viscous = if t.dissipation.is_substrate_only() {
+            None
+        } else {
+            Some(Box::new(ViscousSolver::new(
+                t,
+                &mode.generator(),
+                &offsets,
+                &vertex,
+                &q_ref,
+            )?))
+        };
+        let corners = if viscous.is_some() {
+            q_ref.clone()
+        } else {
+            Vec::new()
+        };
+        Ok(OscillatoryEngine {
             mode,
             offsets,
             vertex,
@@ -76,7 +114,24 @@ impl OscillatoryEngine {
             forces: vec![[0.0; 2]; t.n_vertices()],
             q: vec![[0.0; 2]; max_m],
             u: vec![[0.0; 2]; max_m],
-        }
+            friction: t.dissipation.friction,
+            viscous,
+            corners,
+        })
+    }
+
+    /// Whether a velocity solve of the internal dissipation failed to
+    /// converge (then the state is meaningless and the protocol stops).
+    pub fn failed(&self) -> bool {
+        self.viscous.as_ref().is_some_and(|v| v.failed())
+    }
+
+    /// The engine with its current strain set to `e` (after rebuilding it
+    /// from a state at strain `e`, e.g. after a T1, so that the next step's
+    /// strain rate is right).
+    pub fn at_strain(mut self, e: f64) -> Self {
+        self.strain = e;
+        self
     }
 
     /// Current strain.
@@ -118,9 +173,9 @@ impl OscillatoryEngine {
     }
 
     /// Apply the affine increment to strain `e_new`, then make one Euler
-    /// step of length `dt` with friction `friction`.
-    pub fn step(&mut self, e_new: f64, dt: f64, friction: f64) {
-        self.advance::<false>(e_new, dt, friction);
+    /// step of length `dt`.
+    pub fn step(&mut self, e_new: f64, dt: f64) {
+        self.advance::<false>(e_new, dt);
     }
 
     /// Apply the affine increment to strain `e_new`, sample the conjugate
@@ -128,20 +183,25 @@ impl OscillatoryEngine {
     /// paper's code does), then make the Euler step as
     /// [`OscillatoryEngine::step`]. The forces and the stress come from the
     /// same kernel pass, so the update is identical to `step`'s.
-    pub fn step_sampling_before(&mut self, e_new: f64, dt: f64, friction: f64) -> f64 {
-        let s = self.advance::<true>(e_new, dt, friction);
-        self.mode.conjugate_stress(&s)
+    pub fn step_sampling_before(&mut self, e_new: f64, dt: f64) -> f64 {
+        let s = self.advance::<true>(e_new, dt);
+        self.mode.conjugate_stress(&s) + self.dissipative_stress()
     }
 
     /// The affine increment and Euler step of both steps; with `STRESS`, the
     /// stress tensor of the state before the update (else zero).
     #[inline(always)]
-    fn advance<const STRESS: bool>(&mut self, e_new: f64, dt: f64, friction: f64) -> Mat2 {
+    fn advance<const STRESS: bool>(&mut self, e_new: f64, dt: f64) -> Mat2 {
+        let e_old = self.strain;
         self.strain = e_new;
         let f = self.mode.gradient(e_new);
         let s = self.kernel::<STRESS>(&f);
         let finv = inverse(&f).expect("the strain keeps the box non-degenerate");
-        let c = dt / friction;
+        if self.viscous.is_some() {
+            self.viscous_update(&f, &finv, (e_new - e_old) / dt, dt);
+            return s;
+        }
+        let c = dt / self.friction;
         for (w, fv) in self.w.iter_mut().zip(&self.forces) {
             let d = mat_vec(&finv, *fv);
             w[0] += c * d[0];
@@ -150,9 +210,62 @@ impl OscillatoryEngine {
         s
     }
 
-    /// Conjugate stress of the mode in the current state (units `K A0`,
-    /// tension positive, the virial `(1/V) dE/d(strain)`).
+    /// The update with internal dissipation (module docs).
+    #[inline(never)]
+    fn viscous_update(&mut self, f: &Mat2, finv: &Mat2, rate: f64, dt: f64) {
+        for c in 0..self.offsets.len() - 1 {
+            let (lo, hi) = (self.offsets[c], self.offsets[c + 1]);
+            let w0 = self.w[self.vertex[lo] as usize];
+            for k in lo..hi {
+                let wk = self.w[self.vertex[k] as usize];
+                let qr = self.q_ref[k];
+                self.corners[k] = mat_vec(f, [qr[0] + (wk[0] - w0[0]), qr[1] + (wk[1] - w0[1])]);
+            }
+        }
+        // the strain increment at the current state acts on deformed
+        // corners: generator dF/de F^-1
+        let g = mat_mul(&self.mode.generator(), finv);
+        let vs = self
+            .viscous
+            .as_mut()
+            .expect("called with internal dissipation");
+        vs.solve(
+            &g,
+            &self.offsets,
+            &self.vertex,
+            &self.corners,
+            &self.forces,
+            rate,
+        );
+        for (i, w) in self.w.iter_mut().enumerate() {
+            let d = mat_vec(finv, vs.velocity(i));
+            w[0] += dt * d[0];
+            w[1] += dt * d[1];
+        }
+    }
+
+    /// Dissipative conjugate stress of the last step (`K A0`, 0 with
+    /// substrate friction alone, which does not enter the tissue stress):
+    /// `(1/(c V)) sum_r g_r a_r dq_r/dt`.
+    pub fn dissipative_stress(&self) -> f64 {
+        match &self.viscous {
+            None => 0.0,
+            Some(vs) => {
+                let v = self.volume0 * det(&self.mode.gradient(self.strain));
+                vs.virial() / (self.mode.virial_factor() * v)
+            }
+        }
+    }
+
+    /// Measured conjugate stress of the mode in the current state (units
+    /// `K A0`, tension positive): the elastic virial `(1/V) dE/d(strain)`
+    /// plus the [`OscillatoryEngine::dissipative_stress`] of the last step.
     pub fn stress(&mut self) -> f64 {
+        self.elastic_stress() + self.dissipative_stress()
+    }
+
+    /// Elastic conjugate stress of the current state (`K A0`).
+    pub fn elastic_stress(&mut self) -> f64 {
         let f = self.mode.gradient(self.strain);
         let s = self.kernel::<true>(&f);
         self.mode.conjugate_stress(&s)

@@ -4,8 +4,11 @@
 //! # Method
 //!
 //! The response is `G = A + p dsigma/dr . (H + z I)^{-1} Xi` with
-//! `z = i omega gamma` and `p = 1` (continuous time) or the discrete-Euler
-//! `(z, p)` of [`super::linear::discrete_euler_factors`]. Lanczos on `H`
+//! `z = gamma zeta` and `p` of a [`super::linear::Shift`] (`z = i omega
+//! gamma`, `p = 1` in continuous time). The path needs substrate friction
+//! alone (`D = gamma I`, so that every shifted system has the same Krylov
+//! space); with internal dissipation it is refused and
+//! [`super::LinearMethod::Auto`] takes the sparse path. Lanczos on `H`
 //! started from `b = P Xi` (`P` removes uniform translations, exact because
 //! `H` annihilates them) gives `H V_k = V_k T_k + beta_k v_{k+1} e_k^T`
 //! with the *same* real tridiagonal `T_k` for every shift. The Galerkin
@@ -55,6 +58,7 @@
 //! Lucky breakdown (`beta_k` at round-off level, an invariant subspace)
 //! makes every estimate exact and ends the recurrence.
 
+use super::linear::Shift;
 use super::{remove_translations, RheologyError, C64};
 use crate::model::{Hessian, SecondDerivatives};
 use rayon::prelude::*;
@@ -156,17 +160,19 @@ fn mul_into(h: &Hessian, x: &[f64], y: &mut [f64]) {
 }
 
 impl KrylovResponse {
-    /// Build the solver from second derivatives; `friction` is `gamma`.
-    pub fn new(
-        sd: &SecondDerivatives,
-        friction: f64,
-        opts: &KrylovOptions,
-    ) -> Result<Self, RheologyError> {
-        if !(friction.is_finite() && friction > 0.0) {
-            return Err(RheologyError::BadParameter(format!(
-                "friction {friction} must be finite and > 0"
-            )));
+    /// Build the solver from second derivatives (their dissipation must be
+    /// substrate friction alone).
+    pub fn new(sd: &SecondDerivatives, opts: &KrylovOptions) -> Result<Self, RheologyError> {
+        let diss = &sd.dissipation;
+        diss.params
+            .validate()
+            .map_err(|e| RheologyError::BadParameter(e.to_string()))?;
+        if !diss.is_substrate_only() {
+            return Err(RheologyError::BadParameter(
+                "the Krylov path needs substrate friction alone (one Krylov space serves every frequency only when the dissipation matrix is gamma I); with internal dissipation use the dense or sparse path".into(),
+            ));
         }
+        let friction = diss.params.friction;
         if !(opts.tolerance.is_finite() && opts.tolerance > 0.0) {
             return Err(RheologyError::BadParameter(format!(
                 "Krylov tolerance {} must be finite and > 0",
@@ -199,7 +205,12 @@ impl KrylovResponse {
 
     /// `A + p_i dsigma . (H + z_i I)^{-1} Xi` for every `(z_i, p_i)` from
     /// one Lanczos recurrence.
-    pub fn responses(&self, shifts: &[(C64, C64)]) -> Result<KrylovSolution, RheologyError> {
+    pub fn responses(&self, shifts: &[Shift]) -> Result<KrylovSolution, RheologyError> {
+        let shifts: Vec<(C64, C64)> = shifts
+            .iter()
+            .map(|s| (s.zeta * self.friction, s.prefactor))
+            .collect();
+        let shifts = &shifts[..];
         let n = self.hessian.n;
         let zero = C64::new(0.0, 0.0);
         let mut st: Vec<ShiftState> = shifts
@@ -318,18 +329,15 @@ impl KrylovResponse {
     /// Continuous-time `G*(omega)` (`K A0`) at every frequency
     /// (`K A0 / gamma`).
     pub fn moduli(&self, omegas: &[f64]) -> Result<Vec<C64>, RheologyError> {
-        let shifts: Vec<(C64, C64)> = omegas
-            .iter()
-            .map(|&w| (C64::new(0.0, w * self.friction), C64::new(1.0, 0.0)))
-            .collect();
+        let shifts: Vec<Shift> = omegas.iter().map(|&w| Shift::continuous(w)).collect();
         Ok(self.responses(&shifts)?.values)
     }
 
     /// Discrete-Euler `G*_dt(omega)` (`K A0`) at every `(omega, dt)`.
     pub fn moduli_dt(&self, points: &[(f64, f64)]) -> Result<Vec<C64>, RheologyError> {
-        let shifts: Vec<(C64, C64)> = points
+        let shifts: Vec<Shift> = points
             .iter()
-            .map(|&(w, dt)| super::linear::discrete_euler_factors(w, dt, self.friction))
+            .map(|&(w, dt)| Shift::discrete(w, dt, super::SampleOrder::After))
             .collect();
         Ok(self.responses(&shifts)?.values)
     }

@@ -25,6 +25,18 @@
 //! Both tend to `G*` as `dt -> 0` with an `O(omega dt)` error; they
 //! differ from each other by the factor `e^{i omega dt}` on the
 //! non-affine part.
+//!
+//! # Dissipation
+//!
+//! With the dissipation matrix `D` ([`crate::model::dissipation`]) the step
+//! is `u_{n+1} = u_n + dt D^{-1}(-H u_n + Xi e_{n+1} - beta s_n)` with the
+//! strain rate of the step `s_n = (e_{n+1} - e_n)/dt`, and the sample adds
+//! the dissipative stress `d . (u_{n+1} - u_n)/dt + eta_a s_n` of that step
+//! in both orderings. With `zeta = (e^{i omega dt} - 1)/dt`,
+//! `s = zeta e^{-i omega dt}` and `p` as above:
+//! `G*_dt = A + eta_a s + (p dsigma/dr + zeta d)^T (H + zeta D)^{-1}
+//! (Xi - s beta)` ([`Shift::discrete`]); `D = gamma I`, `beta = d = 0`
+//! gives the formulas above with `z = gamma zeta`.
 
 use super::krylov::{KrylovOptions, KrylovResponse};
 use super::sparse::SparseResponse;
@@ -43,24 +55,58 @@ use serde::{Deserialize, Serialize};
 /// a 60-point sweep on 2 cores: 1848 dofs, dense 3.3 s, sparse 5.0 s).
 pub const DENSE_MAX_DOFS: usize = 2500;
 
-/// `(z, prefactor)` of the discrete Euler response:
-/// `z = (gamma/dt)(e^{i omega dt} - 1)`, prefactor `e^{i omega dt}`.
-pub fn discrete_euler_factors(omega: f64, dt: f64, friction: f64) -> (C64, C64) {
-    let (s, c) = (omega * dt).sin_cos();
-    // e^{i x} - 1 = (cos x - 1) + i sin x, with cos x - 1 = -2 sin^2(x/2)
-    let h = (0.5 * omega * dt).sin();
-    let z = C64::new(-2.0 * h * h, s) * (friction / dt);
-    (z, C64::new(c, s))
+/// The factors of one frequency in the response of every back end,
+/// `G = A + eta_a s + (p dsigma/dr + zeta d)^T (H + zeta D)^{-1} (Xi - s beta)`
+/// (module docs, "Dissipation"): `zeta` multiplies the dissipation matrix,
+/// `s` the strain-rate couplings, `p` the elastic stress of the non-affine
+/// displacement. Continuous time: `zeta = s = i omega`, `p = 1`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Shift {
+    /// Factor of `D` (`K A0 / gamma0`).
+    pub zeta: C64,
+    /// Factor of the strain rate (`K A0 / gamma0`).
+    pub rate: C64,
+    /// Prefactor of the elastic non-affine stress.
+    pub prefactor: C64,
 }
 
-/// `(z, prefactor)` of the discrete Euler response for sampling order
-/// `order`: `z` as [`discrete_euler_factors`], prefactor `e^{i omega dt}`
-/// (`after`) or 1 (`before`).
-pub fn discrete_factors(omega: f64, dt: f64, friction: f64, order: SampleOrder) -> (C64, C64) {
-    let (z, p) = discrete_euler_factors(omega, dt, friction);
-    match order {
-        SampleOrder::After => (z, p),
-        SampleOrder::Before => (z, C64::new(1.0, 0.0)),
+impl Shift {
+    /// Continuous time at frequency `omega`.
+    pub fn continuous(omega: f64) -> Self {
+        let iw = C64::new(0.0, omega);
+        Shift {
+            zeta: iw,
+            rate: iw,
+            prefactor: C64::new(1.0, 0.0),
+        }
+    }
+
+    /// The discrete Euler protocol with step `dt` and sampling order
+    /// `order`: `zeta = (e^{i omega dt} - 1)/dt`, `s = (1 - e^{-i omega
+    /// dt})/dt` (the strain rate of a step is its strain increment over
+    /// `dt`), `p = e^{i omega dt}` (`after`) or 1 (`before`).
+    pub fn discrete(omega: f64, dt: f64, order: SampleOrder) -> Self {
+        let (sn, c) = (omega * dt).sin_cos();
+        // e^{i x} - 1 = (cos x - 1) + i sin x, with cos x - 1 = -2 sin^2(x/2)
+        let h = (0.5 * omega * dt).sin();
+        let zeta = C64::new(-2.0 * h * h, sn) / dt;
+        let z = C64::new(c, sn);
+        Shift {
+            zeta,
+            rate: zeta / z,
+            prefactor: match order {
+                SampleOrder::After => z,
+                SampleOrder::Before => C64::new(1.0, 0.0),
+            },
+        }
+    }
+
+    /// The shift of frequency `omega`: discrete with `dt` when given.
+    pub fn of(omega: f64, dt: Option<f64>, order: SampleOrder) -> Self {
+        match dt {
+            Some(dt) => Shift::discrete(omega, dt, order),
+            None => Shift::continuous(omega),
+        }
     }
 }
 
@@ -90,8 +136,6 @@ pub enum LinearMethod {
 pub struct LinearOptions {
     /// Evaluation path (default auto).
     pub method: LinearMethod,
-    /// Friction `gamma` (default 1).
-    pub friction: f64,
     /// `Some(dt)`: the discrete Euler response `G*_dt`; `None`: continuous.
     pub dt: Option<f64>,
     /// Sampling order of the discrete response (default `after`; ignored
@@ -113,7 +157,6 @@ impl Default for LinearOptions {
     fn default() -> Self {
         LinearOptions {
             method: LinearMethod::Auto,
-            friction: 1.0,
             dt: None,
             sample: SampleOrder::After,
             spectrum: SpectrumOptions::default(),
@@ -143,10 +186,14 @@ pub struct LinearSweep {
     pub points: Vec<LinearPoint>,
 }
 
-/// The path [`LinearMethod::Auto`] picks for `dofs` degrees of freedom.
-pub fn resolve(method: LinearMethod, dofs: usize) -> LinearMethod {
+/// The path [`LinearMethod::Auto`] picks for `dofs` degrees of freedom,
+/// with `internal` dissipation or substrate friction alone (the Krylov
+/// path needs `D = gamma I`; with internal dissipation large systems take
+/// the sparse path).
+pub fn resolve(method: LinearMethod, dofs: usize, internal: bool) -> LinearMethod {
     match method {
         LinearMethod::Auto if dofs <= DENSE_MAX_DOFS => LinearMethod::Dense,
+        LinearMethod::Auto if internal => LinearMethod::Sparse,
         LinearMethod::Auto => LinearMethod::Krylov,
         m => m,
     }
@@ -237,7 +284,11 @@ fn sweep_impl(
     };
     check()?;
     let sd = second_derivatives(t, mode);
-    let mut method = resolve(opts.method, sd.hessian.n);
+    let mut method = resolve(
+        opts.method,
+        sd.hessian.n,
+        !sd.dissipation.is_substrate_only(),
+    );
     check()?;
     if opts.require_stable && method != LinearMethod::Dense {
         let so = StabilityOptions {
@@ -264,28 +315,18 @@ fn sweep_impl(
     let points = match method {
         LinearMethod::Krylov => unreachable!("handled above"),
         LinearMethod::Sparse => {
-            let solver = SparseResponse::new(&sd, opts.friction)?;
+            let solver = SparseResponse::new(&sd)?;
             omegas
                 .par_iter()
                 .map(|&w| {
                     check()?;
-                    let g = match dt_of(w) {
-                        Some(dt) => {
-                            let (z, p) = discrete_factors(w, dt, opts.friction, opts.sample);
-                            solver.response(z, p)?
-                        }
-                        None => solver.modulus(w)?,
-                    };
+                    let g = solver.response(&Shift::of(w, dt_of(w), opts.sample))?;
                     Ok(point(w, g))
                 })
                 .collect::<Result<Vec<_>, RheologyError>>()?
         }
         _ => {
-            let so = SpectrumOptions {
-                friction: opts.friction,
-                ..opts.spectrum
-            };
-            let spec = Spectrum::from_second_derivatives(&sd, &so)?;
+            let spec = Spectrum::from_second_derivatives(&sd, &opts.spectrum)?;
             check()?;
             if opts.require_stable && spec.phase == Phase::Unstable {
                 return Err(RheologyError::Unstable {
@@ -295,16 +336,7 @@ fn sweep_impl(
             }
             omegas
                 .iter()
-                .map(|&w| {
-                    let g = match dt_of(w) {
-                        Some(dt) => {
-                            let (z, p) = discrete_factors(w, dt, opts.friction, opts.sample);
-                            spec.response(z, p)
-                        }
-                        None => spec.modulus(w),
-                    };
-                    point(w, g)
-                })
+                .map(|&w| point(w, spec.response(&Shift::of(w, dt_of(w), opts.sample))))
                 .collect()
         }
     };
@@ -317,13 +349,10 @@ fn krylov_points(
     dt_of: &(dyn Fn(f64) -> Option<f64> + Sync),
     opts: &LinearOptions,
 ) -> Result<Vec<LinearPoint>, RheologyError> {
-    let solver = KrylovResponse::new(sd, opts.friction, &opts.krylov)?;
-    let shifts: Vec<(C64, C64)> = omegas
+    let solver = KrylovResponse::new(sd, &opts.krylov)?;
+    let shifts: Vec<Shift> = omegas
         .iter()
-        .map(|&w| match dt_of(w) {
-            Some(dt) => discrete_factors(w, dt, opts.friction, opts.sample),
-            None => (C64::new(0.0, w * opts.friction), C64::new(1.0, 0.0)),
-        })
+        .map(|&w| Shift::of(w, dt_of(w), opts.sample))
         .collect();
     let sol = solver.responses(&shifts)?;
     Ok(omegas

@@ -26,6 +26,20 @@
 //! `G*(omega) = A + dsigma/dr . (H + i omega gamma)^{-1} Xi`, which at force
 //! balance (`dsigma/dr = -Xi/(c V)`) is
 //! `A - (1/(c V)) sum_n (Xi . v_n)^2 / (lambda_n + i omega gamma)`.
+//!
+//! # Dissipation
+//!
+//! With internal dissipation ([`crate::model::dissipation`]) the friction
+//! `gamma` becomes the dissipation matrix `D`, the strain rate couples to
+//! the dynamics through `beta` and to the stress through the dissipative
+//! stress: `D du/dt = -H u + Xi e - beta de/dt`,
+//! `sigma = A e + dsigma/dr . u + d . du/dt + eta_a de/dt`, hence
+//! `G* = A + i omega eta_a + (dsigma/dr + i omega d)^T (H + i omega D)^{-1}
+//! (Xi - i omega beta)` (every back end evaluates it through a
+//! [`linear::Shift`]). With total rates `d = beta/(c V)` and the form is
+//! symmetric, so `G'' >= 0`; each mode of `H v = lambda (D/gamma) v` is a
+//! spring and dashpot in series, and a dashpot `eta_inf` in parallel
+//! carries the high-frequency viscosity ([`Spectrum::elements`]).
 
 pub mod blocks;
 pub mod engine;
@@ -35,14 +49,15 @@ pub mod sparse;
 pub mod spectrum;
 pub mod stability;
 pub mod time_domain;
+pub(crate) mod viscous;
 
 pub use blocks::{BlockEstimate, BlockFourier};
 pub use engine::OscillatoryEngine;
 pub use krylov::{KrylovOptions, KrylovResponse, KrylovSolution};
 pub use linear::{
-    discrete_euler_factors, discrete_factors, resolve, sweep_linear, sweep_linear_discrete,
-    sweep_linear_discrete_stoppable, sweep_linear_stoppable, LinearMethod, LinearOptions,
-    LinearPoint, LinearSweep, Stop, DENSE_MAX_DOFS,
+    resolve, sweep_linear, sweep_linear_discrete, sweep_linear_discrete_stoppable,
+    sweep_linear_stoppable, LinearMethod, LinearOptions, LinearPoint, LinearSweep, Shift, Stop,
+    DENSE_MAX_DOFS,
 };
 pub use sparse::SparseResponse;
 pub use spectrum::{Phase, Spectrum, SpectrumOptions};
@@ -99,6 +114,9 @@ pub enum RheologyError {
     /// The dynamics left the linear regime or produced non-finite values.
     #[error("time-domain integration produced a non-finite stress at cycle {0}")]
     NonFinite(usize),
+    /// The velocity solve of the internal dissipation did not converge.
+    #[error("the velocity solve of the internal dissipation did not converge at cycle {0}")]
+    DissipationSolve(usize),
     /// The caller asked to stop ([`linear::Stop`]).
     #[error("interrupted")]
     Interrupted,

@@ -1,19 +1,22 @@
 //! Sparse path of the exact linear response: one complex LU of
-//! `H + z I` per frequency (`z = i omega gamma`, or the discrete-Euler `z`),
+//! `H + zeta D` per frequency (`zeta = i omega`, or the discrete-Euler
+//! factor; `D = gamma I` plus the internal dissipation),
 //! with the symbolic factorisation (fill-reducing ordering, elimination
 //! structure) computed once and shared.
 //!
-//! `H + i omega gamma I` is complex *symmetric*, not Hermitian, hence LU
+//! `H + i omega D` is complex *symmetric*, not Hermitian, hence LU
 //! rather than Cholesky. Translations are removed by projecting `Xi` and
 //! `dsigma/dr` onto the complement of uniform translations before and after
-//! the solve (exact, because `H` annihilates translations and is symmetric):
+//! the solve (exact, because `H` annihilates translations, `D` maps them to `gamma` times
+//! themselves, and both are symmetric):
 //! any translation component of the solution produced by round-off then
 //! drops out. Zero modes of a fluid with zero coupling drop out the same
 //! way (the right-hand side has no component along them); the sparse path
 //! does not identify them, use [`super::Spectrum`] to check their coupling.
 
+use super::linear::Shift;
 use super::{remove_translations, RheologyError, C64};
-use crate::model::SecondDerivatives;
+use crate::model::{Hessian, SecondDerivatives};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::sparse::linalg::lu::{factorize_symbolic_lu, NumericLu, SymbolicLu};
 use faer::sparse::{SparseColMat, SymbolicSparseColMat};
@@ -27,51 +30,112 @@ pub struct SparseResponse {
     n: usize,
     symbolic: Arc<SymbolicLu<usize>>,
     pattern: SymbolicSparseColMat<usize>,
-    values: Vec<f64>,
-    diag: Vec<usize>,
+    /// `H` on the pattern of `H + D`.
+    h_values: Vec<f64>,
+    /// `D = gamma I + internal` on the same pattern.
+    d_values: Vec<f64>,
     xi: Vec<f64>,
     dsigma: Vec<f64>,
+    beta: Vec<f64>,
+    rate_stress: Vec<f64>,
     affine: f64,
+    affine_viscosity: f64,
     friction: f64,
 }
 
-impl SparseResponse {
-    /// Build the solver (symbolic factorisation) from second derivatives.
-    pub fn new(sd: &SecondDerivatives, friction: f64) -> Result<Self, RheologyError> {
-        if !(friction.is_finite() && friction > 0.0) {
-            return Err(RheologyError::BadParameter(format!(
-                "friction {friction} must be finite and > 0"
-            )));
+/// `H` and `D = gamma I + internal` on their common pattern (both
+/// triangles): `(col_ptr, row_idx, h, d)`.
+fn union_pattern(h: &Hessian, internal: &Hessian, friction: f64) -> Hessian2 {
+    let n = h.n;
+    let mut col_ptr = vec![0usize; n + 1];
+    let mut row_idx = Vec::with_capacity(h.nnz() + internal.nnz());
+    let (mut hv, mut dv) = (Vec::new(), Vec::new());
+    let empty = internal.n == 0;
+    for c in 0..n {
+        let a = &h.row_idx[h.col_ptr[c]..h.col_ptr[c + 1]];
+        let av = &h.values[h.col_ptr[c]..h.col_ptr[c + 1]];
+        let (b, bv): (&[usize], &[f64]) = if empty {
+            (&[], &[])
+        } else {
+            (
+                &internal.row_idx[internal.col_ptr[c]..internal.col_ptr[c + 1]],
+                &internal.values[internal.col_ptr[c]..internal.col_ptr[c + 1]],
+            )
+        };
+        let (mut i, mut j) = (0, 0);
+        let mut diag_seen = false;
+        loop {
+            let ra = a.get(i).copied().unwrap_or(usize::MAX);
+            let rb = b.get(j).copied().unwrap_or(usize::MAX);
+            // the diagonal is always stored (it carries gamma)
+            let rd = if diag_seen { usize::MAX } else { c };
+            let r = ra.min(rb).min(rd);
+            if r == usize::MAX {
+                break;
+            }
+            let mut x = 0.0;
+            let mut y = if r == c { friction } else { 0.0 };
+            if ra == r {
+                x = av[i];
+                i += 1;
+            }
+            if rb == r {
+                y += bv[j];
+                j += 1;
+            }
+            if r == c {
+                diag_seen = true;
+            }
+            row_idx.push(r);
+            hv.push(x);
+            dv.push(y);
         }
+        col_ptr[c + 1] = row_idx.len();
+    }
+    (col_ptr, row_idx, hv, dv)
+}
+
+type Hessian2 = (Vec<usize>, Vec<usize>, Vec<f64>, Vec<f64>);
+
+impl SparseResponse {
+    /// Build the solver (symbolic factorisation) from second derivatives,
+    /// with their dissipation.
+    pub fn new(sd: &SecondDerivatives) -> Result<Self, RheologyError> {
+        let diss = &sd.dissipation;
+        diss.params
+            .validate()
+            .map_err(|e| RheologyError::BadParameter(e.to_string()))?;
+        let friction = diss.params.friction;
         let h = &sd.hessian;
         let n = h.n;
-        let mut diag = Vec::with_capacity(n);
-        for c in 0..n {
-            let rows = &h.row_idx[h.col_ptr[c]..h.col_ptr[c + 1]];
-            let k = rows.binary_search(&c).map_err(|_| {
-                RheologyError::Factorisation(format!("no stored diagonal entry in column {c}"))
-            })?;
-            diag.push(h.col_ptr[c] + k);
-        }
-        let pattern =
-            SymbolicSparseColMat::new_checked(n, n, h.col_ptr.clone(), None, h.row_idx.clone());
+        let (col_ptr, row_idx, h_values, d_values) = union_pattern(h, &diss.internal, friction);
+        let pattern = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
         let symbolic = Arc::new(
             factorize_symbolic_lu(pattern.as_ref(), Default::default())
                 .map_err(|e| RheologyError::Factorisation(format!("{e:?}")))?,
         );
-        let mut xi = sd.xi.clone();
-        let mut dsigma = sd.dsigma_dr.clone();
-        remove_translations(&mut xi);
-        remove_translations(&mut dsigma);
+        let mut vs = [
+            sd.xi.clone(),
+            sd.dsigma_dr.clone(),
+            diss.beta.clone(),
+            diss.stress_rate.clone(),
+        ];
+        for v in vs.iter_mut() {
+            remove_translations(v);
+        }
+        let [xi, dsigma, beta, rate_stress] = vs;
         Ok(SparseResponse {
             n,
             symbolic,
             pattern,
-            values: h.values.clone(),
-            diag,
+            h_values,
+            d_values,
             xi,
             dsigma,
+            beta,
+            rate_stress,
             affine: sd.affine_modulus,
+            affine_viscosity: diss.affine_viscosity,
             friction,
         })
     }
@@ -81,12 +145,20 @@ impl SparseResponse {
         self.friction
     }
 
-    /// `A + p dsigma . (H + z I)^{-1} Xi`.
-    pub fn response(&self, z: C64, prefactor: C64) -> Result<C64, RheologyError> {
-        let mut vals: Vec<C64> = self.values.iter().map(|&v| C64::new(v, 0.0)).collect();
-        for &d in &self.diag {
-            vals[d] += z;
-        }
+    /// `A + eta_a s + (p dsigma + zeta d)^T (H + zeta D)^{-1} (Xi - s beta)`
+    /// ([`Shift`]).
+    pub fn response(&self, shift: &Shift) -> Result<C64, RheologyError> {
+        let Shift {
+            zeta,
+            rate,
+            prefactor,
+        } = *shift;
+        let vals: Vec<C64> = self
+            .h_values
+            .iter()
+            .zip(&self.d_values)
+            .map(|(&h, &d)| C64::new(h, 0.0) + zeta * d)
+            .collect();
         let a = SparseColMat::new(self.pattern.clone(), vals);
         let par = Par::Seq;
         let sym = &*self.symbolic;
@@ -106,30 +178,29 @@ impl SparseResponse {
             )
             .map_err(|e| RheologyError::Factorisation(format!("{e:?}")))?;
         let mut rhs = faer::Mat::<C64>::zeros(self.n, 1);
-        for (i, x) in self.xi.iter().enumerate() {
-            rhs[(i, 0)] = C64::new(*x, 0.0);
+        for i in 0..self.n {
+            rhs[(i, 0)] = C64::new(self.xi[i], 0.0) - rate * self.beta[i];
         }
         lu.solve_in_place_with_conj(Conj::No, rhs.as_mut(), par, MemStack::new(&mut buf));
         let mut s = C64::new(0.0, 0.0);
-        for (i, d) in self.dsigma.iter().enumerate() {
-            s += rhs[(i, 0)] * *d;
+        for i in 0..self.n {
+            s += rhs[(i, 0)] * (prefactor * self.dsigma[i] + zeta * self.rate_stress[i]);
         }
         if !(s.re.is_finite() && s.im.is_finite()) {
             return Err(RheologyError::Factorisation(
-                "the solve produced a non-finite value (singular H + z I?)".into(),
+                "the solve produced a non-finite value (singular H + zeta D?)".into(),
             ));
         }
-        Ok(C64::new(self.affine, 0.0) + prefactor * s)
+        Ok(C64::new(self.affine, 0.0) + rate * self.affine_viscosity + s)
     }
 
     /// Continuous-time `G*(omega)` (`K A0`).
     pub fn modulus(&self, omega: f64) -> Result<C64, RheologyError> {
-        self.response(C64::new(0.0, omega * self.friction), C64::new(1.0, 0.0))
+        self.response(&Shift::continuous(omega))
     }
 
-    /// Discrete-Euler `G*_dt(omega)`.
+    /// Discrete-Euler `G*_dt(omega)` (sampled after the step).
     pub fn modulus_dt(&self, omega: f64, dt: f64) -> Result<C64, RheologyError> {
-        let (z, p) = super::linear::discrete_euler_factors(omega, dt, self.friction);
-        self.response(z, p)
+        self.response(&Shift::discrete(omega, dt, super::SampleOrder::After))
     }
 }

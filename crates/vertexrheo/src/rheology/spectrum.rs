@@ -41,6 +41,7 @@
 //! balance is `(Xi . v_n)^2 / (c V lambda_n) >= 0`. The equilibrium
 //! modulus is `G(0) = A - sum_n g_n`.
 
+use super::linear::Shift;
 use super::{RheologyError, C64};
 use crate::geometry::StrainMode;
 use crate::model::{second_derivatives, Hessian, SecondDerivatives};
@@ -56,8 +57,6 @@ pub struct SpectrumOptions {
     /// Largest `|P_0 Xi|^2 / |Xi|^2` for which zero modes count as
     /// decoupled (default 1e-16).
     pub coupling_tolerance: f64,
-    /// Friction `gamma` (default 1).
-    pub friction: f64,
 }
 
 impl Default for SpectrumOptions {
@@ -65,7 +64,6 @@ impl Default for SpectrumOptions {
         SpectrumOptions {
             zero_tolerance: 1e-8,
             coupling_tolerance: 1e-16,
-            friction: 1.0,
         }
     }
 }
@@ -82,15 +80,22 @@ pub enum Phase {
     Unstable,
 }
 
-/// One normal mode (translations excluded).
+/// One normal mode (translations excluded): `H v = lambda (D/gamma) v`,
+/// `v^T (D/gamma) v = 1` (with substrate friction alone an eigenvector of
+/// `H`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Mode {
-    /// Eigenvalue `lambda` (`K A0`).
+    /// Eigenvalue `lambda` (`K A0`); relaxation rate `lambda/gamma`.
     pub lambda: f64,
     /// `Xi . v` (`K A0^{3/2}`).
     pub xi: f64,
     /// `dsigma/dr . v` (`K A0 / sqrt(A0)`).
     pub dsigma: f64,
+    /// `beta . v`, the strain-rate coupling of the internal dissipation
+    /// (0 for substrate friction alone).
+    pub beta: f64,
+    /// `d . v`, the dissipative stress of the mode's velocity.
+    pub rate_stress: f64,
     /// Classified as a zero mode.
     pub zero: bool,
 }
@@ -127,6 +132,10 @@ pub struct Spectrum {
     pub affine_modulus: f64,
     /// Friction `gamma`.
     pub friction: f64,
+    /// The dissipation the modes refer to.
+    pub dissipation: crate::model::Dissipation,
+    /// Affine viscosity `eta_a` of the internal dissipation (`gamma0`).
+    pub affine_viscosity: f64,
     /// The modes (translations excluded), ascending in `lambda`.
     #[serde(skip)]
     pub modes: Vec<Mode>,
@@ -201,12 +210,11 @@ impl Spectrum {
         sd: &SecondDerivatives,
         opts: &SpectrumOptions,
     ) -> Result<Self, RheologyError> {
-        if !(opts.friction.is_finite() && opts.friction > 0.0) {
-            return Err(RheologyError::BadParameter(format!(
-                "friction {} must be finite and > 0",
-                opts.friction
-            )));
-        }
+        let diss = &sd.dissipation;
+        let friction = diss.params.friction;
+        diss.params
+            .validate()
+            .map_err(|e| RheologyError::BadParameter(e.to_string()))?;
         for (name, v) in [
             ("zero-mode tolerance", opts.zero_tolerance),
             ("coupling tolerance", opts.coupling_tolerance),
@@ -232,34 +240,65 @@ impl Spectrum {
             let ht = h.mul_vec(&tv);
             tres = tres.max(ht.iter().fold(0.0f64, |m, v| m.max(v.abs())));
         }
-        let hr = reduced_hessian(h);
+        let mut hr = reduced_hessian(h);
+        let mut xr = reduce(&sd.xi);
+        let mut dr = reduce(&sd.dsigma_dr);
+        let mut br = reduce(&diss.beta);
+        let mut sr = reduce(&diss.stress_rate);
+        if !diss.is_substrate_only() {
+            // H v = lambda (D/gamma) v with D/gamma = L L^T: the symmetric
+            // problem L^-1 H L^-T y = lambda y, v = L^-T y, and every
+            // projection c . v = (L^-1 c) . y
+            let l = scaled_dissipation_factor(&diss.internal, friction)?;
+            let lv = l.as_ref();
+            use faer::linalg::triangular_solve::solve_lower_triangular_in_place;
+            solve_lower_triangular_in_place(lv, hr.as_mut(), faer::Par::Seq);
+            let mut m = hr.transpose().to_owned();
+            solve_lower_triangular_in_place(lv, m.as_mut(), faer::Par::Seq);
+            hr = m;
+            for v in [&mut xr, &mut dr, &mut br, &mut sr] {
+                let mut col = faer::Mat::<f64>::from_fn(v.len(), 1, |i, _| v[i]);
+                solve_lower_triangular_in_place(lv, col.as_mut(), faer::Par::Seq);
+                for (i, x) in v.iter_mut().enumerate() {
+                    *x = col[(i, 0)];
+                }
+            }
+        }
         let evd = hr
             .self_adjoint_eigen(faer::Side::Lower)
             .map_err(|e| RheologyError::Eigen(format!("{e:?}")))?;
         let s = evd.S().column_vector();
         let u = evd.U();
         let r = h.n - 2;
-        let xr = reduce(&sd.xi);
-        let dr = reduce(&sd.dsigma_dr);
         let lambda_max = (0..r).map(|i| s[i].abs()).fold(0.0f64, f64::max);
         let tol = opts.zero_tolerance * lambda_max;
         let mut modes = Vec::with_capacity(r);
         for i in 0..r {
-            let (mut xv, mut dv) = (0.0, 0.0);
+            let (mut xv, mut dv, mut bv, mut sv) = (0.0, 0.0, 0.0, 0.0);
             for k in 0..r {
                 xv += u[(k, i)] * xr[k];
                 dv += u[(k, i)] * dr[k];
+                bv += u[(k, i)] * br[k];
+                sv += u[(k, i)] * sr[k];
             }
             modes.push(Mode {
                 lambda: s[i],
                 xi: xv,
                 dsigma: dv,
+                beta: bv,
+                rate_stress: sv,
                 zero: s[i].abs() <= tol,
             });
         }
         modes.sort_by(|a, b| a.lambda.total_cmp(&b.lambda));
         let zero_modes = modes.iter().filter(|m| m.zero).count();
-        let xi2: f64 = sd.xi.iter().map(|x| x * x).sum();
+        // |Xi|^2 in the metric of the modes (the plain |Xi|^2 with
+        // substrate friction alone)
+        let xi2: f64 = if diss.is_substrate_only() {
+            sd.xi.iter().map(|x| x * x).sum()
+        } else {
+            xr.iter().map(|x| x * x).sum()
+        };
         let p0xi: f64 = modes.iter().filter(|m| m.zero).map(|m| m.xi * m.xi).sum();
         let zero_mode_coupling = if xi2 > 0.0 { p0xi / xi2 } else { 0.0 };
         let zero_modes_coupled = zero_mode_coupling > opts.coupling_tolerance;
@@ -287,7 +326,9 @@ impl Spectrum {
             zero_mode_coupling,
             zero_modes_coupled,
             affine_modulus: sd.affine_modulus,
-            friction: opts.friction,
+            friction,
+            dissipation: diss.params,
+            affine_viscosity: diss.affine_viscosity,
             modes,
         })
     }
@@ -298,41 +339,103 @@ impl Spectrum {
         self.modes.iter().filter(move |m| keep_zero || !m.zero)
     }
 
-    /// `A + p sum_n (dsigma.v_n)(Xi.v_n) / (lambda_n + z)`.
-    pub fn response(&self, z: C64, prefactor: C64) -> C64 {
+    /// Decoupled zero modes: they relax no stress but, with internal
+    /// dissipation, carry the strain-rate coupling (`lambda = Xi . v = 0`).
+    fn floppy(&self) -> impl Iterator<Item = &Mode> + '_ {
+        let keep_zero = self.zero_modes_coupled;
+        self.modes.iter().filter(move |m| !keep_zero && m.zero)
+    }
+
+    /// `A + eta_a s + sum_n (p dsigma_n + zeta d_n)(Xi_n - s beta_n) /
+    /// (lambda_n + gamma zeta)` (see [`super::linear::Shift`]).
+    pub fn response(&self, shift: &Shift) -> C64 {
+        let Shift {
+            zeta,
+            rate,
+            prefactor,
+        } = *shift;
+        let gz = zeta * self.friction;
         let mut sum = C64::new(0.0, 0.0);
         for m in self.active() {
-            sum += C64::new(m.dsigma * m.xi, 0.0) / (C64::new(m.lambda, 0.0) + z);
+            if m.beta == 0.0 && m.rate_stress == 0.0 {
+                sum +=
+                    prefactor * (C64::new(m.dsigma * m.xi, 0.0) / (C64::new(m.lambda, 0.0) + gz));
+            } else {
+                let left = prefactor * m.dsigma + zeta * m.rate_stress;
+                let right = C64::new(m.xi, 0.0) - rate * m.beta;
+                sum += left * right / (C64::new(m.lambda, 0.0) + gz);
+            }
         }
-        C64::new(self.affine_modulus, 0.0) + prefactor * sum
+        for m in self.floppy() {
+            sum -= rate * (m.rate_stress * m.beta / self.friction);
+        }
+        C64::new(self.affine_modulus, 0.0) + rate * self.affine_viscosity + sum
     }
 
     /// Continuous-time complex modulus `G*(omega)` (`K A0`).
     pub fn modulus(&self, omega: f64) -> C64 {
-        self.response(C64::new(0.0, omega * self.friction), C64::new(1.0, 0.0))
+        self.response(&Shift::continuous(omega))
     }
 
     /// Exact steady-state modulus of the discrete protocol with time step
-    /// `dt` (see [`super::linear::discrete_euler_factors`]).
+    /// `dt`, sampled after the step ([`Shift::discrete`]).
     pub fn modulus_dt(&self, omega: f64, dt: f64) -> C64 {
-        let (z, p) = super::linear::discrete_euler_factors(omega, dt, self.friction);
-        self.response(z, p)
+        self.modulus_discrete(omega, dt, super::SampleOrder::After)
     }
 
     /// Exact steady-state modulus of the discrete protocol with time step
-    /// `dt` and sampling order `order` (see
-    /// [`super::linear::discrete_factors`]).
+    /// `dt` and sampling order `order` ([`Shift::discrete`]).
     pub fn modulus_discrete(&self, omega: f64, dt: f64, order: super::SampleOrder) -> C64 {
-        let (z, p) = super::linear::discrete_factors(omega, dt, self.friction, order);
-        self.response(z, p)
+        self.response(&Shift::discrete(omega, dt, order))
     }
 
     /// Discrete relaxation spectrum `(tau_n, g_n)` of the modes entering the
     /// response (zero modes only when coupled; their `tau` is then huge or
-    /// of either sign).
+    /// of either sign): `G* = G_eq + i omega eta_inf + sum_n g_n i omega
+    /// tau_n / (1 + i omega tau_n)`, each mode a spring `g_n` in series
+    /// with a dashpot `g_n tau_n` ([`Spectrum::elements`]). With
+    /// `r = lambda/gamma`,
+    /// `g_n = -(dsigma_n - r d_n)(Xi_n + r beta_n) / lambda_n`, which is
+    /// `-dsigma_n Xi_n / lambda_n = (Xi_n)^2/(c V lambda_n)` for substrate
+    /// friction alone.
     pub fn relaxation_spectrum(&self) -> Vec<(f64, f64)> {
         self.active()
-            .map(|m| (self.friction / m.lambda, -m.dsigma * m.xi / m.lambda))
+            .map(|m| {
+                let r = m.lambda / self.friction;
+                let g = if m.beta == 0.0 && m.rate_stress == 0.0 {
+                    -m.dsigma * m.xi / m.lambda
+                } else {
+                    -(m.dsigma - r * m.rate_stress) * (m.xi + r * m.beta) / m.lambda
+                };
+                (self.friction / m.lambda, g)
+            })
+            .collect()
+    }
+
+    /// High-frequency viscosity `eta_inf = lim G''/omega` (`gamma0`):
+    /// `eta_a - sum_n d_n beta_n / gamma` over all modes (0 for substrate
+    /// friction alone, `>= 0` in general: the Schur complement of `D` in
+    /// the dissipation form of `(de/dt, V)`).
+    pub fn high_frequency_viscosity(&self) -> f64 {
+        self.affine_viscosity
+            - self
+                .active()
+                .chain(self.floppy())
+                .map(|m| m.rate_stress * m.beta)
+                .sum::<f64>()
+                / self.friction
+    }
+
+    /// Each mode's element: `(tau_n, spring g_n, series dashpot g_n tau_n,
+    /// parallel dashpot eta_n = -d_n beta_n / gamma)` (`gamma/(K A0)`,
+    /// `K A0`, `gamma0`, `gamma0`). The parallel dashpots are the modes'
+    /// corrections to the affine viscosity `eta_a`; only their sum with it,
+    /// [`Spectrum::high_frequency_viscosity`], is a physical (non-negative)
+    /// dashpot. `G*` is rebuilt exactly by [`Spectrum::modulus_from_relaxation`].
+    pub fn elements(&self) -> Vec<[f64; 4]> {
+        self.active()
+            .zip(self.relaxation_spectrum())
+            .map(|(m, (tau, g))| [tau, g, g * tau, -m.rate_stress * m.beta / self.friction])
             .collect()
     }
 
@@ -362,23 +465,27 @@ impl Spectrum {
     }
 
     /// `G*(omega)` rebuilt from the relaxation spectrum,
-    /// `A - sum g_n / (1 + i omega tau_n)`.
+    /// `G_eq + i omega eta_inf + sum_n g_n i omega tau_n / (1 + i omega
+    /// tau_n)`.
     pub fn modulus_from_relaxation(&self, omega: f64) -> C64 {
-        let mut g = C64::new(self.affine_modulus, 0.0);
+        let mut g = C64::new(
+            self.equilibrium_modulus(),
+            omega * self.high_frequency_viscosity(),
+        );
         for (tau, w) in self.relaxation_spectrum() {
-            g -= C64::new(w, 0.0) / C64::new(1.0, omega * tau);
+            let x = C64::new(0.0, omega * tau);
+            g += C64::new(w, 0.0) * x / (C64::new(1.0, 0.0) + x);
         }
         g
     }
 
-    /// Equilibrium (zero-frequency) modulus `A - sum g_n` (`K A0`);
-    /// meaningless when zero modes are coupled.
+    /// Equilibrium (zero-frequency) modulus `A + sum_n dsigma_n Xi_n /
+    /// lambda_n` (`K A0`); meaningless when zero modes are coupled.
     pub fn equilibrium_modulus(&self) -> f64 {
         self.affine_modulus
-            - self
-                .relaxation_spectrum()
-                .iter()
-                .map(|(_, w)| w)
+            + self
+                .active()
+                .map(|m| m.dsigma * m.xi / m.lambda)
                 .sum::<f64>()
     }
 
@@ -400,4 +507,23 @@ impl Spectrum {
         }
         (omega, cum)
     }
+}
+
+/// Cholesky factor `L` of the reduced `Q^T (I + internal/gamma) Q`.
+fn scaled_dissipation_factor(
+    internal: &Hessian,
+    friction: f64,
+) -> Result<faer::Mat<f64>, RheologyError> {
+    let mut d = reduced_hessian(internal);
+    let r = d.nrows();
+    for j in 0..r {
+        for i in 0..r {
+            d[(i, j)] /= friction;
+        }
+        d[(j, j)] += 1.0;
+    }
+    let llt = d.llt(faer::Side::Lower).map_err(|e| {
+        RheologyError::Eigen(format!("dissipation matrix not positive definite: {e:?}"))
+    })?;
+    Ok(llt.L().to_owned())
 }

@@ -87,7 +87,7 @@ pub fn stability(
             "stability tolerance {tol} must be finite and > 0"
         )));
     }
-    if resolve(method, sd.hessian.n) == LinearMethod::Dense {
+    if resolve(method, sd.hessian.n, !sd.dissipation.is_substrate_only()) == LinearMethod::Dense {
         let s = Spectrum::from_second_derivatives(
             sd,
             &SpectrumOptions {

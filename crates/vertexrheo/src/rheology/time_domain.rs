@@ -64,6 +64,7 @@
 use super::blocks::{BlockEstimate, BlockFourier};
 use super::engine::OscillatoryEngine;
 use super::krylov::{coupled_relaxation_spectrum, COUPLED_RATE_STEPS};
+use super::spectrum::{Spectrum, SpectrumOptions};
 use super::{RheologyError, C64};
 use crate::geometry::{inverse, StrainMode};
 use crate::model::second_derivatives;
@@ -105,8 +106,6 @@ pub struct TimeDomainParams {
     /// Largest time step in `gamma/(K A0)`; `None` for the paper's choice
     /// (0.00866 below `omega = 29.02`, 0.000866 above).
     pub dt: Option<f64>,
-    /// Friction coefficient `gamma` (default 1).
-    pub friction: f64,
     /// Stress samples per cycle (default 25).
     pub samples_per_cycle: usize,
     /// Cycles per Fourier block (default 3).
@@ -142,7 +141,6 @@ impl Default for TimeDomainParams {
         TimeDomainParams {
             amplitude: 1e-7,
             dt: None,
-            friction: 1.0,
             samples_per_cycle: 25,
             cycles_per_block: 3,
             sample: SampleOrder::After,
@@ -264,6 +262,12 @@ pub fn schedule(
 /// Result of the time-domain protocol at one frequency.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct TimeDomainResult {
+    /// The dissipative part of `storage` (`K A0`), from the dissipative
+    /// stress of the same blocks (0 with substrate friction alone); the
+    /// elastic part is `storage - dissipative_storage`.
+    pub dissipative_storage: f64,
+    /// The dissipative part of `loss` (`K A0`).
+    pub dissipative_loss: f64,
     /// Frequency `omega` (`K A0 / gamma`).
     pub omega: f64,
     /// Storage modulus `G'` of the last block (`K A0`).
@@ -307,8 +311,11 @@ pub struct Sample {
     pub time: f64,
     /// Applied strain `e0 sin(omega t)`.
     pub strain: f64,
-    /// Conjugate stress minus that of the reference state (`K A0`).
+    /// Measured conjugate stress (elastic plus dissipative) minus that of
+    /// the reference state (`K A0`).
     pub stress: f64,
+    /// Its dissipative part (`K A0`; 0 with substrate friction alone).
+    pub dissipative: f64,
 }
 
 /// Run the oscillatory protocol on `t` (taken as the reference state, which
@@ -354,12 +361,9 @@ pub fn oscillate_interruptible(
             p.amplitude
         )));
     }
-    if !(p.friction.is_finite() && p.friction > 0.0) {
-        return Err(RheologyError::BadParameter(format!(
-            "friction {} must be finite and > 0",
-            p.friction
-        )));
-    }
+    t.dissipation
+        .validate()
+        .map_err(|e| RheologyError::BadParameter(e.to_string()))?;
     if p.cycles_per_block == 0 || p.max_cycles < 2 * p.cycles_per_block {
         return Err(RheologyError::BadParameter(format!(
             "need cycles_per_block >= 1 and max_cycles >= 2 blocks (got {} and {})",
@@ -387,12 +391,22 @@ pub fn oscillate_interruptible(
         Some(ts) => ts,
         None => {
             let sd = second_derivatives(t, mode);
-            let spectrum = coupled_relaxation_spectrum(&sd, p.friction, COUPLED_RATE_STEPS);
+            let spectrum = if sd.dissipation.is_substrate_only() {
+                coupled_relaxation_spectrum(&sd, sd.dissipation.params.friction, COUPLED_RATE_STEPS)
+            } else if sd.hessian.n <= super::DENSE_MAX_DOFS {
+                // internal dissipation: the exact spectrum of H v = lambda D v
+                Spectrum::from_second_derivatives(&sd, &SpectrumOptions::default())?
+                    .relaxation_spectrum()
+            } else {
+                // the relaxation times of `D V = -H u` are at most those with
+                // the friction `d_max >= lambda_max(D)`: a conservative bound
+                coupled_relaxation_spectrum(&sd, sd.dissipation.d_max, COUPLED_RATE_STEPS)
+            };
             settling_time(&spectrum, sd.affine_modulus, omega, p.rel_tol)
         }
     };
     let block_time = sched.dt * (sched.steps_per_cycle * p.cycles_per_block) as f64;
-    let mut engine = OscillatoryEngine::new(t, mode);
+    let mut engine = OscillatoryEngine::new(t, mode)?;
     // the engine's reference state (replaced after a T1)
     let mut reference = t.clone();
     let mut t1_events = Vec::new();
@@ -401,6 +415,7 @@ pub fn oscillate_interruptible(
     // signal at the size of the response, ~A e0)
     let reference_stress = engine.stress();
     let mut fourier = BlockFourier::new(p.samples_per_cycle * p.cycles_per_block);
+    let mut fourier_d = BlockFourier::new(p.samples_per_cycle * p.cycles_per_block);
     let two_pi = 2.0 * std::f64::consts::PI;
     let nc = sched.steps_per_cycle;
     let mut converged = false;
@@ -412,12 +427,12 @@ pub fn oscillate_interruptible(
             let e = p.amplitude * phase.sin();
             until_sample -= 1;
             let sampled = if until_sample > 0 {
-                engine.step(e, sched.dt, p.friction);
+                engine.step(e, sched.dt);
                 None
             } else if p.sample == SampleOrder::Before {
-                Some(engine.step_sampling_before(e, sched.dt, p.friction))
+                Some(engine.step_sampling_before(e, sched.dt))
             } else {
-                engine.step(e, sched.dt, p.friction);
+                engine.step(e, sched.dt);
                 Some(engine.stress())
             };
             if let Some(stress) = sampled {
@@ -425,24 +440,30 @@ pub fn oscillate_interruptible(
                 if stop() {
                     return Ok(None);
                 }
+                if engine.failed() {
+                    return Err(RheologyError::DissipationSolve(cycles));
+                }
                 let s = stress - reference_stress;
                 if !s.is_finite() {
                     return Err(RheologyError::NonFinite(cycles));
                 }
+                let dissipative = engine.dissipative_stress();
                 let time = (cycles * nc + k) as f64 * sched.dt;
                 on_sample(Sample {
                     time,
                     strain: e,
                     stress: s,
+                    dissipative,
                 });
                 if let Some(t1) = &p.t1 {
                     if let Some(next) =
                         t1_on_current_state(&reference, &engine, mode, e, t1, time, &mut t1_events)
                     {
-                        engine = OscillatoryEngine::new(&next, mode);
+                        engine = OscillatoryEngine::new(&next, mode)?.at_strain(e);
                         reference = next;
                     }
                 }
+                fourier_d.push(phase, e, dissipative);
                 if let Some(b) = fourier.push(phase, e, s) {
                     // the block's start time (blocks are numbered from 1)
                     let started = (b.block - 1) as f64 * block_time;
@@ -457,10 +478,13 @@ pub fn oscillate_interruptible(
         cycles += 1;
     }
     let last = *fourier.last().expect("at least two blocks were closed");
+    let last_d = fourier_d.last().map(|b| b.modulus()).unwrap_or_default();
     Ok(Some(TimeDomainResult {
         omega,
         storage: last.storage,
         loss: last.loss,
+        dissipative_storage: last_d.re,
+        dissipative_loss: last_d.im,
         schedule: sched,
         cycles,
         converged,

@@ -311,7 +311,11 @@ pub fn compute_point(study: &Study, key: &PointKey, t: &Tissue) -> Result<PointR
     let f = &study.frequencies;
     let omegas = log_frequencies(f.min, f.max, f.points).map_err(|e| e.to_string())?;
     require_force_free(t, FORCE_FREE_TOLERANCE).map_err(|e| e.to_string())?;
-    let dense = resolve(LinearMethod::Auto, 2 * t.n_vertices()) == LinearMethod::Dense;
+    let dense = resolve(
+        LinearMethod::Auto,
+        2 * t.n_vertices(),
+        !t.dissipation.is_substrate_only(),
+    ) == LinearMethod::Dense;
     let spectrum = if dense {
         Some(
             Spectrum::compute(t, key.mode, &SpectrumOptions::default())

@@ -300,7 +300,14 @@ fn tissue_value(key: &TissueKey, fam: &TissueFamily) -> Map<String, Value> {
 
 /// The definition of a tissue of a study.
 pub fn tissue_definition(key: &TissueKey, fam: &TissueFamily) -> Definition {
-    Definition::new(Value::Object(tissue_value(key, fam)))
+    let mut m = tissue_value(key, fam);
+    // the dissipation does not change the minimum: it belongs to the points
+    if let Some(Value::Object(f)) = m.get_mut("tissues") {
+        for k in TissueFamily::DISSIPATION_FIELDS {
+            f.remove(k);
+        }
+    }
+    Definition::new(Value::Object(m))
 }
 
 /// The definition of a point of a study.

@@ -309,7 +309,11 @@ pub fn run_study(
             for (k, pdef) in todo {
                 check()?;
                 let mut r = match &tissue {
-                    Ok(t) => compute_point(study, &k, t)
+                    Ok(t) => t
+                        .clone()
+                        .with_dissipation(fam.dissipation())
+                        .map_err(|e| e.to_string())
+                        .and_then(|t| compute_point(study, &k, &t))
                         .unwrap_or_else(|m| PointResult::failed(&k, m, method)),
                     Err(m) => PointResult::failed(&k, format!("tissue {tid}: {m}"), method),
                 };

@@ -145,6 +145,18 @@ fn positive_opt<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<f64>, D
     }
 }
 
+/// Deserialize an optional viscosity (finite, `>= 0`).
+fn viscosity_opt<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+    let v: Option<f64> = Option::deserialize(d)?;
+    match v {
+        Some(x) if !(x.is_finite() && x >= 0.0) => Err(serde::de::Error::custom(format!(
+            "{} must be finite and >= 0",
+            crate::model::short_number(x)
+        ))),
+        _ => Ok(v),
+    }
+}
+
 /// Deserialize an optional line tension (finite, `|x| <= 1e6`).
 fn line_tension_opt<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
     let v: Option<f64> = Option::deserialize(d)?;
@@ -355,6 +367,73 @@ pub struct TissueFamily {
         skip_serializing_if = "Option::is_none"
     )]
     pub line_tension: Option<f64>,
+    /// Dissipation of the points (`model::dissipation`): substrate
+    /// friction `gamma` (default 1, `> 0`). The dissipation fields are part
+    /// of the points' definitions, not of the tissues' (they do not change
+    /// the minimum), and left out when unset.
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "positive_opt"
+    )]
+    pub friction: Option<f64>,
+    /// Junction viscosity `gJ` (default 0, `>= 0`).
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "viscosity_opt"
+    )]
+    pub junction_viscosity: Option<f64>,
+    /// Perimeter viscosity `gP` (default 0, `>= 0`).
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "viscosity_opt"
+    )]
+    pub perimeter_viscosity: Option<f64>,
+    /// Area viscosity `gA` (default 0, `>= 0`).
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "viscosity_opt"
+    )]
+    pub area_viscosity: Option<f64>,
+    /// Friction between neighbouring cell centres `zeta` (default 0,
+    /// `>= 0`).
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "viscosity_opt"
+    )]
+    pub cell_friction: Option<f64>,
+    /// `"total"` (default) or `"nonaffine"` rates of the internal terms.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dissipation_rates: Option<crate::model::RateReading>,
+}
+
+impl TissueFamily {
+    /// The dissipation of the family's points.
+    pub fn dissipation(&self) -> crate::model::Dissipation {
+        crate::model::DissipationOverrides {
+            friction: self.friction,
+            junction_viscosity: self.junction_viscosity,
+            perimeter_viscosity: self.perimeter_viscosity,
+            area_viscosity: self.area_viscosity,
+            cell_friction: self.cell_friction,
+            rates: self.dissipation_rates,
+        }
+        .apply(crate::model::Dissipation::default())
+    }
+
+    /// The family's dissipation fields (removed from tissue definitions).
+    pub const DISSIPATION_FIELDS: [&'static str; 6] = [
+        "friction",
+        "junction_viscosity",
+        "perimeter_viscosity",
+        "area_viscosity",
+        "cell_friction",
+        "dissipation_rates",
+    ];
 }
 
 /// Probing method.

@@ -29,7 +29,14 @@ pub fn estimate(study: &Study, threads: usize) -> Estimate {
         let cells = cells_of(fam);
         largest = largest.max(cells);
         let dofs = resources::dofs_of_cells(cells);
-        let solver = resources::linear_sweep(LinearMethod::Auto, dofs, freqs, 1, 1);
+        let solver = resources::linear_sweep(
+            LinearMethod::Auto,
+            dofs,
+            !fam.dissipation().is_substrate_only(),
+            freqs,
+            1,
+            1,
+        );
         let tissue = resources::tissue(cells, "a tissue");
         per_tissue = per_tissue.max(solver.bytes.saturating_add(tissue.bytes));
         let members = all.iter().filter(|(_, f)| f.name == fam.name).count() as u64;
