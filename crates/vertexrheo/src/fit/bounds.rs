@@ -13,6 +13,11 @@
 //!   TIME_MARGIN/omega_min]`, two decades beyond the sampled range
 //!   (`TIME_MARGIN = 1e2`): an element relaxing outside it acts on the data
 //!   only as a spring or a dashpot and its constants are not determined;
+//! * the parallel dashpot `eta_inf` of the Jeffreys models lies in
+//!   `[SPRING_LOW G_max/omega_max, SPRING_HIGH G_max/omega_min]`: its loss
+//!   `omega eta_inf` is bounded as a spring is, at the top of the window from
+//!   below (the lower bound is `eta_inf = 0` to the data's resolution: it
+//!   adds at most `1e-9 G_max` to `G''`) and at the bottom from above;
 //! * the fractional exponent lies in `(0, 1)` by its parametrisation.
 //!
 //! The Levenberg–Marquardt iterates are projected into the box (each
@@ -38,6 +43,8 @@ pub(crate) struct Bounds {
     pub ln_e: (f64, f64),
     /// `ln` of the relaxation-time bounds.
     pub ln_tau: (f64, f64),
+    /// `ln` of the bounds of a parallel dashpot `eta_inf`.
+    pub ln_eta_inf: (f64, f64),
 }
 
 impl Bounds {
@@ -54,6 +61,10 @@ impl Bounds {
                 (1.0 / (TIME_MARGIN * w_max)).ln(),
                 (TIME_MARGIN / w_min).ln(),
             ),
+            ln_eta_inf: (
+                (SPRING_LOW * gmax / w_max).ln(),
+                (SPRING_HIGH * gmax / w_min).ln(),
+            ),
         }
     }
 
@@ -69,6 +80,9 @@ impl Bounds {
                     theta[ie] = clamp(theta[ie], self.ln_e);
                     let (lo, hi) = self.ln_tau;
                     theta[ieta] = clamp(theta[ieta], (theta[ie] + lo, theta[ie] + hi));
+                }
+                if let Some(i) = lay.dashpot {
+                    theta[i] = clamp(theta[i], self.ln_eta_inf);
                 }
             }
             None => {
@@ -116,5 +130,17 @@ mod tests {
         b.project(&Model::Fractional, &mut t);
         let tau1 = ((t[2] - t[0]) / 0.5).exp();
         assert!((tau1 * TIME_MARGIN * 1e3 - 1.0).abs() < 1e-9, "{tau1}");
+        // Jeffreys: the parallel dashpot is bounded like a spring at the
+        // ends of the window, eta_inf in [1e-9 G_max/w_max, 1e2 G_max/w_min]
+        for (eta, bound) in [
+            (1e-40, SPRING_LOW * gmax / 1e3),
+            (1e40, SPRING_HIGH * gmax / 1e-3),
+        ] {
+            let mut t = vec![0.1f64.ln(), 0.2f64.ln(), 0.3f64.ln(), f64::ln(eta)];
+            b.project(&Model::Jeffreys, &mut t);
+            assert_eq!(t[..3], [0.1f64.ln(), 0.2f64.ln(), 0.3f64.ln()]);
+            let got = t[3].exp();
+            assert!((got / bound - 1.0).abs() < 1e-9, "{got} vs {bound}");
+        }
     }
 }

@@ -21,7 +21,7 @@ pub enum FitChoice {
 
 /// Error parsing a fit request.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("unknown model `{0}`: expected none, spring, sls, burgers, maxwell:N, maxwell:auto, maxwell-fluid:N, maxwell-fluid:auto, fractional or auto (N >= 1)")]
+#[error("unknown model `{0}`: expected none, spring, sls, burgers, jeffreys, burgers-jeffreys, maxwell:N, maxwell:auto, maxwell-fluid:N, maxwell-fluid:auto, fractional or auto (N >= 1)")]
 pub struct ParseFitChoiceError(pub String);
 
 impl FromStr for FitChoice {
@@ -72,6 +72,8 @@ mod tests {
             "spring",
             "sls",
             "burgers",
+            "jeffreys",
+            "burgers-jeffreys",
             "fractional",
             "auto",
             "maxwell:3",

@@ -9,9 +9,13 @@
 //!   high-frequency collapse, SI Fig. S-rescale_fluid_highF).
 //! * `maxwell:N`: the slowest element (element 1) or, with `Fast`, element N.
 //! * `fractional`: `x = omega tau1`, `G/E1`.
+//! * `jeffreys` as `sls`, `burgers-jeffreys` as `burgers`: the scales are
+//!   the base model's elements; the loss column keeps the parallel
+//!   dashpot's share `omega eta_inf/E = x eta_inf/eta` (reference element's
+//!   `eta`), so curves of different `eta_inf/eta` part at high `x`.
 //!
 //! Variant [`CollapseOptions::subtract_spring`]: the storage column becomes
-//! `(G' - E_spring)/E` (`E2` of the SLS and fractional models, `E0` of
+//! `(G' - E_spring)/E` (`E2` of the SLS, Jeffreys and fractional models, `E0` of
 //! `maxwell:N`). For the SLS this puts every `p0` on the single Maxwell
 //! master curve `x^2/(1+x^2)`, `x/(1+x^2)` even when `E2/E1` varies, while
 //! the plain `G'/E1` curves still differ by their plateau `E2/E1`.
@@ -61,8 +65,8 @@ pub fn collapse(
             })
     };
     let n_el = match model {
-        Model::Sls | Model::Fractional => 1,
-        Model::Burgers => 2,
+        Model::Sls | Model::Jeffreys | Model::Fractional => 1,
+        Model::Burgers | Model::BurgersJeffreys => 2,
         Model::Maxwell { n, .. } => n,
     };
     let k = match opts.element {
@@ -83,7 +87,7 @@ pub fn collapse(
     };
     let spring = if opts.subtract_spring {
         match model {
-            Model::Sls | Model::Fractional => get("E2")?,
+            Model::Sls | Model::Jeffreys | Model::Fractional => get("E2")?,
             Model::Maxwell { spring: true, .. } => get("E0")?,
             _ => return Err(FitError::NoSpring(fit.model.clone())),
         }

@@ -17,6 +17,16 @@
 //! `G'(inf)` split so that the fast element carries the loss peak, the slow
 //! one the low-frequency viscosity; every model from the three sets of
 //! trial times. [`super::lm`] also perturbs each start.
+//!
+//! Jeffreys models (a base model with a parallel dashpot `eta_inf`): the
+//! dashpot is what the data fix at high frequency, where `G''/omega ->
+//! eta_inf`. Starts for `eta_inf` (`dashpot_starts`): through the two
+//! highest frequencies with positive loss, `G'' = a/omega + eta_inf omega`
+//! (the `1/omega` tail of the elements plus the dashpot); `G''/omega` at the
+//! highest of them (the upper estimate, tail included); and `eta_inf`
+//! negligible (`1e-4 G_max/omega_max`, for data without one). For each, the
+//! base model's starts are taken from the data with `i omega eta_inf`
+//! subtracted from `G*`.
 
 use super::csv::ModuliData;
 use super::models::Model;
@@ -174,10 +184,49 @@ fn assemble(model: &Model, spring: Option<f64>, e: &[f64], taus: &[f64]) -> Vec<
     p
 }
 
+/// Starts of the parallel dashpot `eta_inf` (see module docs).
+fn dashpot_starts(d: &ModuliData, floor: f64) -> Vec<f64> {
+    let w_max = d.omega[d.len() - 1];
+    let mut out = Vec::new();
+    let hi: Vec<(f64, f64)> = (0..d.len())
+        .rev()
+        .filter(|&i| d.loss[i] > 0.0)
+        .take(2)
+        .map(|i| (d.omega[i], d.loss[i]))
+        .collect();
+    if let [(w2, g2), (w1, g1)] = hi[..] {
+        let eta = (g2 * w2 - g1 * w1) / (w2 * w2 - w1 * w1);
+        if eta.is_finite() && eta > 0.0 {
+            out.push(eta);
+        }
+    }
+    if let Some(&(w, g)) = hi.first() {
+        out.push(g / w);
+    }
+    out.push(floor / w_max);
+    out
+}
+
 /// Initial guesses (physical parameters) for `model` on `data`.
 pub(crate) fn initial_guesses(model: &Model, data: &ModuliData) -> Vec<Vec<f64>> {
     let f = features(data);
     let mut out = Vec::new();
+    if let Some(base) = model.base() {
+        for eta in dashpot_starts(data, f.floor) {
+            let rest = ModuliData {
+                omega: data.omega.clone(),
+                storage: data.storage.clone(),
+                loss: (0..data.len())
+                    .map(|i| data.loss[i] - data.omega[i] * eta)
+                    .collect(),
+            };
+            for mut g in initial_guesses(&base, &rest) {
+                g.push(eta);
+                out.push(g);
+            }
+        }
+        return out;
+    }
     if *model == Model::Fractional {
         let e2 = f.gp_lo.unwrap_or(f.floor).max(f.floor);
         let e1 = (f.gp_hi - e2).max(f.floor);

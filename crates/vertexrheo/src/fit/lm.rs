@@ -29,7 +29,9 @@
 //! constant stays positive (and `0 < alpha < 1`). Every iterate is projected
 //! into the data-derived box of [`super::bounds`] (springs within
 //! `[1e-9, 1e2] max|G*|`, relaxation times within two decades beyond the
-//! sampled frequencies). The Jacobian is analytic.
+//! sampled frequencies, the parallel dashpot `eta_inf` of the Jeffreys
+//! models within `[1e-9 max|G*|/omega_max, 1e2 max|G*|/omega_min]`). The
+//! Jacobian is analytic.
 //!
 //! **Quality.** [`super::Quality`]: the rms of `r'` and of `r''` separately, i.e.
 //! the rms relative residual of each channel on the scale `|G*|`; the log
@@ -171,6 +173,10 @@ fn value_and_grad(
             };
             dg[ieta] = (2.0 * gp * c, gpp * (2.0 * c - 1.0));
             dg[ie] = (gp - 2.0 * gp * c, 2.0 * gpp * (1.0 - c));
+        }
+        // the parallel dashpot adds i w eta_inf
+        if let Some(i) = lay.dashpot {
+            dg[i] = (0.0, w * p[i]);
         }
     } else {
         let (e1, e2, alpha) = (p[0], p[1], p[3]);
@@ -405,9 +411,11 @@ mod tests {
     /// The analytic Jacobian agrees with central differences of the residuals.
     #[test]
     fn analytic_jacobian_matches_finite_differences() {
-        let cases: [(Model, Vec<f64>); 4] = [
+        let cases: [(Model, Vec<f64>); 6] = [
             (Model::Sls, vec![0.8, 0.3, 2.0]),
             (Model::Burgers, vec![0.2, 1.0, 40.0, 0.5]),
+            (Model::Jeffreys, vec![0.8, 0.3, 2.0, 0.05]),
+            (Model::BurgersJeffreys, vec![0.2, 1.0, 40.0, 0.5, 0.02]),
             (
                 Model::Maxwell { n: 2, spring: true },
                 vec![0.1, 0.5, 0.3, 50.0, 0.03],

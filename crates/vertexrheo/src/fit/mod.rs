@@ -15,7 +15,8 @@
 //! ```
 //!
 //! * [`csv`]: moduli CSV reader ([`read_moduli_csv`]).
-//! * [`models`]: SLS, Burgers, generalised Maxwell and fractional models.
+//! * [`models`]: SLS, Burgers, generalised Maxwell and fractional models,
+//!   and the Jeffreys models (SLS or Burgers with a parallel dashpot).
 //! * [`guess`](self) / [`lm`]: data-derived starts and the least-squares fit
 //!   (objective: relative error of the complex modulus, both channels on
 //!   the scale `|G*|` of each frequency).
@@ -63,6 +64,19 @@ pub enum FitError {
     NoFiniteStart(String),
     #[error("model {model} has no parameter `{name}`")]
     MissingParameter { model: String, name: String },
+    #[error("model {model} takes {expected} parameters, got {found}")]
+    ParameterCount {
+        model: String,
+        expected: usize,
+        found: usize,
+    },
+    #[error("model {model}: {name} = {value} is not physical: {rule}")]
+    InvalidParameter {
+        model: String,
+        name: String,
+        value: f64,
+        rule: &'static str,
+    },
     #[error("model {0} has no parallel spring to subtract")]
     NoSpring(String),
     #[error("need at least 2 frequencies, got {0}")]

@@ -7,11 +7,15 @@
 //! stress `sigma(t) = Re[G* e0 exp(i omega t)]` for a strain
 //! `e0 exp(i omega t)`, so that dissipation means `G'' >= 0`.
 //!
-//! Every model is a parallel combination of an optional spring and elements:
-//! a Maxwell element (spring `E` in series with dashpot `eta`) has
-//! `G* = E i w tau / (1 + i w tau)`; the fractional element replaces the
-//! dashpot by a springpot `V (i w)^alpha` (see [`Model::Fractional`]).
+//! Every model is a parallel combination of an optional spring, elements
+//! and an optional dashpot: a Maxwell element (spring `E` in series with
+//! dashpot `eta`) has `G* = E i w tau / (1 + i w tau)`; the fractional
+//! element replaces the dashpot by a springpot `V (i w)^alpha` (see
+//! [`Model::Fractional`]); a dashpot `eta_inf` in parallel (the Jeffreys
+//! models, internal dissipation) adds `i w eta_inf`, so that
+//! `G''/w -> eta_inf` at high frequency instead of falling to zero.
 
+use super::FitError;
 use nalgebra::Complex;
 use std::fmt;
 use std::str::FromStr;
@@ -37,12 +41,26 @@ use std::str::FromStr;
 ///   `tau1 = (V1/E1)^(1/alpha)`. `V1` is in `K A0 (gamma/(K A0))^alpha`.
 ///   Its loss modulus grows as `w^alpha` below the peak and decays as
 ///   `w^-alpha` above it; `alpha = 1` is the SLS with `eta1 = V1`.
+/// * `Jeffreys`: `E1, E2, eta1, eta_inf` — the SLS with a dashpot `eta_inf`
+///   in parallel (text form `jeffreys`):
+///   `G* = E2 + E1 i w tau1/(1 + i w tau1) + i w eta_inf`, `tau1 = eta1/E1`;
+///   `G''/w -> eta_inf` at high frequency. `E2 -> 0` is the Jeffreys fluid
+///   (a Maxwell element with a parallel dashpot).
+/// * `BurgersJeffreys`: `E1, E2, eta1, eta2, eta_inf` — the Burgers model
+///   (two Maxwell elements in parallel) with a dashpot `eta_inf` in parallel
+///   (text form `burgers-jeffreys`):
+///   `G* = sum_k E_k i w tau_k/(1 + i w tau_k) + i w eta_inf`. Element 1 is
+///   the slow one after a fit, as for `Burgers`.
+///
+/// `eta_inf` is a viscosity in `gamma`, like `eta1`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Model {
     Sls,
     Burgers,
     Maxwell { n: usize, spring: bool },
     Fractional,
+    Jeffreys,
+    BurgersJeffreys,
 }
 
 /// Index layout of a spring–dashpot model in its parameter vector.
@@ -52,6 +70,8 @@ pub(crate) struct Layout {
     pub spring: Option<usize>,
     /// `(index of E_k, index of eta_k)` for each Maxwell element, in label order.
     pub elements: Vec<(usize, usize)>,
+    /// Index of the parallel dashpot `eta_inf`, if any.
+    pub dashpot: Option<usize>,
 }
 
 impl Model {
@@ -59,7 +79,8 @@ impl Model {
     pub fn n_params(&self) -> usize {
         match *self {
             Model::Sls => 3,
-            Model::Burgers | Model::Fractional => 4,
+            Model::Burgers | Model::Fractional | Model::Jeffreys => 4,
+            Model::BurgersJeffreys => 5,
             Model::Maxwell { n, spring } => 2 * n + usize::from(spring),
         }
     }
@@ -71,6 +92,8 @@ impl Model {
             Model::Sls => s(&["E1", "E2", "eta1"]),
             Model::Burgers => s(&["E1", "E2", "eta1", "eta2"]),
             Model::Fractional => s(&["E1", "E2", "V1", "alpha"]),
+            Model::Jeffreys => s(&["E1", "E2", "eta1", "eta_inf"]),
+            Model::BurgersJeffreys => s(&["E1", "E2", "eta1", "eta2", "eta_inf"]),
             Model::Maxwell { n, spring } => {
                 let mut v = Vec::with_capacity(self.n_params());
                 if spring {
@@ -85,41 +108,124 @@ impl Model {
 
     /// Layout of the spring–dashpot models; `None` for `Fractional`.
     pub(crate) fn layout(&self) -> Option<Layout> {
+        let dashpot = self.base().is_some().then(|| self.n_params() - 1);
         match *self {
-            Model::Sls => Some(Layout {
+            Model::Sls | Model::Jeffreys => Some(Layout {
                 spring: Some(1),
                 elements: vec![(0, 2)],
+                dashpot,
             }),
-            Model::Burgers => Some(Layout {
+            Model::Burgers | Model::BurgersJeffreys => Some(Layout {
                 spring: None,
                 elements: vec![(0, 2), (1, 3)],
+                dashpot,
             }),
             Model::Maxwell { n, spring } => {
                 let o = usize::from(spring);
                 Some(Layout {
                     spring: spring.then_some(0),
                     elements: (0..n).map(|k| (o + k, o + n + k)).collect(),
+                    dashpot,
                 })
             }
             Model::Fractional => None,
         }
     }
 
+    /// The model without its parallel dashpot, for the Jeffreys models
+    /// (whose parameters are the base model's followed by `eta_inf`);
+    /// `None` for models without one.
+    pub fn base(&self) -> Option<Model> {
+        match *self {
+            Model::Jeffreys => Some(Model::Sls),
+            Model::BurgersJeffreys => Some(Model::Burgers),
+            _ => None,
+        }
+    }
+
     /// Whether the model has a spring in parallel (finite `G'(0)`).
     pub fn has_parallel_spring(&self) -> bool {
-        !matches!(self, Model::Burgers | Model::Maxwell { spring: false, .. })
+        !matches!(
+            self,
+            Model::Burgers | Model::BurgersJeffreys | Model::Maxwell { spring: false, .. }
+        )
+    }
+
+    /// The rule a physical value of parameter `j` obeys, if `value` breaks it.
+    fn broken_rule(&self, j: usize, value: f64) -> Option<&'static str> {
+        let (rule, holds) = match self.layout() {
+            // fractional: E1, E2, V1, alpha
+            None => match j {
+                0 => ("the spring of an element must be > 0", value > 0.0),
+                1 => ("a spring constant must be >= 0", value >= 0.0),
+                2 => ("the springpot modulus must be > 0", value > 0.0),
+                _ => (
+                    "the exponent must lie in (0, 1]",
+                    value > 0.0 && value <= 1.0,
+                ),
+            },
+            Some(lay) if lay.elements.iter().any(|&(ie, _)| ie == j) => {
+                ("the spring of an element must be > 0", value > 0.0)
+            }
+            Some(lay) if lay.spring == Some(j) => ("a spring constant must be >= 0", value >= 0.0),
+            Some(_) => ("a viscosity must be >= 0", value >= 0.0),
+        };
+        (!(holds && value.is_finite())).then_some(rule)
+    }
+
+    /// Check that `params` are physical parameters of the model: as many as
+    /// [`Model::param_names`], finite, spring constants and viscosities
+    /// (`eta_inf` too) `>= 0`, the spring of each element (which sets its
+    /// time `eta/E`) and the springpot modulus `> 0`, `0 < alpha <= 1`.
+    pub fn check_params(&self, params: &[f64]) -> Result<(), FitError> {
+        let names = self.param_names();
+        if params.len() != names.len() {
+            return Err(FitError::ParameterCount {
+                model: self.to_string(),
+                expected: names.len(),
+                found: params.len(),
+            });
+        }
+        for (j, (name, &value)) in names.into_iter().zip(params).enumerate() {
+            if let Some(rule) = self.broken_rule(j, value) {
+                return Err(FitError::InvalidParameter {
+                    model: self.to_string(),
+                    name,
+                    value,
+                    rule,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// [`Model::modulus`] for parameters given from outside, checked by
+    /// [`Model::check_params`] first.
+    pub fn try_modulus(&self, params: &[f64], omega: f64) -> Result<(f64, f64), FitError> {
+        self.check_params(params)?;
+        Ok(self.modulus(params, omega))
     }
 
     /// `(G', G'')` at angular frequency `omega` for physical parameters
     /// `params` (in the order of [`Model::param_names`]).
     ///
     /// SLS and Burgers use the paper's printed expressions
-    /// ([`sls_modulus`], [`burgers_pq_modulus`]).
+    /// ([`sls_modulus`], [`burgers_pq_modulus`]); the Jeffreys models add
+    /// `omega eta_inf` to the `G''` of their base model.
     pub fn modulus(&self, params: &[f64], omega: f64) -> (f64, f64) {
         assert_eq!(params.len(), self.n_params(), "wrong parameter count");
         match *self {
             Model::Sls => sls_modulus(params[0], params[1], params[2], omega),
             Model::Burgers => burgers_pq_modulus(params[0], params[1], params[2], params[3], omega),
+            Model::Jeffreys => {
+                let (gp, gpp) = sls_modulus(params[0], params[1], params[2], omega);
+                (gp, gpp + omega * params[3])
+            }
+            Model::BurgersJeffreys => {
+                let (gp, gpp) =
+                    burgers_pq_modulus(params[0], params[1], params[2], params[3], omega);
+                (gp, gpp + omega * params[4])
+            }
             Model::Maxwell { n, spring } => {
                 let o = usize::from(spring);
                 let mut g = (if spring { params[0] } else { 0.0 }, 0.0);
@@ -202,13 +308,14 @@ pub enum ModelSpec {
     Fixed(Model),
     /// `maxwell:auto` (with spring) or `maxwell-fluid:auto`: `N = 1..=6` by BIC.
     MaxwellAuto { spring: bool },
-    /// `auto`: BIC choice among `sls`, `burgers`, `maxwell:2..=4`.
+    /// `auto`: BIC choice among `sls`, `burgers`, `jeffreys`,
+    /// `burgers-jeffreys` and `maxwell:2..=4`.
     Auto,
 }
 
 /// Error parsing a model name.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("unknown model `{0}`: expected sls, burgers, maxwell:N, maxwell:auto, maxwell-fluid:N, maxwell-fluid:auto, fractional or auto (N >= 1)")]
+#[error("unknown model `{0}`: expected sls, burgers, jeffreys, burgers-jeffreys, maxwell:N, maxwell:auto, maxwell-fluid:N, maxwell-fluid:auto, fractional or auto (N >= 1)")]
 pub struct ParseModelError(pub String);
 
 impl FromStr for ModelSpec {
@@ -228,6 +335,8 @@ impl FromStr for ModelSpec {
         match t.as_str() {
             "sls" => Ok(ModelSpec::Fixed(Model::Sls)),
             "burgers" => Ok(ModelSpec::Fixed(Model::Burgers)),
+            "jeffreys" => Ok(ModelSpec::Fixed(Model::Jeffreys)),
+            "burgers-jeffreys" => Ok(ModelSpec::Fixed(Model::BurgersJeffreys)),
             "fractional" => Ok(ModelSpec::Fixed(Model::Fractional)),
             "auto" => Ok(ModelSpec::Auto),
             _ => {
@@ -261,6 +370,8 @@ impl fmt::Display for Model {
             Model::Sls => write!(f, "sls"),
             Model::Burgers => write!(f, "burgers"),
             Model::Fractional => write!(f, "fractional"),
+            Model::Jeffreys => write!(f, "jeffreys"),
+            Model::BurgersJeffreys => write!(f, "burgers-jeffreys"),
             Model::Maxwell { n, spring: true } => write!(f, "maxwell:{n}"),
             Model::Maxwell { n, spring: false } => write!(f, "maxwell-fluid:{n}"),
         }
@@ -346,6 +457,8 @@ mod tests {
         for s in [
             "sls",
             "burgers",
+            "jeffreys",
+            "burgers-jeffreys",
             "fractional",
             "maxwell:3",
             "maxwell-fluid:2",

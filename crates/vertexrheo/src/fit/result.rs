@@ -41,9 +41,10 @@ pub struct Candidate {
 ///
 /// Parameters use the paper's names (`E1, E2, eta1, ...`; `E0` is the
 /// parallel spring of `maxwell:N`; `V1, alpha` the springpot of
-/// `fractional`) and units (`E` in `K A0`, `eta` in `gamma`); `timescales`
-/// are `tauK = etaK/EK` in `gamma/(K A0)` (for `fractional`,
-/// `tau1 = (V1/E1)^(1/alpha)`). `stderr` is `null` where `J^T J` is singular.
+/// `fractional`; `eta_inf` the parallel dashpot of `jeffreys` and
+/// `burgers-jeffreys`) and units (`E` in `K A0`, `eta` and `eta_inf` in
+/// `gamma`); `timescales` are `tauK = etaK/EK` in `gamma/(K A0)` of the
+/// Maxwell elements (for `fractional`, `tau1 = (V1/E1)^(1/alpha)`). `stderr` is `null` where `J^T J` is singular.
 /// `n_points` counts frequencies, `n_residuals` the residuals used.
 /// `quality`: rms relative residual per channel, the relative error of the
 /// loss peak height, and whether the fit is good (all three at most

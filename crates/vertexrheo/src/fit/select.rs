@@ -1,8 +1,8 @@
 //! Model selection by the Bayesian information criterion.
 //!
 //! `maxwell:auto` fits `maxwell:N` for `N = 1..=6` (and `maxwell-fluid:auto`
-//! the spring-less variant); `auto` fits `sls`, `burgers` and `maxwell:N` for
-//! `N = 2..=4`. The candidate with the lowest BIC wins; a candidate with more
+//! the spring-less variant); `auto` fits `sls`, `burgers`, `jeffreys`,
+//! `burgers-jeffreys` and `maxwell:N` for `N = 2..=4`. The candidate with the lowest BIC wins; a candidate with more
 //! parameters must lower the BIC strictly to replace one with fewer.
 //! Candidates with too few data points for their parameter count are skipped.
 //! The winner's [`FitResult::candidates`] lists all candidates tried.
@@ -20,7 +20,12 @@ pub fn candidates(spec: ModelSpec) -> Vec<Model> {
             .map(|n| Model::Maxwell { n, spring })
             .collect(),
         ModelSpec::Auto => {
-            let mut v = vec![Model::Sls, Model::Burgers];
+            let mut v = vec![
+                Model::Sls,
+                Model::Burgers,
+                Model::Jeffreys,
+                Model::BurgersJeffreys,
+            ];
             v.extend((2..=4).map(|n| Model::Maxwell { n, spring: true }));
             v
         }
