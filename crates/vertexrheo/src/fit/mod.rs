@@ -132,7 +132,13 @@ mod tests {
             loss: omega.iter().map(|w| w / (1.0 + w * w)).collect(),
             omega,
         };
-        for spec in ["sls", "auto", "maxwell:auto"] {
+        for spec in [
+            "sls",
+            "jeffreys",
+            "burgers-jeffreys",
+            "auto",
+            "maxwell:auto",
+        ] {
             let e = fit(&data, spec.parse().unwrap()).unwrap_err();
             assert_eq!(
                 e,
@@ -142,5 +148,25 @@ mod tests {
                 "{spec}"
             );
         }
+    }
+
+    #[test]
+    fn a_jeffreys_model_needs_more_residuals_than_parameters() {
+        // two frequencies: four residuals for the five constants
+        let data = ModuliData {
+            omega: vec![0.1, 1.0],
+            storage: vec![0.2, 0.5],
+            loss: vec![0.1, 0.3],
+        };
+        let e = fit_model(&data, Model::BurgersJeffreys).unwrap_err();
+        assert_eq!(
+            e,
+            FitError::TooFewPoints {
+                model: "burgers-jeffreys".into(),
+                rows: 2,
+                residuals: 4,
+                params: 5,
+            }
+        );
     }
 }

@@ -432,6 +432,81 @@ mod tests {
     }
 
     #[test]
+    fn jeffreys_models_equal_their_complex_moduli() {
+        let (e1, e2, eta1, eta2, eta_inf) = (0.7, 0.25, 3.0, 0.4, 0.05);
+        for k in -40..=30 {
+            let w = 10f64.powf(k as f64 / 10.0);
+            let dashpot = Complex::new(0.0, w * eta_inf);
+            // SLS with a parallel dashpot: E2 + E1 i w tau/(1 + i w tau) + i w eta_inf
+            let g = c_maxwell(e1, eta1 / e1, w) + e2 + dashpot;
+            let (gp, gpp) = Model::Jeffreys.modulus(&[e1, e2, eta1, eta_inf], w);
+            assert!(rel(gp, g.re) < 1e-13 && rel(gpp, g.im) < 1e-13, "w={w}");
+            // Burgers with a parallel dashpot
+            let g = c_maxwell(e1, eta1 / e1, w) + c_maxwell(e2, eta2 / e2, w) + dashpot;
+            let (gp, gpp) = Model::BurgersJeffreys.modulus(&[e1, e2, eta1, eta2, eta_inf], w);
+            assert!(rel(gp, g.re) < 1e-12 && rel(gpp, g.im) < 1e-12, "w={w}");
+        }
+        // G''/w -> eta_inf at high frequency
+        let w = 1e8;
+        let (_, gpp) = Model::Jeffreys.modulus(&[e1, e2, eta1, eta_inf], w);
+        assert!(rel(gpp / w, eta_inf) < 1e-9);
+        assert_eq!(Model::Jeffreys.base(), Some(Model::Sls));
+        assert_eq!(Model::BurgersJeffreys.base(), Some(Model::Burgers));
+        assert_eq!(Model::Sls.base(), None);
+    }
+
+    #[test]
+    fn unphysical_parameters_are_an_error() {
+        let m = Model::Jeffreys;
+        assert_eq!(m.check_params(&[0.8, 0.3, 2.0, 0.0]), Ok(()));
+        let e = m.try_modulus(&[0.8, 0.3, 2.0, -0.01], 1.0).unwrap_err();
+        assert_eq!(
+            e,
+            FitError::InvalidParameter {
+                model: "jeffreys".into(),
+                name: "eta_inf".into(),
+                value: -0.01,
+                rule: "a viscosity must be >= 0",
+            }
+        );
+        assert_eq!(
+            e.to_string(),
+            "model jeffreys: eta_inf = -0.01 is not physical: a viscosity must be >= 0"
+        );
+        let bad = |m: Model, p: &[f64]| match m.check_params(p) {
+            Err(FitError::InvalidParameter { name, .. }) => name,
+            other => panic!("{m} {p:?}: {other:?}"),
+        };
+        assert_eq!(
+            bad(Model::BurgersJeffreys, &[0.2, 1.0, -40.0, 0.5, 0.0]),
+            "eta1"
+        );
+        assert_eq!(
+            bad(Model::BurgersJeffreys, &[0.2, 0.0, 40.0, 0.5, 0.0]),
+            "E2"
+        );
+        assert_eq!(bad(Model::Jeffreys, &[0.8, -0.3, 2.0, 0.0]), "E2");
+        assert_eq!(bad(Model::Jeffreys, &[0.8, 0.3, 2.0, f64::NAN]), "eta_inf");
+        assert_eq!(bad(Model::Sls, &[0.8, 0.3, f64::INFINITY]), "eta1");
+        assert_eq!(bad(Model::Fractional, &[0.8, 0.3, 2.0, 1.5]), "alpha");
+        assert_eq!(
+            bad(
+                Model::Maxwell { n: 2, spring: true },
+                &[0.1, 0.5, 0.3, 50.0, -1.0]
+            ),
+            "eta2"
+        );
+        assert_eq!(
+            m.check_params(&[0.8, 0.3, 2.0]),
+            Err(FitError::ParameterCount {
+                model: "jeffreys".into(),
+                expected: 4,
+                found: 3,
+            })
+        );
+    }
+
+    #[test]
     fn maxwell_one_with_spring_is_sls() {
         let m = Model::Maxwell { n: 1, spring: true };
         for k in -20..=20 {

@@ -399,7 +399,9 @@ pub fn compute_point(study: &Study, key: &PointKey, t: &Tissue) -> Result<PointR
 }
 
 impl FitSummary {
-    /// `(G', G'')` of the fitted model at `omega`.
+    /// `(G', G'')` of the fitted model at `omega`; `None` when the model is
+    /// unknown or a stored constant is missing or not physical (e.g. a
+    /// negative viscosity in a hand-edited file: [`crate::fit::Model::check_params`]).
     pub fn modulus(&self, omega: f64) -> Option<(f64, f64)> {
         if self.model == "spring" {
             return self.parameters.get("E").map(|e| (*e, 0.0));
@@ -410,6 +412,32 @@ impl FitSummary {
             .iter()
             .map(|n| self.parameters.get(n).copied())
             .collect();
-        Some(model.modulus(&values?, omega))
+        model.try_modulus(&values?, omega).ok()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fit::Model;
+
+    #[test]
+    fn a_stored_fit_with_an_unphysical_constant_has_no_modulus() {
+        let omega: Vec<f64> = (0..12).map(|k| 10f64.powf(-3.0 + 0.5 * k as f64)).collect();
+        let truth = [0.8, 0.3, 2.0, 0.01];
+        let (storage, loss): (Vec<f64>, Vec<f64>) = omega
+            .iter()
+            .map(|&w| Model::Jeffreys.modulus(&truth, w))
+            .unzip();
+        let jeffreys = "jeffreys".parse().unwrap();
+        let mut s = fit_moduli(&jeffreys, &omega, &storage, &loss)
+            .unwrap()
+            .unwrap();
+        assert_eq!(s.model, "jeffreys");
+        let (gp, gpp) = s.modulus(10.0).unwrap();
+        let (ep, epp) = Model::Jeffreys.modulus(&truth, 10.0);
+        assert!((gp / ep - 1.0).abs() < 1e-6 && (gpp / epp - 1.0).abs() < 1e-6);
+        s.parameters.insert("eta_inf".into(), -0.01);
+        assert_eq!(s.modulus(10.0), None);
     }
 }

@@ -459,7 +459,8 @@ pub enum PlotKind {
     Collapse,
     /// Fitted spring constants against p0, closed forms dashed.
     Springs,
-    /// Fitted dashpot constants against p0.
+    /// Fitted dashpot constants against p0 (`eta1`, `eta2`, and the
+    /// parallel dashpot `eta_inf` of the Jeffreys models where fitted).
     Dashpots,
     /// Timescales `eta/E` against p0.
     Timescales,

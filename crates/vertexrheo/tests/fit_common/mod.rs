@@ -39,3 +39,9 @@ pub const SLS: [f64; 3] = [0.8, 0.3, 2.0]; // E1, E2, eta1 (tau1 = 2.5)
 pub const BURGERS: [f64; 4] = [0.2, 1.0, 40.0, 0.5]; // E1, E2, eta1, eta2 (tau 200, 0.5)
 /// E0, E1..E3, eta1..eta3 (tau 100, 1, 0.01).
 pub const MAXWELL3: [f64; 7] = [0.1, 0.5, 0.3, 0.8, 50.0, 0.3, 0.008];
+/// E1, E2, eta1, eta_inf: the SLS above with a parallel dashpot whose loss
+/// `omega eta_inf` passes the element's at `omega ~ 10`.
+pub const JEFFREYS: [f64; 4] = [0.8, 0.3, 2.0, 0.01];
+/// E1, E2, eta1, eta2, eta_inf: the Burgers model above with a parallel
+/// dashpot (its loss passes the fast element's at `omega ~ 10`).
+pub const BURGERS_JEFFREYS: [f64; 5] = [0.2, 1.0, 40.0, 0.5, 0.02];

@@ -363,7 +363,7 @@ fn point_figure(input: &FigureInput, spec: &PlotSpec) -> Option<Figure> {
             let names: &[&str] = match spec.kind {
                 PlotKind::Springs if spec.total => &["E", "E1", "E2", TOTAL],
                 PlotKind::Springs => &["E", "E1", "E2"],
-                PlotKind::Dashpots => &["eta1", "eta2"],
+                PlotKind::Dashpots => &["eta1", "eta2", "eta_inf"],
                 _ => &["tau1", "tau2"],
             };
             let mut series = Vec::new();
