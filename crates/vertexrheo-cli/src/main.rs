@@ -52,8 +52,8 @@ enum Commands {
     /// Closed-form predictions for the hexagonal tiling (p_c, affine and
     /// relaxed moduli, alpha, bulk modulus), optionally pre-deformed.
     Theory(cmd::theory::TheoryArgs),
-    /// Fit viscoelastic models (SLS, Burgers, generalised Maxwell,
-    /// fractional) to a moduli CSV.
+    /// Fit viscoelastic models (SLS, Burgers, Jeffreys, generalised
+    /// Maxwell, fractional) to a moduli CSV.
     Fit(cmd::fit::FitArgs),
     /// Local exponents d ln G'/d ln w and d ln G''/d ln w of a moduli CSV.
     Slopes(cmd::slopes::SlopesArgs),

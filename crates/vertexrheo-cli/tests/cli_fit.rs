@@ -10,20 +10,33 @@ fn run(args: &[&str]) -> Output {
         .expect("binary runs")
 }
 
-/// SLS moduli E1 = 0.8, E2 = 0.3, eta1 = 2 over 7 decades, with an extra column.
-fn write_sls(path: &Path) {
-    let mut s = String::from("# synthetic SLS\nomega,storage,loss,residual_norm\n");
-    let (e1, e2, tau) = (0.8f64, 0.3f64, 2.5f64);
+/// Moduli `g(omega) = (G', G'')` over 7 decades (40 frequencies), with an
+/// extra column.
+fn write_moduli(path: &Path, comment: &str, g: impl Fn(f64) -> (f64, f64)) {
+    let mut s = format!("# {comment}\nomega,storage,loss,residual_norm\n");
     for k in 0..40 {
         let w = 10f64.powf(-4.0 + 7.0 * k as f64 / 39.0);
-        let x = w * tau;
-        s += &format!(
-            "{w:e},{:e},{:e},0\n",
-            e2 + e1 * x * x / (1.0 + x * x),
-            e1 * x / (1.0 + x * x)
-        );
+        let (gp, gpp) = g(w);
+        s += &format!("{w:e},{gp:e},{gpp:e},0\n");
     }
     std::fs::write(path, s).unwrap();
+}
+
+/// SLS moduli E1 = 0.8, E2 = 0.3, eta1 = 2, plus `omega eta_inf` in `G''`.
+fn write_sls_with_dashpot(path: &Path, eta_inf: f64) {
+    let (e1, e2, tau) = (0.8f64, 0.3f64, 2.5f64);
+    write_moduli(path, "synthetic SLS", |w| {
+        let x = w * tau;
+        (
+            e2 + e1 * x * x / (1.0 + x * x),
+            e1 * x / (1.0 + x * x) + w * eta_inf,
+        )
+    });
+}
+
+/// SLS moduli E1 = 0.8, E2 = 0.3, eta1 = 2 over 7 decades, with an extra column.
+fn write_sls(path: &Path) {
+    write_sls_with_dashpot(path, 0.0);
 }
 
 #[test]
@@ -117,6 +130,57 @@ fn fit_maxwell_one_is_sls_with_spring_e0() {
     assert_eq!(v["model"], "maxwell:1");
     assert!((v["parameters"]["E0"].as_f64().unwrap() - 0.3).abs() < 1e-6);
     assert!(v.get("candidates").is_none());
+}
+
+/// `fit --model jeffreys` reports the parallel dashpot `eta_inf` with the
+/// SLS constants; `auto` picks it on data with one and the SLS without.
+#[test]
+fn fit_jeffreys_reports_the_parallel_dashpot() {
+    let dir = tempfile::tempdir().unwrap();
+    let input = dir.path().join("moduli.csv");
+    write_sls_with_dashpot(&input, 0.01);
+    let file = input.to_str().unwrap();
+    for model in ["jeffreys", "auto"] {
+        let out = run(&["fit", file, "--model", model]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(v["model"], "jeffreys");
+        for (name, t) in [("E1", 0.8), ("E2", 0.3), ("eta1", 2.0), ("eta_inf", 0.01)] {
+            let p = v["parameters"][name].as_f64().unwrap();
+            assert!(((p - t) / t).abs() < 1e-6, "{model} {name} = {p}");
+            assert!(v["stderr"][name].is_number());
+        }
+        assert_eq!(v["quality"]["good"], true);
+    }
+    write_sls(&input);
+    let out = run(&["fit", file, "--model", "auto"]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["model"], "sls");
+    let tried: Vec<&str> = v["candidates"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["model"].as_str().unwrap())
+        .collect();
+    assert!(
+        tried.contains(&"jeffreys") && tried.contains(&"burgers-jeffreys"),
+        "{tried:?}"
+    );
+    // burgers-jeffreys has no parallel spring to subtract in a collapse
+    let out = run(&[
+        "fit",
+        file,
+        "--model",
+        "burgers-jeffreys",
+        "--collapse",
+        dir.path().join("c.csv").to_str().unwrap(),
+        "--collapse-subtract-spring",
+    ]);
+    assert_one_line_error(&out, "model burgers-jeffreys has no parallel spring");
 }
 
 #[test]

@@ -59,7 +59,9 @@ fn moduli_data(omega: Vec<f64>, storage: Vec<f64>, loss: Vec<f64>) -> Result<Mod
 /// Attributes: ``model`` (e.g. ``"sls"``, ``"maxwell:3"``), ``parameters``
 /// (dict: the paper's names ``E1, E2, eta1, ...``; ``E0`` the parallel
 /// spring of ``maxwell:N``; ``V1, alpha`` the springpot of ``fractional``;
-/// ``E`` in ``K A0``, ``eta`` in ``gamma``), ``errors`` (standard errors,
+/// ``eta_inf`` the parallel dashpot of ``jeffreys`` and
+/// ``burgers-jeffreys``; ``E`` in ``K A0``, ``eta`` and ``eta_inf`` in
+/// ``gamma``), ``errors`` (standard errors,
 /// the same keys; ``None`` where ``J^T J`` is singular), ``timescales``
 /// (``tauK = etaK/EK``, ``gamma/(K A0)``), ``aic``, ``bic``,
 /// ``quality`` (rms relative residual per channel and loss-peak error,
@@ -174,9 +176,11 @@ impl PyFit {
 ///     Frequencies (``K A0/gamma``, increasing) and moduli (``K A0``); a
 ///     ``SweepResult`` may be passed as ``omega`` alone.
 /// model : str
-///     ``"sls"``, ``"burgers"``, ``"maxwell:N"`` (N elements and a parallel
-///     spring), ``"maxwell-fluid:N"``, ``"maxwell:auto"``, ``"fractional"``
-///     or ``"auto"`` (by BIC).
+///     ``"sls"``, ``"burgers"``, ``"jeffreys"`` (SLS with a parallel
+///     dashpot ``eta_inf``), ``"burgers-jeffreys"`` (Burgers with a parallel
+///     dashpot), ``"maxwell:N"`` (N elements and a parallel spring),
+///     ``"maxwell-fluid:N"``, ``"maxwell:auto"``, ``"fractional"`` or
+///     ``"auto"`` (by BIC).
 #[pyfunction]
 #[pyo3(signature = (omega, storage = None, loss = None, model = "auto"))]
 pub fn fit(

@@ -19,7 +19,9 @@ def sweep_csv(cli, tmp_path, t, points=20):
     return m, [np.array([float(x) for x in cols[k]]) for k in ("omega", "storage", "loss")]
 
 
-@pytest.mark.parametrize("model", ["sls", "burgers", "maxwell:2", "auto"])
+@pytest.mark.parametrize(
+    "model", ["sls", "burgers", "jeffreys", "burgers-jeffreys", "maxwell:2", "auto"]
+)
 def test_fit_equals_the_clis(cli, tmp_path, model):
     t = vr.hexagonal(nx=4, p0=3.9, perturb=1.5e-4, seed=1, relax=True)
     m, (w, s, l) = sweep_csv(cli, tmp_path, t)

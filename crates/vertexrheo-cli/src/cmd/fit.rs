@@ -18,15 +18,17 @@ pub enum CollapseWhich {
     Fast,
 }
 
-/// Fit sls, burgers, maxwell:N, maxwell-fluid:N, maxwell:auto, fractional or
-/// auto to storage and loss moduli (CSV with header starting
-/// `omega,storage,loss`); prints JSON, or writes it with `-o`.
+/// Fit sls, burgers, jeffreys, burgers-jeffreys, maxwell:N, maxwell-fluid:N,
+/// maxwell:auto, fractional or auto to storage and loss moduli (CSV with
+/// header starting `omega,storage,loss`); prints JSON, or writes it with `-o`.
 #[derive(Debug, Args)]
 pub struct FitArgs {
     /// Moduli CSV file (`omega,storage,loss[,...]`, `#` comments allowed).
     pub input: PathBuf,
-    /// Model: sls | burgers | maxwell:N (N elements + parallel spring E0) |
-    /// maxwell-fluid:N (no spring) | maxwell:auto | fractional | auto.
+    /// Model: sls | burgers | jeffreys (sls + parallel dashpot eta_inf) |
+    /// burgers-jeffreys (burgers + parallel dashpot eta_inf) | maxwell:N (N
+    /// elements + parallel spring E0) | maxwell-fluid:N (no spring) |
+    /// maxwell:auto | fractional | auto.
     #[arg(long, short = 'm', default_value = "auto", value_parser = |s: &str| s.parse::<ModelSpec>())]
     pub model: ModelSpec,
     /// Write the JSON result here (atomically) instead of standard output.
