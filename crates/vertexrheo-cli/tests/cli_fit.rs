@@ -39,26 +39,36 @@ fn write_sls(path: &Path) {
     write_sls_with_dashpot(path, 0.0);
 }
 
-#[test]
-fn fit_sls_prints_json_and_writes_collapse() {
-    let dir = tempfile::tempdir().unwrap();
-    let input = dir.path().join("moduli.csv");
-    write_sls(&input);
-    let out = run(&["fit", input.to_str().unwrap(), "--model", "sls"]);
+/// The JSON a successful `vertexrheo fit ARGS` prints.
+fn fit_json(args: &[&str]) -> serde_json::Value {
+    let out = run(args);
     assert!(
         out.status.success(),
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+/// Fitted parameters within `1e-6` of `expected`, each with a standard error.
+fn assert_parameters(v: &serde_json::Value, expected: &[(&str, f64)]) {
+    for &(name, t) in expected {
+        let p = v["parameters"][name].as_f64().unwrap();
+        assert!(((p - t) / t).abs() < 1e-6, "{} {name} = {p}", v["model"]);
+        assert!(v["stderr"][name].is_number());
+    }
+}
+
+#[test]
+fn fit_sls_prints_json_and_writes_collapse() {
+    let dir = tempfile::tempdir().unwrap();
+    let input = dir.path().join("moduli.csv");
+    write_sls(&input);
+    let v = fit_json(&["fit", input.to_str().unwrap(), "--model", "sls"]);
     assert_eq!(v["model"], "sls");
     assert_eq!(v["n_points"], 40);
     assert_eq!(v["converged"], true);
-    for (name, t) in [("E1", 0.8), ("E2", 0.3), ("eta1", 2.0)] {
-        let p = v["parameters"][name].as_f64().unwrap();
-        assert!(((p - t) / t).abs() < 1e-6, "{name} = {p}");
-        assert!(v["stderr"][name].is_number());
-    }
+    assert_parameters(&v, &[("E1", 0.8), ("E2", 0.3), ("eta1", 2.0)]);
     let tau = v["timescales"]["tau1"].as_f64().unwrap();
     assert!((tau - 2.5).abs() < 1e-6);
     for key in ["rms_log_residual", "aic", "bic"] {
@@ -120,13 +130,7 @@ fn fit_maxwell_one_is_sls_with_spring_e0() {
     let dir = tempfile::tempdir().unwrap();
     let input = dir.path().join("moduli.csv");
     write_sls(&input);
-    let out = run(&["fit", input.to_str().unwrap(), "--model", "maxwell:1"]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = fit_json(&["fit", input.to_str().unwrap(), "--model", "maxwell:1"]);
     assert_eq!(v["model"], "maxwell:1");
     assert!((v["parameters"]["E0"].as_f64().unwrap() - 0.3).abs() < 1e-6);
     assert!(v.get("candidates").is_none());
@@ -141,24 +145,14 @@ fn fit_jeffreys_reports_the_parallel_dashpot() {
     write_sls_with_dashpot(&input, 0.01);
     let file = input.to_str().unwrap();
     for model in ["jeffreys", "auto"] {
-        let out = run(&["fit", file, "--model", model]);
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-        assert_eq!(v["model"], "jeffreys");
-        for (name, t) in [("E1", 0.8), ("E2", 0.3), ("eta1", 2.0), ("eta_inf", 0.01)] {
-            let p = v["parameters"][name].as_f64().unwrap();
-            assert!(((p - t) / t).abs() < 1e-6, "{model} {name} = {p}");
-            assert!(v["stderr"][name].is_number());
-        }
+        let v = fit_json(&["fit", file, "--model", model]);
+        assert_eq!(v["model"], "jeffreys", "--model {model}");
+        let expected = [("E1", 0.8), ("E2", 0.3), ("eta1", 2.0), ("eta_inf", 0.01)];
+        assert_parameters(&v, &expected);
         assert_eq!(v["quality"]["good"], true);
     }
     write_sls(&input);
-    let out = run(&["fit", file, "--model", "auto"]);
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = fit_json(&["fit", file, "--model", "auto"]);
     assert_eq!(v["model"], "sls");
     let tried: Vec<&str> = v["candidates"]
         .as_array()
@@ -170,17 +164,6 @@ fn fit_jeffreys_reports_the_parallel_dashpot() {
         tried.contains(&"jeffreys") && tried.contains(&"burgers-jeffreys"),
         "{tried:?}"
     );
-    // burgers-jeffreys has no parallel spring to subtract in a collapse
-    let out = run(&[
-        "fit",
-        file,
-        "--model",
-        "burgers-jeffreys",
-        "--collapse",
-        dir.path().join("c.csv").to_str().unwrap(),
-        "--collapse-subtract-spring",
-    ]);
-    assert_one_line_error(&out, "model burgers-jeffreys has no parallel spring");
 }
 
 #[test]
@@ -253,17 +236,19 @@ fn unknown_model_and_missing_file_are_errors() {
     assert_one_line_error(&out, "unknown model `kelvin`");
     let out = run(&["fit", dir.path().join("nope.csv").to_str().unwrap()]);
     assert_one_line_error(&out, "nope.csv: cannot read");
-    let out = run(&[
-        "fit",
-        input.to_str().unwrap(),
-        "--model",
-        "burgers",
-        "--collapse",
-        dir.path().join("c.csv").to_str().unwrap(),
-        "--collapse-subtract-spring",
-    ]);
-    assert_one_line_error(&out, "no parallel spring");
-    assert!(out.stdout.is_empty() && !dir.path().join("c.csv").exists());
+    for model in ["burgers", "burgers-jeffreys"] {
+        let out = run(&[
+            "fit",
+            input.to_str().unwrap(),
+            "--model",
+            model,
+            "--collapse",
+            dir.path().join("c.csv").to_str().unwrap(),
+            "--collapse-subtract-spring",
+        ]);
+        assert_one_line_error(&out, &format!("model {model} has no parallel spring"));
+        assert!(out.stdout.is_empty() && !dir.path().join("c.csv").exists());
+    }
     let out = run(&[
         "fit",
         input.to_str().unwrap(),
