@@ -7,8 +7,9 @@ use common::{assert_same_files as assert_same, bin, files, run_ok, write};
 use std::path::Path;
 use std::process::Stdio;
 
-/// A small study: hexagonal solids and perturbed fluid minima, both modes.
-fn small_study(name: &str, fluid_seeds: &str) -> String {
+/// The start of a small study: its frequencies and the hexagonal solids
+/// `solid` (p0 = 3.5, 3.6).
+fn solid_study(name: &str) -> String {
     format!(
         r#"
 name = "{name}"
@@ -22,7 +23,15 @@ name = "solid"
 kind = "hex"
 nx = 3
 p0 = [3.5, 3.6]
-[[tissues]]
+"#
+    )
+}
+
+/// A small study: hexagonal solids and perturbed fluid minima, both modes.
+fn small_study(name: &str, fluid_seeds: &str) -> String {
+    solid_study(name)
+        + &format!(
+            r#"[[tissues]]
 name = "fluid"
 kind = "hex"
 nx = 4
@@ -48,7 +57,7 @@ kind = "springs"
 name = "springs-total"
 total = true
 "#
-    )
+        )
 }
 
 #[test]
@@ -138,6 +147,45 @@ fn study_writes_data_figures_and_report() {
         None,
     );
     assert_eq!(before, files(&root));
+}
+
+/// A study fitting `jeffreys` stores the parallel dashpot: `eta_inf` and
+/// its standard error are columns of the fits CSV, and the dashpots figure
+/// draws it. The hexagonal solid has no internal dissipation, so `eta_inf`
+/// is at its lower bound, `1e-9 max|G*|/omega_max`, i.e. zero.
+#[test]
+fn a_study_fitting_jeffreys_reports_eta_inf() {
+    let dir = tempfile::tempdir().unwrap();
+    let study = solid_study("jeffreys")
+        + r#"[analysis]
+modes = ["shear"]
+fit_solid = { shear = "jeffreys", bulk = "spring" }
+[[plots]]
+kind = "dashpots"
+"#;
+    let s = write(dir.path(), "s.toml", &study);
+    let res = dir.path().join("results");
+    let args = [
+        "run",
+        s.to_str().unwrap(),
+        "--results",
+        res.to_str().unwrap(),
+        "-q",
+    ];
+    run_ok(&args, None);
+    let root = res.join("jeffreys");
+    let fits = std::fs::read_to_string(root.join("data/solid-shear-fits.csv")).unwrap();
+    let mut lines = fits.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let row: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    assert_eq!(row[col("model")], "jeffreys");
+    assert_eq!(header[col("eta_inf") + 1], "eta_inf_stderr");
+    let eta_inf: f64 = row[col("eta_inf")].parse().unwrap();
+    let eta1: f64 = row[col("eta1")].parse().unwrap();
+    assert!(eta_inf > 0.0 && eta_inf < 1e-9 * eta1, "{fits}");
+    let svg = std::fs::read_to_string(root.join("figures/01-dashpots-all-shear.svg")).unwrap();
+    assert!(svg.contains("eta_inf solid") && svg.contains("eta1 solid"));
 }
 
 #[test]
