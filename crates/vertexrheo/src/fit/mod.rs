@@ -15,7 +15,8 @@
 //! ```
 //!
 //! * [`csv`]: moduli CSV reader ([`read_moduli_csv`]).
-//! * [`models`]: SLS, Burgers, generalised Maxwell and fractional models.
+//! * [`models`]: SLS, Burgers, generalised Maxwell and fractional models,
+//!   and the Jeffreys models (SLS or Burgers with a parallel dashpot).
 //! * [`guess`](self) / [`lm`]: data-derived starts and the least-squares fit
 //!   (objective: relative error of the complex modulus, both channels on
 //!   the scale `|G*|` of each frequency).
@@ -63,6 +64,19 @@ pub enum FitError {
     NoFiniteStart(String),
     #[error("model {model} has no parameter `{name}`")]
     MissingParameter { model: String, name: String },
+    #[error("model {model} takes {expected} parameters, got {found}")]
+    ParameterCount {
+        model: String,
+        expected: usize,
+        found: usize,
+    },
+    #[error("model {model}: {name} = {value} is not physical: {rule}")]
+    InvalidParameter {
+        model: String,
+        name: String,
+        value: f64,
+        rule: &'static str,
+    },
     #[error("model {0} has no parallel spring to subtract")]
     NoSpring(String),
     #[error("need at least 2 frequencies, got {0}")]
@@ -118,7 +132,13 @@ mod tests {
             loss: omega.iter().map(|w| w / (1.0 + w * w)).collect(),
             omega,
         };
-        for spec in ["sls", "auto", "maxwell:auto"] {
+        for spec in [
+            "sls",
+            "jeffreys",
+            "burgers-jeffreys",
+            "auto",
+            "maxwell:auto",
+        ] {
             let e = fit(&data, spec.parse().unwrap()).unwrap_err();
             assert_eq!(
                 e,
@@ -128,5 +148,25 @@ mod tests {
                 "{spec}"
             );
         }
+    }
+
+    #[test]
+    fn a_jeffreys_model_needs_more_residuals_than_parameters() {
+        // two frequencies: four residuals for the five constants
+        let data = ModuliData {
+            omega: vec![0.1, 1.0],
+            storage: vec![0.2, 0.5],
+            loss: vec![0.1, 0.3],
+        };
+        let e = fit_model(&data, Model::BurgersJeffreys).unwrap_err();
+        assert_eq!(
+            e,
+            FitError::TooFewPoints {
+                model: "burgers-jeffreys".into(),
+                rows: 2,
+                residuals: 4,
+                params: 5,
+            }
+        );
     }
 }
