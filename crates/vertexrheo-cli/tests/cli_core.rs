@@ -86,7 +86,7 @@ fn hex_line_tension_is_stored_and_negative_values_parse() {
     ]);
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&t).unwrap()).unwrap();
-    assert_eq!(v["version"], 2);
+    assert_eq!(v["version"], 3);
     assert_eq!(v["parameters"]["uniform"]["line_tension"], -0.25);
     let (code, out, err) = run(&["measure", t.to_str().unwrap()]);
     assert_eq!(code, 0, "{err}");

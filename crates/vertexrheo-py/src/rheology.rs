@@ -473,10 +473,37 @@ impl PySpectrum {
     fn affine_modulus(&self) -> f64 {
         self.spectrum.affine_modulus
     }
-    /// Zero-frequency modulus ``A - sum g_n`` (``K A0``).
+    /// Zero-frequency modulus ``G_eq`` (``K A0``).
     #[getter]
     fn equilibrium_modulus(&self) -> f64 {
         self.spectrum.equilibrium_modulus()
+    }
+
+    /// High-frequency viscosity ``eta_inf = lim G''/omega`` (``gamma0``; 0
+    /// with substrate friction alone or non-affine rates).
+    #[getter]
+    fn high_frequency_viscosity(&self) -> f64 {
+        self.spectrum.high_frequency_viscosity()
+    }
+
+    /// Each mode's element as an ``(n, 4)`` float64 array: ``tau`` (``gamma0/(K
+    /// A0)``), spring ``g`` (``K A0``), series dashpot ``g tau`` and
+    /// parallel dashpot (``gamma0``; the mode's correction to the affine
+    /// viscosity). ``G* = equilibrium_modulus + i omega
+    /// high_frequency_viscosity + sum g i omega tau/(1 + i omega tau)``.
+    #[getter]
+    fn elements<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray2<f64>> {
+        let rows: Vec<Vec<f64>> = self
+            .spectrum
+            .elements()
+            .iter()
+            .map(|e| e.to_vec())
+            .collect();
+        let n = rows.len();
+        let flat: Vec<f64> = rows.into_iter().flatten().collect();
+        numpy::PyArray1::from_vec(py, flat)
+            .reshape([n, 4])
+            .expect("n x 4 elements")
     }
     /// The complex modulus ``G*(omega)`` from the modes, complex128.
     fn modulus<'py>(&self, py: Python<'py>, omega: Vec<f64>) -> PyResult<Bound<'py, PyAny>> {

@@ -604,6 +604,50 @@ impl PyTissue {
         json(py, &history)
     }
 
+    /// The dissipation (``dict``): substrate ``friction`` gamma and the
+    /// internal ``junction_viscosity``, ``perimeter_viscosity``,
+    /// ``area_viscosity`` and ``cell_friction``, and ``rates``
+    /// (``"total"`` or ``"nonaffine"``). Units: ``gamma0`` (the friction
+    /// unit; time in ``gamma0/(K A0)``), the area viscosity in
+    /// ``gamma0/A0``. Sweeps, spectra and saved files use it.
+    #[getter]
+    pub fn dissipation<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let v = serde_json::to_value(self.tissue.dissipation)
+            .map_err(|e| Error::Panic(e.to_string()))?;
+        json(py, &v)
+    }
+
+    /// Set the dissipation, in place: each given keyword replaces the
+    /// tissue's value (see ``dissipation``); ``friction`` must be > 0, the
+    /// viscosities >= 0. Raises ``ValueError`` on a value out of range.
+    #[pyo3(signature = (*, friction = None, junction_viscosity = None, perimeter_viscosity = None, area_viscosity = None, cell_friction = None, rates = None))]
+    pub fn set_dissipation(
+        &mut self,
+        friction: Option<f64>,
+        junction_viscosity: Option<f64>,
+        perimeter_viscosity: Option<f64>,
+        area_viscosity: Option<f64>,
+        cell_friction: Option<f64>,
+        rates: Option<&str>,
+    ) -> PyResult<()> {
+        let rates = rates
+            .map(vertexrheo::model::RateReading::parse)
+            .transpose()
+            .map_err(Error::Value)?;
+        let d = vertexrheo::model::DissipationOverrides {
+            friction,
+            junction_viscosity,
+            perimeter_viscosity,
+            area_viscosity,
+            cell_friction,
+            rates,
+        }
+        .apply(self.tissue.dissipation);
+        d.validate().map_err(|e| Error::Value(e.to_string()))?;
+        self.tissue.dissipation = d;
+        Ok(())
+    }
+
     /// Deform box and vertices together, in place.
     ///
     /// ``kind``: ``"shear"`` (``F = [[1, amount], [0, 1]]``), ``"bulk"``

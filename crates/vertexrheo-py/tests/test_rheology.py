@@ -203,3 +203,45 @@ def test_sizes_above_the_memory_budget_are_refused_before_allocating():
     finally:
         vr.set_memory_limit(None)
     assert vr.memory_limit() == limit
+
+
+def test_internal_dissipation_equals_the_clis(cli, tmp_path, hex4):
+    t = hex4.copy()
+    t.set_dissipation(junction_viscosity=0.5, cell_friction=0.2, friction=0.8)
+    assert t.dissipation["junction_viscosity"] == 0.5 and t.dissipation["rates"] == "total"
+    p = tmp_path / "t.json"
+    hex4.save(p)
+    flags = ("--junction-viscosity", 0.5, "--cell-friction", 0.2, "--friction", 0.8)
+    grid = ("--omega-min", 1e-2, "--omega-max", 1e3, "--points", 8)
+    csv = read_csv(cli.run("sweep", p, *grid, *flags))
+    r = vr.sweep(t, omega_min=1e-2, omega_max=1e3, points=8)
+    np.testing.assert_allclose(r.loss, floats(csv["loss"]), rtol=1e-12, atol=0)
+    # the Jeffreys response: G'' grows with omega at high frequency
+    assert r.loss[-1] / r.loss[-2] > 0.9 * r.omega[-1] / r.omega[-2]
+    # the dissipation travels in the tissue file
+    q = tmp_path / "d.json"
+    t.save(q)
+    assert vr.Tissue.load(q).dissipation == t.dissipation
+    csv2 = read_csv(cli.run("sweep", q, *grid))
+    np.testing.assert_allclose(floats(csv2["loss"]), floats(csv["loss"]), rtol=1e-12, atol=0)
+    with pytest.raises(ValueError, match="friction 0"):
+        t.set_dissipation(friction=0.0)
+    with pytest.raises(ValueError, match="rates"):
+        t.set_dissipation(rates="sideways")
+
+
+def test_spectrum_elements_rebuild_the_modulus(hex4):
+    t = hex4.copy()
+    t.set_dissipation(junction_viscosity=1.0)
+    s = vr.spectrum(t, mode="bulk")
+    # closed form of the honeycomb: eta_inf = gJ/sqrt(3) in bulk
+    assert abs(s.high_frequency_viscosity - 1 / np.sqrt(3)) < 1e-10
+    e = vr.spectrum(t, mode="shear")
+    tau, g = e.elements[:, 0], e.elements[:, 1]
+    w = np.array([1e-2, 1.0, 1e2])
+    rebuilt = (
+        e.equilibrium_modulus
+        + 1j * w * e.high_frequency_viscosity
+        + (g * 1j * w[:, None] * tau / (1 + 1j * w[:, None] * tau)).sum(axis=1)
+    )
+    np.testing.assert_allclose(rebuilt, e.modulus(w), rtol=1e-9)

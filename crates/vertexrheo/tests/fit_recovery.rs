@@ -145,3 +145,32 @@ fn jeffreys_models_noisy_recovery_within_stderr_and_two_percent() {
         }
     }
 }
+
+/// Regression: on moduli whose loss dominates the storage by orders of
+/// magnitude (a large parallel dashpot, as internal dissipation gives), the
+/// two-element starts clamped a spring to `[floor, G'(inf)]` with the floor
+/// above `G'(inf)` and panicked. Every model now fits without a panic, and
+/// the Jeffreys model recovers the constants.
+#[test]
+fn starts_do_not_panic_when_the_loss_dominates() {
+    // E1, E2, eta1, eta_inf: G'(inf) = 0.08, G''(1e3) ~ 1e3
+    let p = [0.03, 0.05, 0.09, 1.0];
+    let d = synthetic(Model::Jeffreys, &p);
+    for name in [
+        "sls",
+        "burgers",
+        "jeffreys",
+        "burgers-jeffreys",
+        "maxwell:2",
+        "auto",
+    ] {
+        // a fit may fail with an error (a plain model cannot follow the
+        // data), never with a panic
+        let _ = fit(&d, name.parse::<ModelSpec>().unwrap());
+    }
+    let r = fit(&d, "jeffreys".parse::<ModelSpec>().unwrap()).unwrap();
+    for (k, want) in ["E1", "E2", "eta1", "eta_inf"].iter().zip(p) {
+        let got = r.parameters.get(k).unwrap();
+        assert!((got - want).abs() < 1e-6 * want, "{k}: {got} vs {want}");
+    }
+}

@@ -35,7 +35,7 @@ fn bad_tissue_files_name_the_problem() {
     let good = tissue_to_json(&hex(3, 3.6, 0.0, 0), &Provenance::default());
     let cases = [
         (
-            good.replace("\"version\": 2", "\"version\": 7"),
+            good.replace("\"version\": 3", "\"version\": 7"),
             "unsupported version 7",
         ),
         (
@@ -230,7 +230,7 @@ fn unknown_provenance_entries_round_trip() {
 }
 
 /// Version-1 files (before the line tension) are read with `Lambda = 0`,
-/// in both parameter forms, and written back as version 2.
+/// in both parameter forms, and written back as version 3.
 #[test]
 fn version_1_files_read_with_zero_line_tension() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/tissue_v1");
@@ -241,7 +241,7 @@ fn version_1_files_read_with_zero_line_tension() {
         assert_eq!(t.n_cells(), 12, "{name}");
         assert!(t.params.line_tension.iter().all(|&l| l == 0.0), "{name}");
         let out = tissue_to_json(&t, &prov);
-        assert!(out.contains("\"version\": 2") && out.contains("line_tension"));
+        assert!(out.contains("\"version\": 3") && out.contains("line_tension"));
         let (back, _) = tissue_from_json(&out, "memory").unwrap();
         assert_eq!(back, t, "{name}");
     }
@@ -264,7 +264,7 @@ fn line_tension_needs_version_2_and_round_trips() {
     assert!(text.contains("\"line_tension\": -0.25"));
     let (back, _) = tissue_from_json(&text, "memory").unwrap();
     assert_eq!(back, t);
-    let v1 = text.replace("\"version\": 2", "\"version\": 1");
+    let v1 = text.replace("\"version\": 3", "\"version\": 1");
     let err = tissue_from_json(&v1, "case.json").unwrap_err().to_string();
     assert!(
         err.contains("line_tension is not part of version 1"),
@@ -284,4 +284,62 @@ fn line_tension_needs_version_2_and_round_trips() {
         err.contains("Lambda = 1e300 (cell 5) is not physical"),
         "{err}"
     );
+}
+
+/// Version 3 stores the dissipation (only when it is not substrate friction
+/// 1 alone); versions 1 and 2 cannot carry it; a bad value is refused with
+/// its reason.
+#[test]
+fn dissipation_needs_version_3_and_round_trips() {
+    use vertexrheo::model::{Dissipation, RateReading};
+    let t = hex(3, 3.6, 1e-3, 3);
+    let plain = tissue_to_json(&t, &Provenance::default());
+    assert!(plain.contains("\"version\": 3") && !plain.contains("dissipation"));
+    let d = Dissipation {
+        friction: 0.5,
+        junction_viscosity: 0.25,
+        cell_friction: 1.5,
+        rates: RateReading::Nonaffine,
+        ..Dissipation::default()
+    };
+    let t = t.with_dissipation(d).unwrap();
+    let text = tissue_to_json(&t, &Provenance::default());
+    assert!(text.contains("\"junction_viscosity\": 0.25") && text.contains("\"nonaffine\""));
+    let (back, _) = tissue_from_json(&text, "memory").unwrap();
+    assert_eq!(back, t);
+    assert_eq!(tissue_to_json(&back, &Provenance::default()), text);
+    for v in [1, 2] {
+        let old = text.replace("\"version\": 3", &format!("\"version\": {v}"));
+        let old = if v == 1 {
+            // a version-1 file has no line tension either
+            old.replace(",\n      \"line_tension\": 0.0", "")
+        } else {
+            old
+        };
+        let err = tissue_from_json(&old, "case.json").unwrap_err().to_string();
+        assert!(err.contains("dissipation is not part of version"), "{err}");
+    }
+    for (from, to, expected) in [
+        (
+            "\"friction\": 0.5",
+            "\"friction\": 0.0",
+            "friction 0 is not supported",
+        ),
+        (
+            "\"junction_viscosity\": 0.25",
+            "\"junction_viscosity\": -1.0",
+            "junction viscosity -1",
+        ),
+        (
+            "\"nonaffine\"",
+            "\"sideways\"",
+            "unknown variant `sideways`",
+        ),
+    ] {
+        let err = tissue_from_json(&text.replace(from, to), "case.json")
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains(expected), "{err}");
+        assert!(!err.contains('\n'), "{err}");
+    }
 }

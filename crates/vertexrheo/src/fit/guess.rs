@@ -280,7 +280,7 @@ pub(crate) fn initial_guesses(model: &Model, data: &ModuliData) -> Vec<Vec<f64>>
                 .copied()
                 .find(|&g| g > 0.0)
                 .unwrap_or(f.floor);
-            let e1 = (eta * eta * w0 * w0 / gp0).clamp(f.floor, f.gp_hi);
+            let e1 = within(eta * eta * w0 * w0 / gp0, f.floor, f.gp_hi);
             let e2 = (f.gp_hi - e1).max(f.floor);
             let tau2 = f.peaks.iter().copied().fold(f.w_min, f64::max).recip();
             let tau1 = (eta / e1).max(tau2);
@@ -288,7 +288,7 @@ pub(crate) fn initial_guesses(model: &Model, data: &ModuliData) -> Vec<Vec<f64>>
             // the fast element carries the loss peak, the slow one the
             // rest of G'(inf) and of the viscosity
             if let (Some(h), Some(&wp)) = (f.peak_height, f.peaks.first()) {
-                let e2 = (2.0 * h).clamp(f.floor, 0.9 * f.gp_hi);
+                let e2 = within(2.0 * h, f.floor, 0.9 * f.gp_hi);
                 let e1 = (f.gp_hi - e2).max(f.floor);
                 let tau2 = 1.0 / wp;
                 let tau1 = ((eta - e2 * tau2) / e1).max(10.0 * tau2);
@@ -297,4 +297,11 @@ pub(crate) fn initial_guesses(model: &Model, data: &ModuliData) -> Vec<Vec<f64>>
         }
     }
     out
+}
+
+/// `v` limited to `[lo, hi]`, `lo` winning when `hi < lo` (the floor of
+/// the springs, `1e-4 max |G*|`, exceeds `G'(inf)` when the loss dominates,
+/// as with a large parallel dashpot; `f64::clamp` would panic).
+fn within(v: f64, lo: f64, hi: f64) -> f64 {
+    v.min(hi).max(lo)
 }

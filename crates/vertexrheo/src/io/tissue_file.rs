@@ -106,10 +106,12 @@ pub enum TissueFileError {
     #[error("unsupported version {0} (this build reads versions 1 to {VERSION})")]
     Version(u32),
     /// A field the file's version does not have.
-    #[error("{field} is not part of version {version} files (it needs version {VERSION})")]
+    #[error("{field} is not part of version {version} files (it needs version {needs} or later)")]
     NotInVersion {
         /// The field.
         field: &'static str,
+        /// The first version that has it.
+        needs: u32,
         /// The file's version.
         version: u32,
     },
@@ -223,12 +225,14 @@ impl TissueFile {
             return Err(TissueFileError::NotInVersion {
                 field: "line_tension",
                 version: 1,
+                needs: 2,
             });
         }
         if self.version < 3 && self.dissipation.is_some() {
             return Err(TissueFileError::NotInVersion {
                 field: "dissipation",
                 version: self.version,
+                needs: 3,
             });
         }
         let params = match &self.parameters {
