@@ -428,7 +428,9 @@ fn time_domain_matches_the_exact_response_on_the_hexagonal_solid() {
 #[test]
 fn time_domain_matches_the_exact_response_on_a_disordered_tiling() {
     let base = small_disordered();
-    check_time(&with(&base, cases()[4].1), "all", &[0.5]);
+    for (name, d) in cases() {
+        check_time(&with(&base, d), name, &[0.5]);
+    }
     let nonaffine = Dissipation {
         rates: RateReading::Nonaffine,
         ..cases()[4].1

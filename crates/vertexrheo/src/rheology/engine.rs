@@ -29,7 +29,7 @@
 //!
 //! With internal dissipation ([`crate::model::dissipation`]) the Euler
 //! step solves `D(r) V = F - beta de/dt` for the velocity `V` relative to
-//! the affine flow ([`super::viscous`]), with the strain rate of the step
+//! the affine flow (`rheology/viscous.rs`), with the strain rate of the step
 //! `de/dt = (e_{n+1} - e_n)/dt` and `D`, `beta` at the state the forces are
 //! evaluated in, and updates `w <- w + dt F^{-1} V`. The measured stress
 //! adds the dissipative stress of that step's velocity to the elastic one,

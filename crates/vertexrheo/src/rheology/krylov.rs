@@ -4,7 +4,7 @@
 //! # Method
 //!
 //! The response is `G = A + p dsigma/dr . (H + z I)^{-1} Xi` with
-//! `z = gamma zeta` and `p` of a [`super::linear::Shift`] (`z = i omega
+//! `z = gamma zeta` and `p` of a [`super::shift::Shift`] (`z = i omega
 //! gamma`, `p = 1` in continuous time). The path needs substrate friction
 //! alone (`D = gamma I`, so that every shifted system has the same Krylov
 //! space); with internal dissipation it is refused and
@@ -58,7 +58,7 @@
 //! Lucky breakdown (`beta_k` at round-off level, an invariant subspace)
 //! makes every estimate exact and ends the recurrence.
 
-use super::linear::Shift;
+use super::shift::Shift;
 use super::{remove_translations, RheologyError, C64};
 use crate::model::{Hessian, SecondDerivatives};
 use rayon::prelude::*;

@@ -38,97 +38,17 @@
 //! (Xi - s beta)` ([`Shift::discrete`]); `D = gamma I`, `beta = d = 0`
 //! gives the formulas above with `z = gamma zeta`.
 
-use super::krylov::{KrylovOptions, KrylovResponse};
-use super::sparse::SparseResponse;
+use super::backend::{backend, ResponseBackend};
+pub use super::backend::{resolve, LinearMethod, Stop, DENSE_MAX_DOFS};
+use super::krylov::KrylovOptions;
+pub use super::shift::{SampleOrder, Shift};
 use super::spectrum::{Phase, Spectrum, SpectrumOptions};
 use super::stability::{require_stable, StabilityOptions};
-use super::time_domain::SampleOrder;
-use super::{RheologyError, C64};
+use super::RheologyError;
 use crate::geometry::StrainMode;
 use crate::model::second_derivatives;
 use crate::tissue::Tissue;
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
-
-/// Largest number of degrees of freedom (`2 Nv`) for which
-/// [`LinearMethod::Auto`] uses the dense modal path (measured crossover of
-/// a 60-point sweep on 2 cores: 1848 dofs, dense 3.3 s, sparse 5.0 s).
-pub const DENSE_MAX_DOFS: usize = 2500;
-
-/// The factors of one frequency in the response of every back end,
-/// `G = A + eta_a s + (p dsigma/dr + zeta d)^T (H + zeta D)^{-1} (Xi - s beta)`
-/// (module docs, "Dissipation"): `zeta` multiplies the dissipation matrix,
-/// `s` the strain-rate couplings, `p` the elastic stress of the non-affine
-/// displacement. Continuous time: `zeta = s = i omega`, `p = 1`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Shift {
-    /// Factor of `D` (`K A0 / gamma0`).
-    pub zeta: C64,
-    /// Factor of the strain rate (`K A0 / gamma0`).
-    pub rate: C64,
-    /// Prefactor of the elastic non-affine stress.
-    pub prefactor: C64,
-}
-
-impl Shift {
-    /// Continuous time at frequency `omega`.
-    pub fn continuous(omega: f64) -> Self {
-        let iw = C64::new(0.0, omega);
-        Shift {
-            zeta: iw,
-            rate: iw,
-            prefactor: C64::new(1.0, 0.0),
-        }
-    }
-
-    /// The discrete Euler protocol with step `dt` and sampling order
-    /// `order`: `zeta = (e^{i omega dt} - 1)/dt`, `s = (1 - e^{-i omega
-    /// dt})/dt` (the strain rate of a step is its strain increment over
-    /// `dt`), `p = e^{i omega dt}` (`after`) or 1 (`before`).
-    pub fn discrete(omega: f64, dt: f64, order: SampleOrder) -> Self {
-        let (sn, c) = (omega * dt).sin_cos();
-        // e^{i x} - 1 = (cos x - 1) + i sin x, with cos x - 1 = -2 sin^2(x/2)
-        let h = (0.5 * omega * dt).sin();
-        let zeta = C64::new(-2.0 * h * h, sn) / dt;
-        let z = C64::new(c, sn);
-        Shift {
-            zeta,
-            rate: zeta / z,
-            prefactor: match order {
-                SampleOrder::After => z,
-                SampleOrder::Before => C64::new(1.0, 0.0),
-            },
-        }
-    }
-
-    /// The shift of frequency `omega`: discrete with `dt` when given.
-    pub fn of(omega: f64, dt: Option<f64>, order: SampleOrder) -> Self {
-        match dt {
-            Some(dt) => Shift::discrete(omega, dt, order),
-            None => Shift::continuous(omega),
-        }
-    }
-}
-
-/// How to evaluate the linear response.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum LinearMethod {
-    /// Dense up to [`DENSE_MAX_DOFS`] degrees of freedom, Krylov above
-    /// (measured 60-point sweeps, `1e-5..1e3`, release, 2 cores: Nx = 51,
-    /// 10608 dofs, Krylov 0.06-0.08 s vs sparse 26-31 s at a relative
-    /// difference <= 4e-11). Should the Krylov recurrence not converge
-    /// within its iteration limit (e.g. an unstable state with eigenvalues
-    /// `< 0` at low frequency), `Auto` falls back to the sparse path and
-    /// reports [`LinearMethod::Sparse`] in [`LinearSweep::method`].
-    Auto,
-    /// Eigendecomposition once, modal sum per frequency.
-    Dense,
-    /// Sparse complex LU per frequency (symbolic factorisation once).
-    Sparse,
-    /// One Lanczos recurrence for all frequencies ([`super::krylov`]).
-    Krylov,
-}
 
 /// Options of a linear sweep.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -186,19 +106,6 @@ pub struct LinearSweep {
     pub points: Vec<LinearPoint>,
 }
 
-/// The path [`LinearMethod::Auto`] picks for `dofs` degrees of freedom,
-/// with `internal` dissipation or substrate friction alone (the Krylov
-/// path needs `D = gamma I`; with internal dissipation large systems take
-/// the sparse path).
-pub fn resolve(method: LinearMethod, dofs: usize, internal: bool) -> LinearMethod {
-    match method {
-        LinearMethod::Auto if dofs <= DENSE_MAX_DOFS => LinearMethod::Dense,
-        LinearMethod::Auto if internal => LinearMethod::Sparse,
-        LinearMethod::Auto => LinearMethod::Krylov,
-        m => m,
-    }
-}
-
 /// `G*(omega)` (or `G*_dt`) of `t` at every frequency. The tissue should be
 /// force-free (see [`super::require_force_free`]).
 pub fn sweep_linear(
@@ -209,11 +116,6 @@ pub fn sweep_linear(
 ) -> Result<LinearSweep, RheologyError> {
     sweep_linear_stoppable(t, mode, omegas, opts, &|| false)
 }
-
-/// A request to stop a long computation, polled between its stages and
-/// frequencies (e.g. set from a Ctrl-C handler); `true` stops it with
-/// [`RheologyError::Interrupted`].
-pub type Stop<'a> = dyn Fn() -> bool + Sync + 'a;
 
 /// [`sweep_linear`], polling `stop` before each stage (second derivatives,
 /// stability check, factorisation or eigendecomposition) and frequency.
@@ -298,34 +200,12 @@ fn sweep_impl(
         require_stable(&sd, method, &so)?;
         check()?;
     }
-    let point = |omega: f64, g: C64| LinearPoint {
-        omega,
-        storage: g.re,
-        loss: g.im,
-    };
-    if method == LinearMethod::Krylov {
-        match krylov_points(&sd, omegas, dt_of, opts) {
-            Ok(points) => return Ok(LinearSweep { method, points }),
-            Err(RheologyError::NotConverged { .. }) if opts.method == LinearMethod::Auto => {
-                method = LinearMethod::Sparse;
-            }
-            Err(e) => return Err(e),
-        }
-    }
-    let points = match method {
-        LinearMethod::Krylov => unreachable!("handled above"),
-        LinearMethod::Sparse => {
-            let solver = SparseResponse::new(&sd)?;
-            omegas
-                .par_iter()
-                .map(|&w| {
-                    check()?;
-                    let g = solver.response(&Shift::of(w, dt_of(w), opts.sample))?;
-                    Ok(point(w, g))
-                })
-                .collect::<Result<Vec<_>, RheologyError>>()?
-        }
-        _ => {
+    let shifts: Vec<Shift> = omegas
+        .iter()
+        .map(|&w| Shift::of(w, dt_of(w), opts.sample))
+        .collect();
+    let values = match method {
+        LinearMethod::Dense | LinearMethod::Auto => {
             let spec = Spectrum::from_second_derivatives(&sd, &opts.spectrum)?;
             check()?;
             if opts.require_stable && spec.phase == Phase::Unstable {
@@ -334,34 +214,31 @@ fn sweep_impl(
                     tolerance: spec.zero_mode_tolerance,
                 });
             }
-            omegas
-                .iter()
-                .map(|&w| point(w, spec.response(&Shift::of(w, dt_of(w), opts.sample))))
-                .collect()
+            spec.responses(&shifts, stop)?
+        }
+        _ => {
+            let run = |m| backend(&sd, m, &opts.spectrum, &opts.krylov)?.responses(&shifts, stop);
+            match run(method) {
+                // the Krylov recurrence may not converge (e.g. an unstable
+                // state at low frequency): auto falls back to the sparse path
+                Err(RheologyError::NotConverged { .. })
+                    if method == LinearMethod::Krylov && opts.method == LinearMethod::Auto =>
+                {
+                    method = LinearMethod::Sparse;
+                    run(method)?
+                }
+                r => r?,
+            }
         }
     };
-    Ok(LinearSweep { method, points })
-}
-
-fn krylov_points(
-    sd: &crate::model::SecondDerivatives,
-    omegas: &[f64],
-    dt_of: &(dyn Fn(f64) -> Option<f64> + Sync),
-    opts: &LinearOptions,
-) -> Result<Vec<LinearPoint>, RheologyError> {
-    let solver = KrylovResponse::new(sd, &opts.krylov)?;
-    let shifts: Vec<Shift> = omegas
+    let points = omegas
         .iter()
-        .map(|&w| Shift::of(w, dt_of(w), opts.sample))
-        .collect();
-    let sol = solver.responses(&shifts)?;
-    Ok(omegas
-        .iter()
-        .zip(sol.values)
+        .zip(values)
         .map(|(&omega, g)| LinearPoint {
             omega,
             storage: g.re,
             loss: g.im,
         })
-        .collect())
+        .collect();
+    Ok(LinearSweep { method, points })
 }

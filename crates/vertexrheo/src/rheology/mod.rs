@@ -27,6 +27,16 @@
 //! balance (`dsigma/dr = -Xi/(c V)`) is
 //! `A - (1/(c V)) sum_n (Xi . v_n)^2 / (lambda_n + i omega gamma)`.
 //!
+//! # Structure
+//!
+//! [`shift`] holds the factors of one frequency ([`Shift`]) that every back
+//! end evaluates; [`mod@backend`] puts the three back ends (dense modes in
+//! [`spectrum`], sparse LU in [`sparse`], Krylov in [`krylov`]) behind
+//! [`ResponseBackend`] and picks one by size ([`resolve`]); [`linear`]
+//! runs a sweep on top of them, [`mod@stability`] checks a state with the same
+//! rule. The back ends import only [`shift`], so adding one touches
+//! [`mod@backend`] and nothing else.
+//!
 //! # Dissipation
 //!
 //! With internal dissipation ([`crate::model::dissipation`]) the friction
@@ -41,16 +51,19 @@
 //! spring and dashpot in series, and a dashpot `eta_inf` in parallel
 //! carries the high-frequency viscosity ([`Spectrum::elements`]).
 
+pub mod backend;
 pub mod blocks;
 pub mod engine;
 pub mod krylov;
 pub mod linear;
+pub mod shift;
 pub mod sparse;
 pub mod spectrum;
 pub mod stability;
 pub mod time_domain;
 pub(crate) mod viscous;
 
+pub use backend::{backend, ResponseBackend};
 pub use blocks::{BlockEstimate, BlockFourier};
 pub use engine::OscillatoryEngine;
 pub use krylov::{KrylovOptions, KrylovResponse, KrylovSolution};
@@ -120,7 +133,7 @@ pub enum RheologyError {
     /// The caller asked to stop ([`linear::Stop`]).
     #[error("interrupted")]
     Interrupted,
-    /// The state is a saddle point ([`stability`]).
+    /// The state is a saddle point ([`mod@stability`]).
     #[error("the state is unstable: the Hessian has a negative eigenvalue {lambda_min:.6e} K A0 (below -{tolerance:.1e}), a saddle point, not a minimum")]
     Unstable {
         /// The most negative eigenvalue (estimate on the sparse path).

@@ -14,7 +14,7 @@
 //! way (the right-hand side has no component along them); the sparse path
 //! does not identify them, use [`super::Spectrum`] to check their coupling.
 
-use super::linear::Shift;
+use super::shift::Shift;
 use super::{remove_translations, RheologyError, C64};
 use crate::model::{Hessian, SecondDerivatives};
 use faer::dyn_stack::{MemBuffer, MemStack};

@@ -41,7 +41,7 @@
 //! balance is `(Xi . v_n)^2 / (c V lambda_n) >= 0`. The equilibrium
 //! modulus is `G(0) = A - sum_n g_n`.
 
-use super::linear::Shift;
+use super::shift::Shift;
 use super::{RheologyError, C64};
 use crate::geometry::StrainMode;
 use crate::model::{second_derivatives, Hessian, SecondDerivatives};
@@ -347,7 +347,7 @@ impl Spectrum {
     }
 
     /// `A + eta_a s + sum_n (p dsigma_n + zeta d_n)(Xi_n - s beta_n) /
-    /// (lambda_n + gamma zeta)` (see [`super::linear::Shift`]).
+    /// (lambda_n + gamma zeta)` (see [`super::shift::Shift`]).
     pub fn response(&self, shift: &Shift) -> C64 {
         let Shift {
             zeta,

@@ -21,7 +21,7 @@
 //!
 //! Default relative tolerance `1e-8`, as [`SpectrumOptions`].
 
-use super::linear::{resolve, LinearMethod};
+use super::backend::{resolve, LinearMethod};
 use super::spectrum::{Phase, Spectrum, SpectrumOptions};
 use super::{remove_translations, RheologyError};
 use crate::model::{Hessian, SecondDerivatives};

@@ -75,26 +75,7 @@ use serde::{Deserialize, Serialize};
 /// Frequency above which the paper uses the smaller time step.
 pub const OMEGA_SMALL_STEP: f64 = 29.02;
 
-/// When the stress is sampled within a time step (module docs).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum SampleOrder {
-    /// The strained state before the Euler update (the paper's code).
-    Before,
-    /// The state after the Euler update (default).
-    #[default]
-    After,
-}
-
-impl SampleOrder {
-    /// `before` or `after`.
-    pub fn name(self) -> &'static str {
-        match self {
-            SampleOrder::Before => "before",
-            SampleOrder::After => "after",
-        }
-    }
-}
+pub use super::shift::SampleOrder;
 
 /// Parameters of the time-domain protocol (also the TOML schema; every
 /// field has a default).
