@@ -73,3 +73,24 @@ fn time_domain_step(bencher: divan::Bencher, nx: usize) {
             eng.step(1e-7 * (0.01 * k as f64).sin(), 0.00866);
         });
 }
+
+/// The time-domain step with internal dissipation (junction viscosity 1
+/// and cell friction 1): the velocity solve `D(r) V = F - beta de/dt` by
+/// CG preconditioned with the reference factor of `D`.
+#[divan::bench(args = [15, 51])]
+fn time_domain_step_internal_dissipation(bencher: divan::Bencher, nx: usize) {
+    let d = vertexrheo::model::Dissipation {
+        junction_viscosity: 1.0,
+        cell_friction: 1.0,
+        ..vertexrheo::model::Dissipation::default()
+    };
+    let t = tissue(nx).with_dissipation(d).expect("valid dissipation");
+    let mut eng = OscillatoryEngine::new(&t, StrainMode::Shear).expect("positive definite D");
+    let mut k = 0u64;
+    bencher
+        .counter(divan::counter::ItemsCount::new(t.n_vertices()))
+        .bench_local(|| {
+            k += 1;
+            eng.step(1e-7 * (0.01 * k as f64).sin(), 0.00866);
+        });
+}
