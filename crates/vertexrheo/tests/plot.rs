@@ -398,3 +398,98 @@ fn moduli_zero_to_round_off_are_not_drawn_on_log_axes() {
         .count();
     assert_eq!(n, 18);
 }
+
+/// Insets (a zoom of the same data and a spring–dashpot schematic) and a
+/// legend pushed out of a frame full of data render to SVG and PNG; the
+/// schematic's labels are there with their subscripts.
+#[test]
+fn insets_schematics_and_outside_legends_render() {
+    use vertexrheo::plot::{schematic_panel, Element, Inset};
+    let dir = scratch("insets");
+    let p0: Vec<f64> = (0..40).map(|i| 3.4 + 0.015 * i as f64).collect();
+    let e: Vec<f64> = p0.iter().map(|p| (3.72 - p).abs()).collect();
+    let main = xy_panel(
+        "constants",
+        "p0",
+        "E [K A0]",
+        Scale::Linear,
+        Scale::Linear,
+        vec![
+            Series::new(
+                "E1",
+                p0.clone(),
+                e.clone(),
+                SeriesStyle::line_markers(0, Marker::Square),
+            ),
+            Series::new("reference", p0, e, SeriesStyle::reference(0)),
+        ],
+    );
+    let zoom = main.zoomed((3.65, 3.8));
+    assert_eq!(zoom.x_range, Some((3.65, 3.8)));
+    let (lo, hi) = zoom.y_range.unwrap();
+    // drawn inside the window: 0.005 (p0 = 3.715) to 0.07 (p0 = 3.79), 5% margins
+    assert!(
+        lo < 0.005 && lo > 0.0 && hi > 0.07 && hi < 0.08,
+        "{lo} {hi}"
+    );
+    let sls = Element::Parallel(vec![
+        Element::Spring("E_2".into()),
+        Element::Series(vec![
+            Element::Spring("E_1".into()),
+            Element::Dashpot("η_1".into()),
+        ]),
+    ]);
+    let with_insets = main
+        .clone()
+        .with_inset(Inset::new(zoom, (0.4, 0.4)))
+        .with_inset(Inset::new(schematic_panel(&sls), (0.35, 0.3)));
+    // a grid of lines through every candidate place: the legend goes out
+    let mut crowded = Panel::new("crowded", "x", "y");
+    for i in 0..=10 {
+        let v = i as f64 / 10.0;
+        crowded = crowded
+            .with_series(Series::new(
+                "",
+                vec![0.0, 1.0],
+                vec![v, v],
+                SeriesStyle::line(1),
+            ))
+            .with_series(Series::new(
+                "",
+                vec![v, v],
+                vec![0.0, 1.0],
+                SeriesStyle::line(2),
+            ));
+    }
+    crowded = crowded.with_series(Series::new(
+        "a legend entry",
+        vec![0.5],
+        vec![0.5],
+        SeriesStyle::markers(0, Marker::Circle),
+    ));
+    let fig = Figure {
+        title: String::new(),
+        panels: vec![with_insets, crowded],
+        columns: 2,
+    };
+    let paths = write_figure(&fig, &dir.join("insets")).unwrap();
+    let texts = svg_texts(&paths[0]);
+    for expected in [
+        "E",
+        "1",
+        "2",
+        "η",
+        "E1",
+        "reference",
+        "a legend entry",
+        "3.70",
+    ] {
+        assert!(
+            texts.iter().any(|t| t == expected),
+            "{expected:?} not among SVG texts {texts:?}"
+        );
+    }
+    let (w, h, _) = decode_png(&paths[1]);
+    assert_eq!((w, h), (2 * PANEL_SIZE.0, PANEL_SIZE.1));
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -109,3 +109,24 @@ fn time_method_sampling_order_is_a_study_option() {
     assert_eq!(s.analysis.sample, SampleOrder::After);
     assert!(Study::from_toml(&text("sample = \"during\""), "s.toml").is_err());
 }
+
+/// A constants figure's zoomed inset (`inset = [from, to]`, paper Fig. 3a)
+/// parses; an empty or reversed interval is refused with the key named.
+#[test]
+fn constants_figure_inset_is_an_interval() {
+    let text = |inset: &str| {
+        format!("name = \"s\"\n[[tissues]]\nname = \"f\"\nkind = \"hex\"\np0 = [3.6]\n[[plots]]\nkind = \"springs\"\n{inset}\n")
+    };
+    let s = Study::from_toml(&text("inset = [3.66, 3.82]"), "s.toml").unwrap();
+    assert_eq!(s.plots[0].inset, Some([3.66, 3.82]));
+    assert_eq!(
+        Study::from_toml(&text(""), "s.toml").unwrap().plots[0].inset,
+        None
+    );
+    for bad in ["inset = [3.8, 3.7]", "inset = [3.7, 3.7]", "inset = [3.7]"] {
+        let e = Study::from_toml(&text(bad), "s.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("inset"), "{bad}: {e}");
+    }
+}

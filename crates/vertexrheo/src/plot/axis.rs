@@ -72,6 +72,11 @@ impl Axis {
                 }
             }
         };
+        Self::with_range(scale, lo, hi)
+    }
+
+    /// Lay out an axis from `lo` to `hi` exactly (plot space, `lo < hi`).
+    pub fn with_range(scale: Scale, lo: f64, hi: f64) -> Self {
         let (major, minor, linear_step) = match scale {
             Scale::Linear => {
                 let (major, minor) = linear_ticks(lo, hi);

@@ -28,6 +28,16 @@ pub struct ModuliCurve {
 /// round-off and not drawn on its log axes ([`moduli_panel`]).
 pub const ROUND_OFF: f64 = 1e-12;
 
+/// `v` with every value of magnitude at most [`ROUND_OFF`] times `largest`
+/// set to zero (which a log axis does not draw): moduli that are zero to
+/// round-off.
+pub fn round_off_to_zero(v: &[f64], largest: f64) -> Vec<f64> {
+    let floor = ROUND_OFF * largest.abs();
+    v.iter()
+        .map(|&x| if x.abs() <= floor { 0.0 } else { x })
+        .collect()
+}
+
 /// A log–log panel of storage and loss moduli against frequency.
 ///
 /// Curve `i` uses palette colour `i`: storage as filled circles, loss as
@@ -57,12 +67,7 @@ pub fn moduli_panel_for(title: &str, curves: &[ModuliCurve], symbol: &str) -> Pa
         .flat_map(|c| c.storage.iter().chain(&c.loss))
         .filter(|v| v.is_finite())
         .fold(0.0f64, |m, v| m.max(v.abs()));
-    let floor = ROUND_OFF * largest;
-    let drawn = |v: &[f64]| -> Vec<f64> {
-        v.iter()
-            .map(|&x| if x.abs() <= floor { 0.0 } else { x })
-            .collect()
-    };
+    let drawn = |v: &[f64]| round_off_to_zero(v, largest);
     let mut panel = Panel::new(
         title,
         "ω [K A0/γ]",
@@ -128,16 +133,8 @@ pub fn xy_panel(
     series: Vec<Series>,
 ) -> Panel {
     let legend = series.iter().any(|s| !s.label.is_empty());
-    Panel {
-        title: title.to_string(),
-        x_label: x_label.to_string(),
-        y_label: y_label.to_string(),
-        x_scale,
-        y_scale,
-        series,
-        shaded_x_ranges: Vec::new(),
-        polygons: Vec::new(),
-        equal_aspect: false,
-        legend,
-    }
+    let mut panel = Panel::new(title, x_label, y_label).with_scales(x_scale, y_scale);
+    panel.series = series;
+    panel.legend = legend;
+    panel
 }

@@ -30,20 +30,41 @@
 //!   needed); the PNG rasterises it, the SVG names the family `sans-serif`
 //!   and lays text out with the same metrics.
 //! * **Legends** list the series with a non-empty label, on a light
-//!   background, in the panel corner with the fewest data points.
+//!   background. They never cover data: of the four corners and four edge
+//!   midpoints of the frame, the first whose box holds no drawn point,
+//!   line, error bar, polygon, text or inset is taken; if every one does,
+//!   the legend goes outside the frame, to its right.
+//! * **Insets** ([`Inset`]) are small panels drawn inside a panel's frame,
+//!   in a given corner or, of the corners and edge midpoints, where their
+//!   box holds the fewest drawn points, on a white background; [`Panel::zoomed`] makes one of a panel
+//!   over a smaller abscissa range (e.g. the neighbourhood of `p_c`).
+//! * **Fixed ranges** (`x_range`, `y_range`) replace the data's range on
+//!   that axis; lines are clipped at the frame and points outside it are
+//!   not drawn.
+//! * **Diagrams**: a panel with `axes = false` draws no grid, ticks, labels
+//!   or frame; with [`TextLabel`]s and plain black lines it draws schematics
+//!   such as the spring–dashpot models of [`schematic_panel`].
+//! * **Colours** have one meaning each: data series take [`PALETTE`]
+//!   colours, reference lines (closed forms, theory)
+//!   [`SeriesStyle::reference`] styles (black or grey, dashed, dotted or
+//!   dash-dotted), which the palette does not contain.
 
 mod axis;
 mod builders;
 mod draw;
+mod placement;
 mod polygon;
+mod schematic;
 mod style;
 
 use std::path::{Path, PathBuf};
 
 pub use axis::Scale;
-pub use builders::{moduli_panel, moduli_panel_for, xy_panel, ModuliCurve};
+pub use builders::{moduli_panel, moduli_panel_for, round_off_to_zero, xy_panel, ModuliCurve};
+pub use placement::Corner;
 pub use polygon::Polygon;
-pub use style::{Colour, Line, Marker, SeriesStyle, PALETTE};
+pub use schematic::{schematic_panel, Element};
+pub use style::{Colour, Line, Marker, SeriesStyle, PALETTE, REFERENCE_COLOURS};
 
 /// Default size of one panel in pixels (width, height).
 pub const PANEL_SIZE: (u32, u32) = (900, 650);
@@ -109,6 +130,88 @@ pub struct Panel {
     pub equal_aspect: bool,
     /// Whether to draw a legend (series with non-empty labels only).
     pub legend: bool,
+    /// Fixed abscissa range in data coordinates (`None`: from the data).
+    pub x_range: Option<(f64, f64)>,
+    /// Fixed ordinate range in data coordinates (`None`: from the data).
+    pub y_range: Option<(f64, f64)>,
+    /// Text in data coordinates, drawn on top of the series.
+    pub texts: Vec<TextLabel>,
+    /// Small panels drawn inside this one's frame.
+    pub insets: Vec<Inset>,
+    /// Whether to draw grid, ticks, tick labels, axis labels and frame
+    /// (`false`: a diagram, see [`schematic_panel`]).
+    pub axes: bool,
+}
+
+/// Where a [`TextLabel`]'s anchor point is on its text.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Anchor {
+    /// Centre of the text.
+    Centre,
+    /// Middle of the text's lower edge (the text lies above the point).
+    Below,
+    /// Middle of the text's upper edge (the text lies below the point).
+    Above,
+    /// Middle of the text's left edge (the text lies right of the point).
+    Left,
+}
+
+/// A text in data coordinates. `_` starts a subscript that runs to the end
+/// (`"E_1"`, `"η_2"`, `"E_solid"`); the text is black.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TextLabel {
+    /// Anchor point, data coordinates.
+    pub at: (f64, f64),
+    /// The text, with an optional `_subscript`.
+    pub text: String,
+    /// Font size in pixels at the default panel size.
+    pub size: f64,
+    /// Which point of the text is at `at`.
+    pub anchor: Anchor,
+}
+
+impl TextLabel {
+    /// A text of the default size (18 px) centred on `at`.
+    pub fn new(at: (f64, f64), text: impl Into<String>) -> Self {
+        Self {
+            at,
+            text: text.into(),
+            size: 18.0,
+            anchor: Anchor::Centre,
+        }
+    }
+
+    /// The same text with another anchor.
+    pub fn anchored(mut self, anchor: Anchor) -> Self {
+        self.anchor = anchor;
+        self
+    }
+}
+
+/// A small panel inside another one's frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Inset {
+    /// The panel drawn (with its own axes, ranges and texts; its legend is
+    /// drawn like any panel's).
+    pub panel: Panel,
+    /// Width and height as fractions of the parent's plotting area, each in
+    /// `(0, 1]`.
+    pub size: (f64, f64),
+    /// The corner it goes in (`None`: of the corners and edge midpoints,
+    /// the place holding the fewest drawn points of the parent).
+    pub corner: Option<Corner>,
+}
+
+impl Inset {
+    /// An inset of `size` (fractions of the parent's plotting area) in the
+    /// emptiest place.
+    pub fn new(panel: Panel, size: (f64, f64)) -> Self {
+        Self {
+            panel,
+            size,
+            corner: None,
+        }
+    }
 }
 
 impl Panel {
@@ -129,6 +232,68 @@ impl Panel {
             polygons: Vec::new(),
             equal_aspect: false,
             legend: true,
+            x_range: None,
+            y_range: None,
+            texts: Vec::new(),
+            insets: Vec::new(),
+            axes: true,
+        }
+    }
+
+    /// The same panel with one more inset.
+    pub fn with_inset(mut self, inset: Inset) -> Self {
+        self.insets.push(inset);
+        self
+    }
+
+    /// A copy for an inset over the abscissa interval `x` (data
+    /// coordinates): the same series, polygons and scales, no title, legend,
+    /// shaded ranges or insets, the ordinate range fitted to what is drawn
+    /// inside `x` (with a 5% margin; the whole range if nothing is).
+    pub fn zoomed(&self, x: (f64, f64)) -> Panel {
+        let (lo, hi) = (x.0.min(x.1), x.0.max(x.1));
+        let inside = |v: f64| v >= lo && v <= hi;
+        let mut y_ext: Option<(f64, f64)> = None;
+        for s in &self.series {
+            for (i, (&xv, &yv)) in s.x.iter().zip(&s.y).enumerate() {
+                if !inside(xv) || self.y_scale.to_plot(yv).is_none() {
+                    continue;
+                }
+                // a NaN half-width draws no bar: 0 here
+                let e = s.y_err.as_ref().map_or(0.0, |e| e[i]).max(0.0);
+                for v in [yv - e, yv, yv + e] {
+                    if self.y_scale.to_plot(v).is_some() {
+                        axis::extend(&mut y_ext, v);
+                    }
+                }
+            }
+        }
+        let y_range = y_ext.map(|(a, b)| match self.y_scale {
+            Scale::Linear => {
+                let pad = 0.05 * (b - a);
+                (a - pad, b + pad)
+            }
+            Scale::Log => {
+                let f = (b / a).powf(0.05);
+                (a / f, b * f)
+            }
+        });
+        Panel {
+            title: String::new(),
+            x_label: String::new(),
+            y_label: String::new(),
+            x_scale: self.x_scale,
+            y_scale: self.y_scale,
+            series: self.series.clone(),
+            shaded_x_ranges: Vec::new(),
+            polygons: self.polygons.clone(),
+            equal_aspect: false,
+            legend: false,
+            x_range: Some((lo, hi)),
+            y_range,
+            texts: Vec::new(),
+            insets: Vec::new(),
+            axes: true,
         }
     }
 
@@ -269,29 +434,38 @@ fn validate(fig: &Figure) -> Result<(), PlotError> {
         return Err(PlotError::ZeroColumns);
     }
     for p in &fig.panels {
-        for s in &p.series {
-            let mismatch = |what: String| PlotError::LengthMismatch {
-                panel: p.title.clone(),
-                series: s.label.clone(),
-                what,
-            };
-            if s.x.len() != s.y.len() {
+        validate_panel(p)?;
+    }
+    Ok(())
+}
+
+/// Check every series' lengths of a panel and of its insets.
+fn validate_panel(p: &Panel) -> Result<(), PlotError> {
+    for s in &p.series {
+        let mismatch = |what: String| PlotError::LengthMismatch {
+            panel: p.title.clone(),
+            series: s.label.clone(),
+            what,
+        };
+        if s.x.len() != s.y.len() {
+            return Err(mismatch(format!(
+                "x has {} values, y has {}",
+                s.x.len(),
+                s.y.len()
+            )));
+        }
+        if let Some(e) = &s.y_err {
+            if e.len() != s.y.len() {
                 return Err(mismatch(format!(
-                    "x has {} values, y has {}",
-                    s.x.len(),
-                    s.y.len()
+                    "y has {} values, y_err has {}",
+                    s.y.len(),
+                    e.len()
                 )));
             }
-            if let Some(e) = &s.y_err {
-                if e.len() != s.y.len() {
-                    return Err(mismatch(format!(
-                        "y has {} values, y_err has {}",
-                        s.y.len(),
-                        e.len()
-                    )));
-                }
-            }
         }
+    }
+    for inset in &p.insets {
+        validate_panel(&inset.panel)?;
     }
     Ok(())
 }

@@ -11,12 +11,14 @@ pub struct Colour {
     pub b: u8,
 }
 
-/// The default palette: the Okabe–Ito colour-blind-safe colours without
-/// black (black is the legend keys' colour), ordered so that the first few
-/// are the most distinct on white, then four of Tol's muted colours and a
-/// dark grey: twelve distinct colours, enough for ten seeds plus closed
-/// forms without repeating.
-pub const PALETTE: [Colour; 12] = [
+/// The default palette of data series: the Okabe–Ito colour-blind-safe
+/// colours without black, ordered so that the first few are the most
+/// distinct on white, then four of Tol's muted colours: eleven distinct
+/// colours, enough for ten seeds without repeating. Black and grey are not
+/// in it: they are the colours of legend keys and of reference lines
+/// ([`SeriesStyle::reference`]), so that a palette colour always means one
+/// data series.
+pub const PALETTE: [Colour; 11] = [
     Colour::rgb(0x00, 0x72, 0xB2), // blue
     Colour::rgb(0xD5, 0x5E, 0x00), // vermillion
     Colour::rgb(0x00, 0x9E, 0x73), // bluish green
@@ -28,8 +30,15 @@ pub const PALETTE: [Colour; 12] = [
     Colour::rgb(0x33, 0x22, 0x88), // indigo
     Colour::rgb(0x44, 0xAA, 0x99), // teal
     Colour::rgb(0x99, 0x99, 0x33), // olive
-    Colour::rgb(0x66, 0x66, 0x66), // dark grey
 ];
+
+/// Colours of reference lines (closed forms, theory): black and a mid grey,
+/// neither of which is in [`PALETTE`].
+pub const REFERENCE_COLOURS: [Colour; 2] = [Colour::BLACK, Colour::rgb(0x80, 0x80, 0x80)];
+
+/// Line patterns of reference lines, in the order [`SeriesStyle::reference`]
+/// uses them.
+const REFERENCE_LINES: [Line; 3] = [Line::Dashed, Line::Dotted, Line::DashDot];
 
 impl Colour {
     /// Black.
@@ -59,6 +68,10 @@ pub enum Line {
     Solid,
     /// A dashed line (the convention for fits and theory curves).
     Dashed,
+    /// A dotted line.
+    Dotted,
+    /// Alternating dashes and dots.
+    DashDot,
     /// No line: markers only.
     None,
 }
@@ -142,6 +155,19 @@ impl SeriesStyle {
         }
     }
 
+    /// Reference line `index` (a closed form, a theory curve): black, then
+    /// grey, each dashed, dotted and dash-dotted, without markers. These
+    /// colours are not in [`PALETTE`], so a reference line never shares its
+    /// colour with a data series; six distinct styles, then they repeat.
+    pub fn reference(index: usize) -> Self {
+        let i = index % (REFERENCE_LINES.len() * REFERENCE_COLOURS.len());
+        Self {
+            colour: REFERENCE_COLOURS[i / REFERENCE_LINES.len()],
+            line: REFERENCE_LINES[i % REFERENCE_LINES.len()],
+            marker: Marker::None,
+        }
+    }
+
     /// The same style in another colour.
     pub fn with_colour(mut self, colour: Colour) -> Self {
         self.colour = colour;
@@ -154,11 +180,28 @@ mod palette_tests {
     use super::*;
 
     #[test]
-    fn palette_has_twelve_distinct_colours_and_no_black() {
+    fn palette_has_ten_distinct_colours_and_no_reference_colour() {
         for (i, c) in PALETTE.iter().enumerate() {
-            assert_ne!(*c, Colour::BLACK);
+            assert!(
+                !REFERENCE_COLOURS.contains(c),
+                "colour {i} is a reference colour"
+            );
             assert!(!PALETTE[..i].contains(c), "colour {i} repeats");
+            // not a grey: a palette colour is never mistaken for a reference line
+            assert!(c.r != c.g || c.g != c.b, "colour {i} is a grey");
         }
-        assert!(PALETTE.len() >= 12);
+        assert!(PALETTE.len() >= 10);
+    }
+
+    #[test]
+    fn reference_styles_are_distinct_and_never_palette_colours() {
+        let n = REFERENCE_LINES.len() * REFERENCE_COLOURS.len();
+        let styles: Vec<SeriesStyle> = (0..n).map(SeriesStyle::reference).collect();
+        for (i, s) in styles.iter().enumerate() {
+            assert!(!PALETTE.contains(&s.colour));
+            assert_ne!(s.line, Line::Solid);
+            assert!(!styles[..i].contains(s), "reference style {i} repeats");
+        }
+        assert_eq!(SeriesStyle::reference(n), styles[0]);
     }
 }

@@ -93,8 +93,7 @@ pub fn fit_moduli(
 pub struct PointResult {
     /// Which point.
     pub key: PointKey,
-    /// Phase from the Hessian spectrum (`None` when the system is too
-    /// large for the dense eigendecomposition).
+    /// Phase from the Hessian spectrum (`None` above [`PHASE_MAX_DOFS`]).
     pub phase: Option<Phase>,
     /// Non-trivial zero modes.
     pub zero_modes: Option<usize>,
@@ -305,18 +304,30 @@ pub fn tissue_from_record(v: &serde_json::Value, id: &str) -> Result<Tissue, Str
         .map_err(|e| e.to_string())
 }
 
+/// Largest system (degrees of freedom, two per vertex) whose phase a point
+/// decides from the dense Hessian spectrum (non-trivial zero modes: fluid;
+/// a negative eigenvalue: unstable) when its moduli come from the sparse
+/// back end (above [`crate::rheology::DENSE_MAX_DOFS`]): 6400, a disordered
+/// tiling of 1600 cells (its eigendecomposition takes about 40 s and 1.5 GB
+/// on one core); larger systems have no phase (`None`).
+pub const PHASE_MAX_DOFS: usize = 6400;
+
 /// Compute one point on a (force-free) tissue.
 pub fn compute_point(study: &Study, key: &PointKey, t: &Tissue) -> Result<PointResult, String> {
     let a: &Analysis = &study.analysis;
     let f = &study.frequencies;
     let omegas = log_frequencies(f.min, f.max, f.points).map_err(|e| e.to_string())?;
     require_force_free(t, FORCE_FREE_TOLERANCE).map_err(|e| e.to_string())?;
+    let dofs = 2 * t.n_vertices();
     let dense = resolve(
         LinearMethod::Auto,
-        2 * t.n_vertices(),
+        dofs,
         !t.dissipation.is_substrate_only(),
     ) == LinearMethod::Dense;
-    let spectrum = if dense {
+    // the phase (and density of states) from the Hessian spectrum up to
+    // PHASE_MAX_DOFS; the moduli of a system above DENSE_MAX_DOFS still
+    // come from the sparse back end
+    let spectrum = if dofs <= PHASE_MAX_DOFS {
         Some(
             Spectrum::compute(t, key.mode, &SpectrumOptions::default())
                 .map_err(|e| e.to_string())?,
@@ -326,7 +337,7 @@ pub fn compute_point(study: &Study, key: &PointKey, t: &Tissue) -> Result<PointR
     };
     let (storage, loss, converged) = match a.method {
         Method::Linear => {
-            let (s, l): (Vec<f64>, Vec<f64>) = match &spectrum {
+            let (s, l): (Vec<f64>, Vec<f64>) = match spectrum.as_ref().filter(|_| dense) {
                 Some(sp) => omegas
                     .iter()
                     .map(|&w| {
@@ -353,7 +364,7 @@ pub fn compute_point(study: &Study, key: &PointKey, t: &Tissue) -> Result<PointR
                 };
                 // the settling time from the exact spectrum when it is at
                 // hand (else the protocol's Lanczos estimate)
-                if let Some(sp) = &spectrum {
+                if let Some(sp) = spectrum.as_ref().filter(|_| dense) {
                     params.settle_time = Some(settling_time(
                         &sp.relaxation_spectrum(),
                         sp.affine_modulus,

@@ -3,7 +3,7 @@
 //!
 //! A **definition** is a JSON object of everything a result depends on:
 //! ```json
-//! {"vertexrheo_version": "0.1.0", "numerics_version": 5,
+//! {"vertexrheo_version": "0.1.0", "numerics_version": 6,
 //!  "tissues": {"kind": "hex", "nx": 15, "perturb": null, ..., "p0": 3.6, "seed": 0, "predeform": null},
 //!  "mode": "shear",                                                      // points only
 //!  "analysis": {"method": "linear", "fit_solid": {"shear": "sls"}, "fit_fluid": {"shear": "burgers"}},
@@ -45,13 +45,17 @@ use std::fmt::Write;
 /// changes the choice of a study fitting `auto` on some moduli even without
 /// internal dissipation, e.g. a perturbed hexagonal fluid on a window that
 /// ends below its fast relaxations, `tests/fit_linear_response.rs`; fits of
-/// a fixed model are bitwise the same). The energy terms of
+/// a fixed model are bitwise the same; 6 = the phase, zero modes and density
+/// of states of systems between `DENSE_MAX_DOFS` and
+/// `compute::PHASE_MAX_DOFS` degrees of freedom, which now have them, and
+/// so are fitted with the fluid model when fluid; their moduli are
+/// unchanged). The energy terms of
 /// `model::terms` (with the line tension) did not bump it: without a line
 /// tension every tissue and point is bitwise the same as before (the term
 /// adds exact zeros; checked on relaxed hexagonal and disordered tissues,
 /// linear and time-domain sweeps and spectra), and a line tension is part
 /// of the tissue definition when set.
-pub const NUMERICS_VERSION: u32 = 5;
+pub const NUMERICS_VERSION: u32 = 6;
 
 /// A definition with its canonical text and digest.
 #[derive(Debug, Clone, PartialEq)]

@@ -53,7 +53,8 @@ pub struct Ensemble<'a> {
     pub p0: f64,
     /// Pre-deformation label.
     pub predeform: Option<String>,
-    /// Phase of the members (`None`: unknown, large systems).
+    /// Phase of the members (`None`: unknown, systems above
+    /// [`super::compute::PHASE_MAX_DOFS`]).
     pub phase: Option<Phase>,
     /// Members.
     pub members: Vec<&'a PointResult>,

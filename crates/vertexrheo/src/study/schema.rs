@@ -258,6 +258,19 @@ fn signal_omega_opt<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<f64
     range_opt(d, 1e-4, 1e4, false)
 }
 
+/// An interval `[from, to]` of finite numbers with `from < to`.
+fn interval_opt<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<[f64; 2]>, D::Error> {
+    let v: Option<[f64; 2]> = Option::deserialize(d)?;
+    match v {
+        Some([a, b]) if !(a.is_finite() && b.is_finite() && a < b) => {
+            Err(serde::de::Error::custom(format!(
+                "inset = [{a}, {b}]: expected [from, to] with finite from < to"
+            )))
+        }
+        _ => Ok(v),
+    }
+}
+
 /// Deserialize an optional number of cycles (at least two blocks of 3).
 fn cycles_opt<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<usize>, D::Error> {
     let v: Option<usize> = Option::deserialize(d)?;
@@ -659,6 +672,11 @@ pub struct PlotSpec {
     /// ensembles near the transition.
     #[serde(default)]
     pub phase: Option<crate::rheology::Phase>,
+    /// Springs, dashpots, timescales: an inset zooming on the `p0` interval
+    /// `[from, to]`, ordinate fitted to the data inside it (paper Fig. 3a:
+    /// the constants near `p_c`). Default none.
+    #[serde(default, deserialize_with = "interval_opt")]
+    pub inset: Option<[f64; 2]>,
 }
 
 /// Errors in a study file.

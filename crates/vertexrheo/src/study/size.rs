@@ -1,7 +1,9 @@
 //! The memory a study needs, estimated from its file before anything runs
 //! (see [`crate::resources`] for the per-item figures): the tissues being
 //! built and probed at once (one per thread), each with its linear-response
-//! solver, plus every point's results, which the merge holds together.
+//! solver (and the dense spectrum that decides the phase, up to
+//! [`super::compute::PHASE_MAX_DOFS`]), plus every point's results, which
+//! the merge holds together.
 
 use super::points::tissues;
 use super::schema::{Study, TilingKind};
@@ -29,7 +31,7 @@ pub fn estimate(study: &Study, threads: usize) -> Estimate {
         let cells = cells_of(fam);
         largest = largest.max(cells);
         let dofs = resources::dofs_of_cells(cells);
-        let solver = resources::linear_sweep(
+        let mut solver = resources::linear_sweep(
             LinearMethod::Auto,
             dofs,
             !fam.dissipation().is_substrate_only(),
@@ -37,6 +39,10 @@ pub fn estimate(study: &Study, threads: usize) -> Estimate {
             1,
             1,
         );
+        // the dense spectrum that decides the phase of a sparse-solved system
+        if dofs <= super::compute::PHASE_MAX_DOFS as u64 {
+            solver.bytes = solver.bytes.max(resources::dense_spectrum(dofs).bytes);
+        }
         let tissue = resources::tissue(cells, "a tissue");
         per_tissue = per_tissue.max(solver.bytes.saturating_add(tissue.bytes));
         let members = all.iter().filter(|(_, f)| f.name == fam.name).count() as u64;

@@ -20,8 +20,8 @@ use super::schema::{PlotKind, PlotSpec, Study, TilingKind};
 use super::store::Store;
 use crate::geometry::StrainMode;
 use crate::plot::{
-    moduli_panel_for, write_figure, xy_panel, Figure, Marker, ModuliCurve, Panel, Scale, Series,
-    SeriesStyle,
+    moduli_panel_for, round_off_to_zero, schematic_panel, write_figure, xy_panel, Element, Figure,
+    Inset, Marker, ModuliCurve, Panel, Scale, Series, SeriesStyle,
 };
 use crate::theory::{self, HexParams};
 
@@ -188,12 +188,15 @@ pub fn figure(input: &FigureInput, spec: &PlotSpec, stem: &str) -> Result<Option
         PlotKind::Slopes => return slopes::slopes(input, spec),
         _ => {}
     }
-    let notes = match spec.kind {
+    let mut notes = match spec.kind {
         PlotKind::Springs | PlotKind::Dashpots | PlotKind::Timescales | PlotKind::Moduli => {
             poor_fit_notes(input, spec)
         }
         _ => Vec::new(),
     };
+    if spec.kind == PlotKind::Springs {
+        notes.extend(drawn_as_zero_notes(input, spec));
+    }
     Ok(point_figure(input, spec).map(|f| (f, notes)))
 }
 
@@ -201,12 +204,8 @@ pub fn figure(input: &FigureInput, spec: &PlotSpec, stem: &str) -> Result<Option
 /// with open markers by the constants figures, labelled in the legend of
 /// the moduli figures).
 fn poor_fit_notes(input: &FigureInput, spec: &PlotSpec) -> Vec<String> {
-    let mode = spec.mode.unwrap_or(StrainMode::Shear);
-    input
-        .fits
-        .iter()
-        .filter(|f| f.ensemble.mode == mode && selected(spec, &f.ensemble.family))
-        .filter(|f| spec.phase.is_none() || f.ensemble.phase == spec.phase)
+    selected_fits(input, spec)
+        .into_iter()
         .filter_map(|f| {
             let ft = f.fit.as_ref()?;
             (!ft.quality.good).then(|| {
@@ -225,6 +224,115 @@ fn poor_fit_notes(input: &FigureInput, spec: &PlotSpec) -> Vec<String> {
         .collect()
 }
 
+/// Springs at most this fraction of a springs figure's largest are drawn on
+/// its zero line (linear axis) and named in the report.
+const INDISTINGUISHABLE: f64 = 1e-3;
+
+/// The fits of a spec's selection (mode, families, phase).
+fn selected_fits<'a>(input: &FigureInput<'a>, spec: &PlotSpec) -> Vec<&'a EnsembleFit<'a>> {
+    let mode = spec.mode.unwrap_or(StrainMode::Shear);
+    input
+        .fits
+        .iter()
+        .filter(|f| f.ensemble.mode == mode && selected(spec, &f.ensemble.family))
+        .filter(|f| spec.phase.is_none() || f.ensemble.phase == spec.phase)
+        .collect()
+}
+
+/// One note per ensemble whose fitted springs are all at most
+/// [`INDISTINGUISHABLE`] times the figure's largest: they sit on the zero
+/// line of the linear axis, and the report gives their values.
+fn drawn_as_zero_notes(input: &FigureInput, spec: &PlotSpec) -> Vec<String> {
+    const SPRINGS: [&str; 3] = ["E", "E1", "E2"];
+    let fits = selected_fits(input, spec);
+    let springs = |f: &EnsembleFit| -> Vec<(&'static str, f64)> {
+        f.fit.as_ref().map_or(Vec::new(), |ft| {
+            SPRINGS
+                .iter()
+                .filter_map(|&n| ft.parameters.get(n).map(|&v| (n, v)))
+                .filter(|(_, v)| v.is_finite())
+                .collect()
+        })
+    };
+    let largest = fits
+        .iter()
+        .flat_map(|f| springs(f))
+        .fold(0.0f64, |m, (_, v)| m.max(v.abs()));
+    if largest <= 0.0 {
+        return Vec::new();
+    }
+    fits.iter()
+        .filter_map(|f| {
+            let s = springs(f);
+            let tiny = !s.is_empty() && s.iter().all(|(_, v)| v.abs() <= INDISTINGUISHABLE * largest);
+            tiny.then(|| {
+                format!(
+                    "drawn on the zero line: `{}` {}: {} (at most {INDISTINGUISHABLE} of the largest spring constant of the figure, {largest:.4})",
+                    f.ensemble.family,
+                    f.ensemble.label(),
+                    s.iter()
+                        .map(|(n, v)| format!("{n} = {v:.3e}"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )
+            })
+        })
+        .collect()
+}
+
+/// A fitted parameter's name as the paper writes it, with `_` before the
+/// subscript of [`crate::plot::TextLabel`]: `E1` → `E_1`, `eta2` → `η_2`,
+/// and the single spring of a solid's bulk response `E` → `E_solid`.
+fn paper_symbol(name: &str) -> String {
+    if name == "E" {
+        return "E_solid".into();
+    }
+    let (head, index) = name.split_at(
+        name.find(|c: char| c.is_ascii_digit())
+            .unwrap_or(name.len()),
+    );
+    let head = if head == "eta" { "η" } else { head };
+    if index.is_empty() {
+        head.to_string()
+    } else {
+        format!("{head}_{index}")
+    }
+}
+
+/// The spring–dashpot network of a fitted model (`"spring"`, `sls`,
+/// `burgers`, `maxwell:n`, ...) labelled with the paper's symbols; `None`
+/// for a model without one (the fractional SLS) or an unknown name.
+pub(super) fn model_schematic(model: &str) -> Option<Element> {
+    if model == "spring" {
+        return Some(Element::Spring(paper_symbol("E")));
+    }
+    let m: crate::fit::Model = model.parse().ok()?;
+    let layout = m.layout()?;
+    let names = m.param_names();
+    let sym = |i: usize| names.get(i).map(|n| paper_symbol(n));
+    let mut branches = Vec::new();
+    if let Some(s) = layout.spring {
+        branches.push(Element::Spring(sym(s)?));
+    }
+    for (e, eta) in layout.elements {
+        branches.push(Element::Series(vec![
+            Element::Spring(sym(e)?),
+            Element::Dashpot(sym(eta)?),
+        ]));
+    }
+    match branches.len() {
+        0 => None,
+        1 => branches.pop(),
+        _ => Some(Element::Parallel(branches)),
+    }
+}
+
+/// Size of a schematic inset (fractions of the plotting area).
+const SCHEMATIC_SIZE: (f64, f64) = (0.38, 0.30);
+
+/// Size of a zoomed inset (fractions of the plotting area).
+const ZOOM_SIZE: (f64, f64) = (0.42, 0.45);
+
 /// The name of the summed spring `E1 + E2` in springs figures with
 /// `total = true`.
 const TOTAL: &str = "E1 + E2";
@@ -233,18 +341,13 @@ const TOTAL: &str = "E1 + E2";
 fn point_figure(input: &FigureInput, spec: &PlotSpec) -> Option<Figure> {
     let FigureInput {
         study,
-        fits,
         points,
         phases,
         ..
     } = *input;
     let mode = spec.mode.unwrap_or(StrainMode::Shear);
     let sym = symbol(mode);
-    let sel: Vec<&EnsembleFit> = fits
-        .iter()
-        .filter(|f| f.ensemble.mode == mode && selected(spec, &f.ensemble.family))
-        .filter(|f| spec.phase.is_none() || f.ensemble.phase == spec.phase)
-        .collect();
+    let sel: Vec<&EnsembleFit> = selected_fits(input, spec);
     let title = if spec.caption.is_empty() {
         format!("{:?}", spec.kind)
     } else {
@@ -315,6 +418,7 @@ fn point_figure(input: &FigureInput, spec: &PlotSpec) -> Option<Figure> {
             let spring = spec.spring.as_deref().unwrap_or("E1");
             let timescale = spec.timescale.as_deref().unwrap_or("tau1");
             let mut series = Vec::new();
+            let mut models: Vec<&str> = Vec::new();
             for (i, f) in sel.iter().enumerate() {
                 let Some(ft) = &f.fit else { continue };
                 // `timescale = "none"`: frequency unscaled (a pure spring)
@@ -327,9 +431,26 @@ fn point_figure(input: &FigureInput, spec: &PlotSpec) -> Option<Figure> {
                     continue;
                 };
                 let x: Vec<f64> = f.ensemble.omega().iter().map(|w| w * tau).collect();
-                let s: Vec<f64> = f.storage.iter().map(|g| g / e1).collect();
-                let l: Vec<f64> = f.loss.iter().map(|g| g / e1).collect();
+                // moduli zero to round-off (the B'' ~ 1e-30 of an elastic
+                // solid) are not drawn on the log axis
+                let largest = f
+                    .storage
+                    .iter()
+                    .chain(&f.loss)
+                    .filter(|v| v.is_finite())
+                    .fold(0.0f64, |m, v| m.max(v.abs()));
+                let s: Vec<f64> = round_off_to_zero(&f.storage, largest)
+                    .iter()
+                    .map(|g| g / e1)
+                    .collect();
+                let l: Vec<f64> = round_off_to_zero(&f.loss, largest)
+                    .iter()
+                    .map(|g| g / e1)
+                    .collect();
                 let lab = f.ensemble.label();
+                if !models.contains(&ft.model.as_str()) {
+                    models.push(&ft.model);
+                }
                 series.push(Series::new(
                     format!("{sym}'/{spring} {lab}"),
                     x.clone(),
@@ -346,7 +467,7 @@ fn point_figure(input: &FigureInput, spec: &PlotSpec) -> Option<Figure> {
             if series.is_empty() {
                 return None;
             }
-            xy_panel(
+            let panel = xy_panel(
                 &title,
                 &if timescale == "none" {
                     "omega [K A0/gamma]".to_string()
@@ -357,7 +478,15 @@ fn point_figure(input: &FigureInput, spec: &PlotSpec) -> Option<Figure> {
                 Scale::Log,
                 Scale::Log,
                 series,
-            )
+            );
+            // the paper's inset: the model the moduli were collapsed with
+            match models.as_slice() {
+                [m] => match model_schematic(m) {
+                    Some(e) => panel.with_inset(Inset::new(schematic_panel(&e), SCHEMATIC_SIZE)),
+                    None => panel,
+                },
+                _ => panel,
+            }
         }
         PlotKind::Springs | PlotKind::Dashpots | PlotKind::Timescales => {
             let names: &[&str] = match spec.kind {
@@ -483,7 +612,7 @@ fn point_figure(input: &FigureInput, spec: &PlotSpec) -> Option<Figure> {
                 }
             }
             if spec.kind == PlotKind::Springs {
-                series.extend(closed_form_springs(study, spec, mode, colour));
+                series.extend(closed_form_springs(study, spec, mode));
             }
             if series.is_empty() {
                 return None;
@@ -506,6 +635,10 @@ fn point_figure(input: &FigureInput, spec: &PlotSpec) -> Option<Figure> {
                 mixed.iter().cloned().reduce(f64::max),
             ) {
                 panel = panel.with_shaded(lo, hi);
+            }
+            if let Some([a, b]) = spec.inset {
+                let zoom = panel.zoomed((a, b));
+                panel = panel.with_inset(Inset::new(zoom, ZOOM_SIZE));
             }
             panel
         }
@@ -592,12 +725,9 @@ fn point_figure(input: &FigureInput, spec: &PlotSpec) -> Option<Figure> {
     })
 }
 
-fn closed_form_springs(
-    study: &Study,
-    spec: &PlotSpec,
-    mode: StrainMode,
-    colour0: usize,
-) -> Vec<Series> {
+/// The closed forms of the springs figure, in reference styles (black and
+/// grey, dashed, dotted, dash-dotted: never a data series' colour).
+fn closed_form_springs(study: &Study, spec: &PlotSpec, mode: StrainMode) -> Vec<Series> {
     // closed forms of the regular, un-deformed hexagonal solid
     let hexes: Vec<_> = study
         .tissues
@@ -635,7 +765,7 @@ fn closed_form_springs(
             name.to_string(),
             p0s.clone(),
             p0s.iter().map(|&p| f(&hp(p))).collect(),
-            SeriesStyle::dashed(c),
+            SeriesStyle::reference(c),
         )
     };
     match mode {
@@ -643,23 +773,23 @@ fn closed_form_springs(
             curve(
                 "E1 + E2 = G_affine (closed form)",
                 &theory::shear_modulus_affine,
-                colour0,
+                0,
             ),
             curve(
                 "E2 = G'(0) exact (closed form)",
                 &theory::hex_shear_relaxed_modulus,
-                colour0 + 1,
+                1,
             ),
             curve(
                 "E2 Murisic, paper Eq. Gquasi",
                 &|h| theory::e2_quasistatic_murisic(h).unwrap_or(f64::NAN),
-                colour0 + 2,
+                2,
             ),
         ],
         StrainMode::Bulk => vec![curve(
             "B_theory = 2KA0 + 12^(1/4) Gamma p0",
             &theory::bulk_modulus_affine,
-            colour0,
+            0,
         )],
     }
 }
@@ -700,14 +830,50 @@ mod tests {
     }
 
     #[test]
+    fn schematics_of_the_fitted_models_use_the_papers_symbols() {
+        assert_eq!(paper_symbol("E1"), "E_1");
+        assert_eq!(paper_symbol("eta2"), "η_2");
+        assert_eq!(paper_symbol("E"), "E_solid");
+        assert_eq!(paper_symbol("E0"), "E_0");
+        let spring = |s: &str| Element::Spring(s.into());
+        let maxwell =
+            |e: &str, eta: &str| Element::Series(vec![spring(e), Element::Dashpot(eta.into())]);
+        // SLS: E2 in parallel with the Maxwell element (E1, eta1)
+        assert_eq!(
+            model_schematic("sls"),
+            Some(Element::Parallel(vec![
+                spring("E_2"),
+                maxwell("E_1", "η_1")
+            ]))
+        );
+        // Burgers: two Maxwell elements in parallel
+        assert_eq!(
+            model_schematic("burgers"),
+            Some(Element::Parallel(vec![
+                maxwell("E_1", "η_1"),
+                maxwell("E_2", "η_2")
+            ]))
+        );
+        assert_eq!(model_schematic("spring"), Some(spring("E_solid")));
+        assert!(matches!(model_schematic("maxwell:3"), Some(Element::Parallel(b)) if b.len() == 4));
+        assert_eq!(model_schematic("fractional"), None);
+        assert_eq!(model_schematic("no such model"), None);
+    }
+
+    #[test]
     fn springs_closed_forms_are_not_drawn_above_p_c() {
         // regression: with only fluid p0 the dashed closed forms were drawn
         // from p0 down to p_c, i.e. negative
         let s = study("[3.8, 3.9]");
-        assert!(closed_form_springs(&s, &s.plots[0], StrainMode::Shear, 0).is_empty());
+        assert!(closed_form_springs(&s, &s.plots[0], StrainMode::Shear).is_empty());
         let s = study("[3.5, 3.9]");
-        let c = closed_form_springs(&s, &s.plots[0], StrainMode::Shear, 0);
+        let c = closed_form_springs(&s, &s.plots[0], StrainMode::Shear);
         assert_eq!(c.len(), 3);
+        // reference styles: never a data colour, and distinct from each other
+        assert!(c
+            .iter()
+            .all(|s| !crate::plot::PALETTE.contains(&s.style.colour)));
+        assert!(c[0].style != c[1].style && c[1].style != c[2].style && c[0].style != c[2].style);
         assert!(c.iter().all(|s| s.y.iter().all(|&y| y >= -1e-12)));
     }
 }

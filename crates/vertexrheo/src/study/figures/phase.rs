@@ -149,7 +149,7 @@ pub(super) fn phase_diagram(
                 "p_c(a), closed form (affine shear modulus = 0)",
                 ga.iter().map(|&a| closed(a)).collect(),
                 ga.clone(),
-                SeriesStyle::dashed(0),
+                SeriesStyle::reference(0),
             ),
         ];
         panels.push(xy_panel(

@@ -18,6 +18,7 @@ use super::{selected, Built, FigureInput};
 use crate::fit::{local_slopes, ModuliData};
 use crate::geometry::StrainMode;
 use crate::plot::{xy_panel, Figure, Marker, Scale, Series, SeriesStyle};
+use crate::study::ensemble::phase_name;
 use crate::study::schema::PlotSpec;
 
 /// Frequencies in the plateau window.
@@ -82,6 +83,15 @@ pub(super) fn slopes(input: &FigureInput, spec: &PlotSpec) -> Result<Option<Buil
         .enumerate()
     {
         let e = &f.ensemble;
+        // the phase of the ensemble's members (Hessian zero modes; none
+        // above the size of the phase test)
+        let phase = match e.phase {
+            Some(p) => phase_name(p).to_string(),
+            None => format!(
+                "phase not computed (above {} degrees of freedom)",
+                crate::study::compute::PHASE_MAX_DOFS
+            ),
+        };
         let data = ModuliData {
             omega: e.omega().to_vec(),
             storage: f.storage.clone(),
@@ -100,7 +110,7 @@ pub(super) fn slopes(input: &FigureInput, spec: &PlotSpec) -> Result<Option<Buil
         };
         match plateau_and_crossover(&s.omega, &s.loss) {
             Some((p, (w0, w1), c)) => notes.push(format!(
-                "`{}` {} ({} members): plateau slope d ln {sym}''/d ln w = {p:.3} over w = {w0:.3e} .. {w1:.3e}; crossover (slope half-way between the plateau and 1) at w = {}",
+                "`{}` {} ({} members, {phase}): plateau slope d ln {sym}''/d ln w = {p:.3} over w = {w0:.3e} .. {w1:.3e}; crossover (slope half-way between the plateau and 1) at w = {}",
                 e.family,
                 e.label(),
                 e.members.len(),
@@ -108,7 +118,7 @@ pub(super) fn slopes(input: &FigureInput, spec: &PlotSpec) -> Result<Option<Buil
                     .unwrap_or_else(|| "none within the data".into())
             )),
             None => notes.push(format!(
-                "`{}` {}: no plateau of d ln {sym}''/d ln w ({WINDOW} adjacent frequencies with exponents in ({}, {}))",
+                "`{}` {} ({phase}): no plateau of d ln {sym}''/d ln w ({WINDOW} adjacent frequencies with exponents in ({}, {}))",
                 e.family,
                 e.label(),
                 ANOMALOUS.0,
@@ -116,7 +126,17 @@ pub(super) fn slopes(input: &FigureInput, spec: &PlotSpec) -> Result<Option<Buil
             )),
         }
         series.push(Series::new(
-            format!("{} {}", e.family, e.label()),
+            if e.members.len() < e.group_size {
+                // a mixed ensemble's label names its phase already
+                format!("{} {}", e.family, e.label())
+            } else {
+                format!(
+                    "{} {}, {}",
+                    e.family,
+                    e.label(),
+                    e.phase.map_or("phase unknown", phase_name)
+                )
+            },
             s.omega,
             s.loss,
             SeriesStyle::line_markers(i, Marker::Circle),
