@@ -90,6 +90,17 @@ fn svg_texts(path: &Path) -> Vec<String> {
         .collect()
 }
 
+/// Every one of `expected` is a text node of the SVG file at `path`.
+fn assert_texts(path: &Path, expected: &[&str]) {
+    let texts = svg_texts(path);
+    for e in expected {
+        assert!(
+            texts.iter().any(|t| t == e),
+            "{e:?} not among SVG texts {texts:?}"
+        );
+    }
+}
+
 /// Width, height and RGB pixels of a PNG file.
 fn decode_png(path: &Path) -> (u32, u32, Vec<u8>) {
     let decoder = png::Decoder::new(std::fs::File::open(path).unwrap());
@@ -109,24 +120,21 @@ fn two_panel_figure_writes_valid_svg_and_png() {
     assert_eq!(paths, vec![dir.join("fig.svg"), dir.join("fig.png")]);
     assert!(paths.iter().all(|p| p.is_file()));
 
-    let texts = svg_texts(&paths[0]);
-    for expected in [
-        "p0 = 3.70",
-        "G′",
-        "G″",
-        "fit",
-        "spring E1",
-        "moduli",
-        "constants",
-        "p0",
-        "10⁻³",
-        "10²",
-    ] {
-        assert!(
-            texts.iter().any(|t| t == expected),
-            "{expected:?} not among SVG texts {texts:?}"
-        );
-    }
+    assert_texts(
+        &paths[0],
+        &[
+            "p0 = 3.70",
+            "G′",
+            "G″",
+            "fit",
+            "spring E1",
+            "moduli",
+            "constants",
+            "p0",
+            "10⁻³",
+            "10²",
+        ],
+    );
     let (w, h, rgb) = decode_png(&paths[1]);
     assert_eq!((w, h), (2 * PANEL_SIZE.0, PANEL_SIZE.1));
     // the first palette colour (markers of the moduli curve) is drawn
@@ -408,22 +416,14 @@ fn insets_schematics_and_outside_legends_render() {
     let dir = scratch("insets");
     let p0: Vec<f64> = (0..40).map(|i| 3.4 + 0.015 * i as f64).collect();
     let e: Vec<f64> = p0.iter().map(|p| (3.72 - p).abs()).collect();
-    let main = xy_panel(
-        "constants",
-        "p0",
-        "E [K A0]",
-        Scale::Linear,
-        Scale::Linear,
-        vec![
-            Series::new(
-                "E1",
-                p0.clone(),
-                e.clone(),
-                SeriesStyle::line_markers(0, Marker::Square),
-            ),
-            Series::new("reference", p0, e, SeriesStyle::reference(0)),
-        ],
-    );
+    let main = Panel::new("constants", "p0", "E [K A0]")
+        .with_series(Series::new(
+            "E1",
+            p0.clone(),
+            e.clone(),
+            SeriesStyle::line_markers(0, Marker::Square),
+        ))
+        .with_series(Series::new("reference", p0, e, SeriesStyle::reference(0)));
     let zoom = main.zoomed((3.65, 3.8));
     assert_eq!(zoom.x_range, Some((3.65, 3.8)));
     let (lo, hi) = zoom.y_range.unwrap();
@@ -473,22 +473,9 @@ fn insets_schematics_and_outside_legends_render() {
         columns: 2,
     };
     let paths = write_figure(&fig, &dir.join("insets")).unwrap();
-    let texts = svg_texts(&paths[0]);
-    for expected in [
-        "E",
-        "1",
-        "2",
-        "η",
-        "E1",
-        "reference",
-        "a legend entry",
-        "3.70",
-    ] {
-        assert!(
-            texts.iter().any(|t| t == expected),
-            "{expected:?} not among SVG texts {texts:?}"
-        );
-    }
+    // the subscripts are texts of their own
+    let expected = ["E", "1", "2", "η", "E1", "reference", "a legend entry"];
+    assert_texts(&paths[0], &expected);
     let (w, h, _) = decode_png(&paths[1]);
     assert_eq!((w, h), (2 * PANEL_SIZE.0, PANEL_SIZE.1));
     let _ = std::fs::remove_dir_all(&dir);

@@ -304,12 +304,10 @@ fn clip_segment(
             }
         }
     }
-    (t0 <= t1).then(|| {
-        (
-            (a.0 + t0 * dx, a.1 + t0 * dy),
-            (a.0 + t1 * dx, a.1 + t1 * dy),
-        )
-    })
+    (t0 <= t1).then_some((
+        (a.0 + t0 * dx, a.1 + t0 * dy),
+        (a.0 + t1 * dx, a.1 + t1 * dy),
+    ))
 }
 
 /// A polyline cut to the rectangle `lo`–`hi`: the pieces inside it.
@@ -424,10 +422,17 @@ where
             None => Axis::from_extent(panel.y_scale, y_ext),
         },
     );
-    if linear && panel.equal_aspect && (has_data || fixed_x.is_some()) {
-        let (x, y) = equal_aspect((xa.lo, xa.hi), (ya.lo, ya.hi), dims.0, dims.1);
-        xa = Axis::with_range(panel.x_scale, x.0, x.1);
-        ya = Axis::with_range(panel.y_scale, y.0, y.1);
+    let aspect = linear && panel.equal_aspect && (has_data || fixed_x.is_some());
+    let data_ranges = ((xa.lo, xa.hi), (ya.lo, ya.hi));
+    let equal = |dims: (f64, f64)| {
+        let (x, y) = equal_aspect(data_ranges.0, data_ranges.1, dims.0, dims.1);
+        (
+            Axis::with_range(panel.x_scale, x.0, x.1),
+            Axis::with_range(panel.y_scale, y.0, y.1),
+        )
+    };
+    if aspect {
+        (xa, ya) = equal(dims);
     }
 
     // insets, then the legend, where they cover the least of the data
@@ -482,6 +487,11 @@ where
             layout.margin_bottom += legend_dim.1 + gap;
         } else {
             layout.margin_right += legend_dim.0 + px(12.0);
+        }
+        // the plotting area shrank: equal units again (insets and legend
+        // are placed in fractions of it, and the legend is out of it)
+        if aspect {
+            (xa, ya) = equal(layout.plot_dims(w, h));
         }
     }
 
@@ -752,11 +762,13 @@ impl LegendStyle {
             let left = top_left.0 + col * col_w;
             let y = (top_left.1 + self.margin + (row + 0.5) * self.row).round() as i32;
             let x = (left + self.margin).round() as i32;
-            area.draw(&Glyph {
+            area.draw(&Anchored {
                 at: (x, y),
-                style: *st,
-                size: glyph,
-                legend_len: Some(sample_len),
+                item: Glyph {
+                    style: *st,
+                    size: glyph,
+                    legend_len: Some(sample_len),
+                },
             })
             .map_err(msg)?;
             let tx = (left + self.margin + self.sample).round() as i32;
@@ -769,7 +781,7 @@ impl LegendStyle {
 
 /// A text label at plot-space `at`: its main part and, after `_`, a
 /// subscript in a smaller font, lowered; black.
-fn text_element(t: &TextLabel, at: (f64, f64), k: f64) -> LabelElement {
+fn text_element(t: &TextLabel, at: (f64, f64), k: f64) -> Anchored<(f64, f64), LabelElement> {
     let size = (t.size * k).round().max(4.0);
     let sub_size = (0.72 * size).round().max(3.0);
     let (main, sub) = match t.text.split_once('_') {
@@ -805,34 +817,24 @@ fn text_element(t: &TextLabel, at: (f64, f64), k: f64) -> LabelElement {
             ((x0 + wm).round() as i32, (yc + 0.3 * size).round() as i32),
         ));
     }
-    LabelElement { at, parts }
+    Anchored {
+        at,
+        item: LabelElement { parts },
+    }
 }
 
 /// Texts at pixel offsets from an anchor point.
 struct LabelElement {
-    at: (f64, f64),
     /// Text, font size in pixels, offset of its left end (vertical centre).
     parts: Vec<(String, f64, (i32, i32))>,
 }
 
-impl<'a> PointCollection<'a, (f64, f64)> for &'a LabelElement {
-    type Point = &'a (f64, f64);
-    type IntoIter = std::iter::Once<&'a (f64, f64)>;
-    fn point_iter(self) -> Self::IntoIter {
-        std::iter::once(&self.at)
-    }
-}
-
-impl<DB: DrawingBackend> Drawable<DB> for LabelElement {
-    fn draw<I: Iterator<Item = BackendCoord>>(
+impl AtPixel for LabelElement {
+    fn draw_at<DB: DrawingBackend>(
         &self,
-        mut points: I,
+        (x, y): BackendCoord,
         backend: &mut DB,
-        _parent_dim: (u32, u32),
     ) -> Result<(), DrawingErrorKind<DB::ErrorType>> {
-        let Some((x, y)) = points.next() else {
-            return Ok(());
-        };
         for (text, size, (dx, dy)) in &self.parts {
             let style =
                 TextStyle::from((FONT, *size).into_font()).pos(Pos::new(HPos::Left, VPos::Center));
@@ -907,11 +909,13 @@ where
                     .iter()
                     .flatten()
                     .filter(|p| inside(p))
-                    .map(|&p| Glyph {
+                    .map(|&p| Anchored {
                         at: p,
-                        style,
-                        size: glyph,
-                        legend_len: None,
+                        item: Glyph {
+                            style,
+                            size: glyph,
+                            legend_len: None,
+                        },
                     }),
             )
             .map_err(msg)?;
@@ -1012,17 +1016,23 @@ fn draw_patterned<DB: DrawingBackend>(
     }
 }
 
-/// A marker at a data point, or a legend sample (line and marker) when
-/// `legend_len` is set.
-struct Glyph<C> {
-    at: C,
-    style: SeriesStyle,
-    size: GlyphSize,
-    /// Length in pixels of the legend's line sample; `None` for data points.
-    legend_len: Option<i32>,
+/// Something drawn in pixels around one point.
+trait AtPixel {
+    /// Draw around the pixel `at`.
+    fn draw_at<DB: DrawingBackend>(
+        &self,
+        at: BackendCoord,
+        backend: &mut DB,
+    ) -> Result<(), DrawingErrorKind<DB::ErrorType>>;
 }
 
-impl<'a, C> PointCollection<'a, C> for &'a Glyph<C> {
+/// An [`AtPixel`] item at a point of coordinate type `C` (data or pixels).
+struct Anchored<C, T> {
+    at: C,
+    item: T,
+}
+
+impl<'a, C, T> PointCollection<'a, C> for &'a Anchored<C, T> {
     type Point = &'a C;
     type IntoIter = std::iter::Once<&'a C>;
     fn point_iter(self) -> Self::IntoIter {
@@ -1030,16 +1040,35 @@ impl<'a, C> PointCollection<'a, C> for &'a Glyph<C> {
     }
 }
 
-impl<C, DB: DrawingBackend> Drawable<DB> for Glyph<C> {
+impl<C, T: AtPixel, DB: DrawingBackend> Drawable<DB> for Anchored<C, T> {
     fn draw<I: Iterator<Item = BackendCoord>>(
         &self,
         mut points: I,
         backend: &mut DB,
         _parent_dim: (u32, u32),
     ) -> Result<(), DrawingErrorKind<DB::ErrorType>> {
-        let Some((x, y)) = points.next() else {
-            return Ok(());
-        };
+        match points.next() {
+            Some(at) => self.item.draw_at(at, backend),
+            None => Ok(()),
+        }
+    }
+}
+
+/// A marker at a data point, or a legend sample (line and marker) when
+/// `legend_len` is set.
+struct Glyph {
+    style: SeriesStyle,
+    size: GlyphSize,
+    /// Length in pixels of the legend's line sample; `None` for data points.
+    legend_len: Option<i32>,
+}
+
+impl AtPixel for Glyph {
+    fn draw_at<DB: DrawingBackend>(
+        &self,
+        (x, y): BackendCoord,
+        backend: &mut DB,
+    ) -> Result<(), DrawingErrorKind<DB::ErrorType>> {
         let colour = self.style.colour.rgb_color();
         let stroke = colour.stroke_width(self.size.line_width);
         let centre = match self.legend_len {

@@ -240,48 +240,44 @@ mod tests {
         }
     }
 
+    /// The legend's place in `AREA` (gap and pad 5 px).
+    fn spot(o: &Occupancy, size: (f64, f64)) -> LegendSpot {
+        legend_spot(o, AREA, size, 5.0, 5.0)
+    }
+
     #[test]
     fn data_filling_one_corner_sends_the_legend_to_another() {
         // the upper right (the first choice) is full
         let mut o = Occupancy::default();
         fill(&mut o, (300.0, 600.0), (0.0, 150.0));
-        let spot = legend_spot(&o, AREA, LEGEND, 5.0, 5.0);
-        assert_eq!(spot, LegendSpot::Inside(Spot::UpperLeft));
+        assert_eq!(spot(&o, LEGEND), LegendSpot::Inside(Spot::UpperLeft));
         // the upper half full: a lower corner
         fill(&mut o, (0.0, 300.0), (0.0, 150.0));
-        assert_eq!(
-            legend_spot(&o, AREA, LEGEND, 5.0, 5.0),
-            LegendSpot::Inside(Spot::LowerRight)
-        );
+        assert_eq!(spot(&o, LEGEND), LegendSpot::Inside(Spot::LowerRight));
         // a line along the bottom too: the middle of the right edge is
         // still free
         o.segment((0.0, 390.0), (600.0, 390.0));
-        assert_eq!(
-            legend_spot(&o, AREA, LEGEND, 5.0, 5.0),
-            LegendSpot::Inside(Spot::MiddleRight)
-        );
+        assert_eq!(spot(&o, LEGEND), LegendSpot::Inside(Spot::MiddleRight));
     }
 
     #[test]
     fn data_everywhere_puts_the_legend_outside() {
         let mut o = Occupancy::default();
-        // a diagonal line and a horizontal one through the middle touch
-        // every candidate box
-        o.segment((0.0, 0.0), (600.0, 400.0));
-        o.segment((0.0, 400.0), (600.0, 0.0));
-        o.segment((0.0, 200.0), (600.0, 200.0));
-        o.segment((300.0, 0.0), (300.0, 400.0));
-        assert_eq!(legend_spot(&o, AREA, LEGEND, 5.0, 5.0), LegendSpot::Outside);
+        // two diagonals, a horizontal and a vertical line through the
+        // middle touch every candidate box
+        for (a, b) in [
+            ((0.0, 0.0), (600.0, 400.0)),
+            ((0.0, 400.0), (600.0, 0.0)),
+            ((0.0, 200.0), (600.0, 200.0)),
+            ((300.0, 0.0), (300.0, 400.0)),
+        ] {
+            o.segment(a, b);
+        }
+        assert_eq!(spot(&o, LEGEND), LegendSpot::Outside);
         // a legend larger than the area goes outside even without data
         let empty = Occupancy::default();
-        assert_eq!(
-            legend_spot(&empty, AREA, (700.0, 50.0), 5.0, 5.0),
-            LegendSpot::Outside
-        );
-        assert_eq!(
-            legend_spot(&empty, AREA, LEGEND, 5.0, 5.0),
-            LegendSpot::Inside(Spot::UpperRight)
-        );
+        assert_eq!(spot(&empty, (700.0, 50.0)), LegendSpot::Outside);
+        assert_eq!(spot(&empty, LEGEND), LegendSpot::Inside(Spot::UpperRight));
     }
 
     #[test]
@@ -290,14 +286,9 @@ mod tests {
         // an inset in the upper right, a few points in the upper left
         o.block(Spot::UpperRight.rect(AREA, (250.0, 180.0), 5.0));
         o.point((50.0, 40.0));
-        let (spot, count) = o
-            .emptiest(&[Spot::UpperRight, Spot::UpperLeft], AREA, LEGEND, 5.0, 5.0)
-            .unwrap();
-        assert_eq!((spot, count), (Spot::UpperLeft, 1));
-        assert_eq!(
-            legend_spot(&o, AREA, LEGEND, 5.0, 5.0),
-            LegendSpot::Inside(Spot::LowerRight)
-        );
+        let best = o.emptiest(&[Spot::UpperRight, Spot::UpperLeft], AREA, LEGEND, 5.0, 5.0);
+        assert_eq!(best, Some((Spot::UpperLeft, 1)));
+        assert_eq!(spot(&o, LEGEND), LegendSpot::Inside(Spot::LowerRight));
     }
 
     #[test]
