@@ -95,9 +95,9 @@ fn study_writes_data_figures_and_report() {
         "{report}"
     );
     // the local exponent of G'' of the exact SLS falls from 1 to -1 without
-    // an anomalous plateau, and the report says so
+    // an anomalous plateau, and the report says so (with the phase)
     assert!(
-        report.contains("`solid` p0 = 3.500: no plateau of d ln G''/d ln w"),
+        report.contains("`solid` p0 = 3.500 (solid): no plateau of d ln G''/d ln w"),
         "{report}"
     );
     // `total = true` adds E1 + E2 to the springs figure

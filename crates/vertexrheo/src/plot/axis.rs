@@ -60,7 +60,14 @@ impl Axis {
             None => (0.0, 1.0),
             Some((min, max)) => {
                 let span = max - min;
-                if span > 0.0 {
+                // a span at round-off level (values equal but for the last
+                // digits, e.g. B'/E = 1 +- 4e-16) is one value: no ticks
+                // at steps of 1e-16
+                let resolvable = match scale {
+                    Scale::Log => 1e-9,
+                    Scale::Linear => 1e-12 * min.abs().max(max.abs()),
+                };
+                if span > resolvable {
                     (min - MARGIN * span, max + MARGIN * span)
                 } else {
                     let pad = match scale {
@@ -68,7 +75,8 @@ impl Axis {
                         Scale::Linear if min != 0.0 => 0.1 * min.abs(),
                         Scale::Linear => 1.0,
                     };
-                    (min - pad, max + pad)
+                    let centre = 0.5 * (min + max);
+                    (centre - pad, centre + pad)
                 }
             }
         };
@@ -373,6 +381,15 @@ mod tests {
         assert!(b.lo < 1.0 && b.hi > 1.0 && b.major.len() >= 2);
         let c = Axis::from_extent(Scale::Linear, None);
         assert!(c.major.len() >= 2);
+        // equal to round-off: as one value, with short labels
+        let d = Axis::from_extent(Scale::Log, Some((0.0, 2e-16)));
+        assert!(d.hi - d.lo > 0.5, "{d:?}");
+        assert!(
+            d.major.iter().all(|&v| d.label(v).chars().count() <= 6),
+            "{d:?}"
+        );
+        let e = Axis::from_extent(Scale::Linear, Some((1.0, 1.0 + 4e-16)));
+        assert!(e.hi - e.lo > 0.1 && e.major.iter().all(|&v| e.label(v).chars().count() <= 6));
     }
 
     #[test]

@@ -327,11 +327,22 @@ pub(super) fn model_schematic(model: &str) -> Option<Element> {
     }
 }
 
-/// Size of a schematic inset (fractions of the plotting area).
-const SCHEMATIC_SIZE: (f64, f64) = (0.38, 0.30);
+/// Width of a schematic inset (fraction of the plotting area).
+const SCHEMATIC_WIDTH: f64 = 0.38;
+
+/// An inset of the schematic of `e`, [`SCHEMATIC_WIDTH`] wide and as high
+/// as its network needs (a plotting area being about 1.4 times as wide as
+/// high), between a quarter and 0.6 of the plotting area.
+pub(super) fn schematic_inset(e: &Element) -> Inset {
+    let panel = schematic_panel(e);
+    let span = |r: Option<(f64, f64)>| r.map_or(1.0, |(a, b)| (b - a).abs().max(1e-9));
+    let aspect = span(panel.y_range) / span(panel.x_range);
+    let height = (SCHEMATIC_WIDTH * aspect * 1.4 + 0.05).clamp(0.25, 0.6);
+    Inset::new(panel, (SCHEMATIC_WIDTH, height))
+}
 
 /// Size of a zoomed inset (fractions of the plotting area).
-const ZOOM_SIZE: (f64, f64) = (0.42, 0.45);
+const ZOOM_SIZE: (f64, f64) = (0.45, 0.5);
 
 /// The name of the summed spring `E1 + E2` in springs figures with
 /// `total = true`.
@@ -482,7 +493,7 @@ fn point_figure(input: &FigureInput, spec: &PlotSpec) -> Option<Figure> {
             // the paper's inset: the model the moduli were collapsed with
             match models.as_slice() {
                 [m] => match model_schematic(m) {
-                    Some(e) => panel.with_inset(Inset::new(schematic_panel(&e), SCHEMATIC_SIZE)),
+                    Some(e) => panel.with_inset(schematic_inset(&e)),
                     None => panel,
                 },
                 _ => panel,

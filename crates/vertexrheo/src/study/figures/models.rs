@@ -87,7 +87,7 @@ pub(super) fn fits(input: &FigureInput, spec: &PlotSpec) -> Result<Option<Built>
                 loss_err: many.then(|| ens.loss_bars(spec.error_bars).to_vec()),
                 fit: curve.map(|(s, l)| (grid.clone(), s, l)),
             };
-            panels.push(moduli_panel_for(
+            let panel = moduli_panel_for(
                 &format!(
                     "{} {m} (rms log residual {:.3}{})",
                     fam.name,
@@ -96,7 +96,12 @@ pub(super) fn fits(input: &FigureInput, spec: &PlotSpec) -> Result<Option<Built>
                 ),
                 &[c],
                 sym,
-            ));
+            );
+            // the paper's insets: the model's spring-dashpot network
+            panels.push(match super::model_schematic(&fit.model) {
+                Some(e) => panel.with_inset(super::schematic_inset(&e)),
+                None => panel,
+            });
         }
     }
     Ok(super::grid(panels, models.len().max(1)).map(|f| (f, notes)))
