@@ -319,11 +319,8 @@ pub fn compute_point(study: &Study, key: &PointKey, t: &Tissue) -> Result<PointR
     let omegas = log_frequencies(f.min, f.max, f.points).map_err(|e| e.to_string())?;
     require_force_free(t, FORCE_FREE_TOLERANCE).map_err(|e| e.to_string())?;
     let dofs = 2 * t.n_vertices();
-    let dense = resolve(
-        LinearMethod::Auto,
-        dofs,
-        !t.dissipation.is_substrate_only(),
-    ) == LinearMethod::Dense;
+    let dense = resolve(LinearMethod::Auto, dofs, !t.dissipation.is_substrate_only())
+        == LinearMethod::Dense;
     // the phase (and density of states) from the Hessian spectrum up to
     // PHASE_MAX_DOFS; the moduli of a system above DENSE_MAX_DOFS still
     // come from the sparse back end

@@ -282,10 +282,13 @@ fn drawn_as_zero_notes(input: &FigureInput, spec: &PlotSpec) -> Vec<String> {
 
 /// A fitted parameter's name as the paper writes it, with `_` before the
 /// subscript of [`crate::plot::TextLabel`]: `E1` → `E_1`, `eta2` → `η_2`,
-/// and the single spring of a solid's bulk response `E` → `E_solid`.
+/// `eta_inf` → `η_∞`, and the single spring of a solid's bulk response
+/// `E` → `E_solid`.
 fn paper_symbol(name: &str) -> String {
-    if name == "E" {
-        return "E_solid".into();
+    match name {
+        "E" => return "E_solid".into(),
+        "eta_inf" => return "η_∞".into(),
+        _ => {}
     }
     let (head, index) = name.split_at(
         name.find(|c: char| c.is_ascii_digit())
@@ -319,6 +322,9 @@ pub(super) fn model_schematic(model: &str) -> Option<Element> {
             Element::Spring(sym(e)?),
             Element::Dashpot(sym(eta)?),
         ]));
+    }
+    if let Some(d) = layout.dashpot {
+        branches.push(Element::Dashpot(sym(d)?));
     }
     match branches.len() {
         0 => None,
@@ -866,6 +872,16 @@ mod tests {
             ]))
         );
         assert_eq!(model_schematic("spring"), Some(spring("E_solid")));
+        // Jeffreys: the SLS with a dashpot in parallel
+        assert_eq!(
+            model_schematic("jeffreys"),
+            Some(Element::Parallel(vec![
+                spring("E_2"),
+                maxwell("E_1", "η_1"),
+                Element::Dashpot("η_∞".into())
+            ]))
+        );
+        assert_eq!(paper_symbol("eta_inf"), "η_∞");
         assert!(matches!(model_schematic("maxwell:3"), Some(Element::Parallel(b)) if b.len() == 4));
         assert_eq!(model_schematic("fractional"), None);
         assert_eq!(model_schematic("no such model"), None);
