@@ -188,6 +188,82 @@ kind = "dashpots"
     assert!(svg.contains("eta_inf solid") && svg.contains("eta1 solid"));
 }
 
+/// The dissipation fields of a study family reach its points and not its
+/// tissues: the bulk points of a honeycomb with junction viscosity carry
+/// the closed-form `eta_inf = gJ/sqrt(3)` in their mode elements, the
+/// family without it shares its (cached) tissues, and the elements figure
+/// is drawn.
+#[test]
+fn study_dissipation_fields_reach_the_points() {
+    let dir = tempfile::tempdir().unwrap();
+    let study = solid_study("dissipation")
+        + r#"[[tissues]]
+name = "viscous"
+kind = "hex"
+nx = 3
+p0 = [3.5, 3.6]
+junction_viscosity = 0.6
+[analysis]
+modes = ["bulk"]
+fit_solid = { shear = "auto", bulk = "auto" }
+[[plots]]
+kind = "elements"
+mode = "bulk"
+[[plots]]
+kind = "moduli"
+mode = "bulk"
+"#;
+    let s = write(dir.path(), "s.toml", &study);
+    let res = dir.path().join("results");
+    let out = run_ok(
+        &[
+            "run",
+            s.to_str().unwrap(),
+            "--results",
+            res.to_str().unwrap(),
+        ],
+        None,
+    );
+    let root = res.join("dissipation");
+    let mut etas = Vec::new();
+    for e in std::fs::read_dir(root.join("points")).unwrap() {
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(e.unwrap().path()).unwrap()).unwrap();
+        let fam = v["key"]["tissue"]["family"].as_str().unwrap().to_string();
+        etas.push((fam, v["elements"]["eta_inf"].as_f64().unwrap()));
+    }
+    assert_eq!(etas.len(), 4, "{etas:?}");
+    for (fam, eta) in etas {
+        let want = if fam == "viscous" {
+            0.6 / 3f64.sqrt()
+        } else {
+            0.0
+        };
+        assert!((eta - want).abs() < 1e-10, "{fam}: eta_inf {eta} vs {want}");
+    }
+    assert!(out.contains("4 points"), "{out}");
+    // the two families have the same tissue definitions (the dissipation is
+    // not part of them): the stored tissues carry equal digests pairwise
+    let mut digests: Vec<String> = std::fs::read_dir(root.join("tissues"))
+        .unwrap()
+        .map(|e| {
+            let v: serde_json::Value =
+                serde_json::from_str(&std::fs::read_to_string(e.unwrap().path()).unwrap()).unwrap();
+            v["provenance"]["options"]["digest"]
+                .as_str()
+                .unwrap()
+                .to_string()
+        })
+        .collect();
+    digests.sort();
+    assert_eq!(digests.len(), 4);
+    assert!(
+        digests[0] == digests[1] && digests[2] == digests[3],
+        "{digests:?}"
+    );
+    assert!(root.join("figures/01-elements-all-bulk.svg").exists());
+}
+
 #[test]
 fn three_shards_merged_equal_one_run_and_threads_do_not_matter() {
     let dir = tempfile::tempdir().unwrap();

@@ -73,7 +73,7 @@ pub use linear::{
     DENSE_MAX_DOFS,
 };
 pub use sparse::SparseResponse;
-pub use spectrum::{Phase, Spectrum, SpectrumOptions};
+pub use spectrum::{hessian_phase, HessianPhase, Phase, Spectrum, SpectrumOptions};
 pub use stability::{require_stable, stability, Stability, StabilityMethod, StabilityOptions};
 pub use time_domain::{
     oscillate, oscillate_interruptible, oscillate_observed, schedule, settling_time, Sample,

@@ -303,13 +303,7 @@ impl Spectrum {
         let zero_mode_coupling = if xi2 > 0.0 { p0xi / xi2 } else { 0.0 };
         let zero_modes_coupled = zero_mode_coupling > opts.coupling_tolerance;
         let lambda_min_nontrivial = modes.iter().find(|m| !m.zero).map(|m| m.lambda);
-        let phase = if modes.iter().any(|m| m.lambda < -tol) {
-            Phase::Unstable
-        } else if zero_modes > 0 {
-            Phase::Fluid
-        } else {
-            Phase::Solid
-        };
+        let phase = classify(modes.iter().map(|m| m.lambda), tol);
         let mut eigenvalues: Vec<f64> = modes.iter().map(|m| m.lambda).collect();
         eigenvalues.extend([0.0, 0.0]);
         eigenvalues.sort_by(f64::total_cmp);
@@ -526,4 +520,54 @@ fn scaled_dissipation_factor(
         RheologyError::Eigen(format!("dissipation matrix not positive definite: {e:?}"))
     })?;
     Ok(llt.L().to_owned())
+}
+
+/// The phase of sorted non-trivial eigenvalues with absolute zero-mode
+/// tolerance `tol` (module docs, "Zero modes and phase").
+fn classify(lambdas: impl Iterator<Item = f64> + Clone, tol: f64) -> Phase {
+    if lambdas.clone().any(|l| l < -tol) {
+        Phase::Unstable
+    } else if lambdas.into_iter().any(|l| l.abs() <= tol) {
+        Phase::Fluid
+    } else {
+        Phase::Solid
+    }
+}
+
+/// The phase of a state from the eigenvalues of its Hessian alone, without
+/// eigenvectors (about a third of the cost of [`Spectrum`], and no
+/// couplings): for systems whose moduli come from the sparse back end but
+/// whose phase is still wanted. The eigenvalues of the Hessian have the
+/// signs and zeros of those of `H v = lambda D v` (Sylvester's law of
+/// inertia), so the dissipation does not matter.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct HessianPhase {
+    /// Phase.
+    pub phase: Phase,
+    /// Non-trivial zero modes.
+    pub zero_modes: usize,
+    /// Smallest eigenvalue that is neither a translation nor a zero mode
+    /// (`K A0`).
+    pub lambda_min_nontrivial: Option<f64>,
+}
+
+/// [`HessianPhase`] of `h` with the zero-mode tolerance `zero_tolerance`
+/// relative to the largest eigenvalue.
+pub fn hessian_phase(h: &Hessian, zero_tolerance: f64) -> Result<HessianPhase, RheologyError> {
+    if h.n < 4 {
+        return Err(RheologyError::BadParameter(
+            "need at least two vertices".into(),
+        ));
+    }
+    let mut ev = reduced_hessian(h)
+        .self_adjoint_eigenvalues(faer::Side::Lower)
+        .map_err(|e| RheologyError::Eigen(format!("{e:?}")))?;
+    ev.sort_by(f64::total_cmp);
+    let lambda_max = ev.iter().fold(0.0f64, |m, l| m.max(l.abs()));
+    let tol = zero_tolerance * lambda_max;
+    Ok(HessianPhase {
+        phase: classify(ev.iter().copied(), tol),
+        zero_modes: ev.iter().filter(|l| l.abs() <= tol).count(),
+        lambda_min_nontrivial: ev.iter().copied().find(|l| l.abs() > tol),
+    })
 }

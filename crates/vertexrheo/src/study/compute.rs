@@ -7,8 +7,9 @@ use crate::geometry::{Predeformation, StrainMode};
 use crate::io::{tissue_from_json, tissue_to_json, Provenance};
 use crate::model::ModelParams;
 use crate::rheology::{
-    log_frequencies, oscillate, require_force_free, resolve, settling_time, sweep_linear,
-    LinearMethod, LinearOptions, Phase, Spectrum, SpectrumOptions, TimeDomainParams,
+    hessian_phase, log_frequencies, oscillate, require_force_free, resolve, settling_time,
+    sweep_linear, HessianPhase, LinearMethod, LinearOptions, Phase, Spectrum, SpectrumOptions,
+    TimeDomainParams,
 };
 use crate::solvers::{relax, RelaxParams, TilingClass};
 use crate::t1::T1Params;
@@ -38,6 +39,32 @@ pub struct FitSummary {
     /// error of the loss peak, and whether all three are within
     /// [`crate::fit::QUALITY_THRESHOLD`] (see [`crate::fit::quality`]).
     pub quality: Quality,
+}
+
+/// The relaxation spectrum of a point as springs and dashpots.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ModeElements {
+    /// Relaxation time of each mode (`gamma0/(K A0)`).
+    pub tau: Vec<f64>,
+    /// Its spring `g_n` (`K A0`), in series with a dashpot `g_n tau_n`.
+    pub spring: Vec<f64>,
+    /// Equilibrium modulus `G_eq` (`K A0`).
+    pub equilibrium: f64,
+    /// The parallel dashpot `eta_inf` (`gamma0`).
+    pub eta_inf: f64,
+}
+
+impl ModeElements {
+    /// The elements of a spectrum.
+    pub fn of(s: &Spectrum) -> Self {
+        let (tau, spring) = s.relaxation_spectrum().into_iter().unzip();
+        ModeElements {
+            tau,
+            spring,
+            equilibrium: s.equilibrium_modulus(),
+            eta_inf: s.high_frequency_viscosity(),
+        }
+    }
 }
 
 impl FitSummary {
@@ -115,6 +142,11 @@ pub struct PointResult {
     pub fit_error: Option<String>,
     /// Cumulative density of states `(omega, N)` (shear points only).
     pub dos: Option<(Vec<f64>, Vec<f64>)>,
+    /// The mode elements of the exact response (dense points):
+    /// `G* = G_eq + i omega eta_inf + sum_n g_n i omega tau_n/(1 + i omega
+    /// tau_n)` (`rheology::Spectrum::elements`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub elements: Option<ModeElements>,
     /// Why the point could not be computed (then the data are empty). A
     /// failed point is a finished point: reruns do not retry it, the merge
     /// leaves it out of the ensembles and lists it in the report.
@@ -145,6 +177,7 @@ impl PointResult {
             fit: None,
             fit_error: None,
             dos: None,
+            elements: None,
             failure: Some(message),
             definition: None,
             digest: None,
@@ -324,7 +357,7 @@ pub fn compute_point(study: &Study, key: &PointKey, t: &Tissue) -> Result<PointR
     // the phase (and density of states) from the Hessian spectrum up to
     // PHASE_MAX_DOFS; the moduli of a system above DENSE_MAX_DOFS still
     // come from the sparse back end
-    let spectrum = if dofs <= PHASE_MAX_DOFS {
+    let spectrum = if dense {
         Some(
             Spectrum::compute(t, key.mode, &SpectrumOptions::default())
                 .map_err(|e| e.to_string())?,
@@ -332,9 +365,29 @@ pub fn compute_point(study: &Study, key: &PointKey, t: &Tissue) -> Result<PointR
     } else {
         None
     };
+    // above the dense size, the phase from the Hessian's eigenvalues alone
+    let phase_only = if spectrum.is_none() && dofs <= PHASE_MAX_DOFS {
+        Some(
+            hessian_phase(
+                &crate::model::hessian(t),
+                SpectrumOptions::default().zero_tolerance,
+            )
+            .map_err(|e| e.to_string())?,
+        )
+    } else {
+        None
+    };
+    let summary = spectrum
+        .as_ref()
+        .map(|s| HessianPhase {
+            phase: s.phase,
+            zero_modes: s.zero_modes,
+            lambda_min_nontrivial: s.lambda_min_nontrivial,
+        })
+        .or(phase_only);
     let (storage, loss, converged) = match a.method {
         Method::Linear => {
-            let (s, l): (Vec<f64>, Vec<f64>) = match spectrum.as_ref().filter(|_| dense) {
+            let (s, l): (Vec<f64>, Vec<f64>) = match &spectrum {
                 Some(sp) => omegas
                     .iter()
                     .map(|&w| {
@@ -361,7 +414,7 @@ pub fn compute_point(study: &Study, key: &PointKey, t: &Tissue) -> Result<PointR
                 };
                 // the settling time from the exact spectrum when it is at
                 // hand (else the protocol's Lanczos estimate)
-                if let Some(sp) = spectrum.as_ref().filter(|_| dense) {
+                if let Some(sp) = &spectrum {
                     params.settle_time = Some(settling_time(
                         &sp.relaxation_spectrum(),
                         sp.affine_modulus,
@@ -377,7 +430,7 @@ pub fn compute_point(study: &Study, key: &PointKey, t: &Tissue) -> Result<PointR
             (s, l, ok)
         }
     };
-    let phase = spectrum.as_ref().map(|s| s.phase);
+    let phase = summary.map(|s| s.phase);
     let model = match phase {
         Some(Phase::Fluid) => a.fit_fluid.get(key.mode),
         Some(Phase::Unstable) => &FitChoice::None,
@@ -394,8 +447,8 @@ pub fn compute_point(study: &Study, key: &PointKey, t: &Tissue) -> Result<PointR
     Ok(PointResult {
         key: key.clone(),
         phase,
-        zero_modes: spectrum.as_ref().map(|s| s.zero_modes),
-        lambda_min_nontrivial: spectrum.as_ref().and_then(|s| s.lambda_min_nontrivial),
+        zero_modes: summary.map(|s| s.zero_modes),
+        lambda_min_nontrivial: summary.and_then(|s| s.lambda_min_nontrivial),
         method: a.method,
         omega: omegas,
         storage,
@@ -404,6 +457,7 @@ pub fn compute_point(study: &Study, key: &PointKey, t: &Tissue) -> Result<PointR
         fit,
         fit_error,
         dos,
+        elements: spectrum.as_ref().map(ModeElements::of),
         failure: None,
         definition: None,
         digest: None,

@@ -182,7 +182,7 @@ pub fn report(
                 }
                 s.push('\n');
             }
-            PlotKind::Dos | PlotKind::Slopes => {}
+            PlotKind::Dos | PlotKind::Slopes | PlotKind::Elements => {}
             _ => {
                 let mode = spec.mode.unwrap_or(crate::geometry::StrainMode::Shear);
                 let _ = writeln!(s, "| family | p0 | pre-deformation | phase | members | model | fit quality | parameters |\n|---|---|---|---|---|---|---|---|");

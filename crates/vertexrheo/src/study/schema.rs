@@ -560,6 +560,10 @@ pub enum PlotKind {
     FluidFraction,
     /// Cumulative density of states.
     Dos,
+    /// The mode elements of the exact response: each mode's spring `g_n`
+    /// against its relaxation time `tau_n`, with the parallel dashpot
+    /// `eta_inf` in the legend (dense points of the selected families).
+    Elements,
     /// Tissue snapshots coloured by number of neighbours (paper Fig. 1),
     /// one panel per selected family (the tissue nearest `p0`/`seed`); each
     /// tissue also as VTK PolyData in `snapshots/<tissue>.vtp`.

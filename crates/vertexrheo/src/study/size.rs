@@ -39,7 +39,8 @@ pub fn estimate(study: &Study, threads: usize) -> Estimate {
             1,
             1,
         );
-        // the dense spectrum that decides the phase of a sparse-solved system
+        // the Hessian eigenvalues that decide the phase of a sparse-solved
+        // system (bounded by the dense spectrum's memory)
         if dofs <= super::compute::PHASE_MAX_DOFS as u64 {
             solver.bytes = solver.bytes.max(resources::dense_spectrum(dofs).bytes);
         }

@@ -12,7 +12,7 @@ mod protocol;
 mod slopes;
 mod snapshots;
 
-use super::compute::PointResult;
+use super::compute::{ModeElements, PointResult};
 use super::ensemble::phase_name;
 use super::merge::{EnsembleFit, PhaseRow};
 use super::points::TissueKey;
@@ -514,12 +514,7 @@ fn point_figure(input: &FigureInput, spec: &PlotSpec) -> Option<Figure> {
             };
             let mut series = Vec::new();
             let mut colour = 0;
-            let families: Vec<&str> = study
-                .tissues
-                .iter()
-                .map(|t| t.name.as_str())
-                .filter(|n| selected(spec, n))
-                .collect();
+            let families = selected_families(study, spec);
             // one curve per family and phase (solid and fluid members of
             // mixed ensembles are fitted apart, with different models):
             // colour by (family, phase), marker by constant, open circles
@@ -698,6 +693,63 @@ fn point_figure(input: &FigureInput, spec: &PlotSpec) -> Option<Figure> {
         | PlotKind::Blocks
         | PlotKind::Fits
         | PlotKind::Slopes => return None,
+        PlotKind::Elements => {
+            let mode = spec.mode.unwrap_or(StrainMode::Shear);
+            let mut series = Vec::new();
+            let families = selected_families(study, spec);
+            for (i, fam) in families.iter().enumerate() {
+                let members: Vec<(&PointResult, &ModeElements)> = points
+                    .iter()
+                    .filter(|p| p.key.mode == mode && p.key.tissue.family == *fam)
+                    .filter_map(|p| p.elements.as_ref().map(|e| (p, e)))
+                    .collect();
+                let (mut t, mut g) = (Vec::new(), Vec::new());
+                for (_, e) in &members {
+                    for (tau, spring) in merged_elements(e) {
+                        t.push(tau);
+                        g.push(spring);
+                    }
+                }
+                if t.is_empty() {
+                    continue;
+                }
+                let eta =
+                    members.iter().map(|(_, e)| e.eta_inf).sum::<f64>() / members.len() as f64;
+                let p0s: Vec<f64> = members.iter().map(|(p, _)| p.key.tissue.p0).collect();
+                series.push(Series::new(
+                    format!(
+                        "{fam} p0 = {:.3} ({} member{}), eta_inf = {:.3e}",
+                        p0s[0],
+                        members.len(),
+                        if members.len() == 1 { "" } else { "s, mean" },
+                        eta.max(0.0)
+                    ),
+                    t,
+                    g,
+                    // distinct shapes, so that coinciding elements stay visible
+                    SeriesStyle::markers(
+                        i,
+                        [
+                            Marker::Circle,
+                            Marker::OpenSquare,
+                            Marker::Triangle,
+                            Marker::OpenCircle,
+                        ][i % 4],
+                    ),
+                ));
+            }
+            if series.is_empty() {
+                return None;
+            }
+            xy_panel(
+                &title,
+                "relaxation time tau_n [gamma/(K A0)]",
+                "spring g_n [K A0]",
+                Scale::Log,
+                Scale::Log,
+                series,
+            )
+        }
         PlotKind::Dos => {
             let mut series = Vec::new();
             for (i, p) in points
@@ -833,6 +885,41 @@ pub fn draw_all(input: &FigureInput, dir: &std::path::Path) -> Result<Vec<Drawn>
         });
     }
     Ok(out)
+}
+
+/// The springs of one point's mode elements with modes of equal relaxation
+/// time (relative `1e-9`: a degenerate eigenspace, whose split into modes
+/// is arbitrary) summed, and springs at round-off (`<= 1e-10` of the
+/// largest, uncoupled modes) left out of the log axis.
+fn merged_elements(e: &ModeElements) -> Vec<(f64, f64)> {
+    let mut pairs: Vec<(f64, f64)> = e
+        .tau
+        .iter()
+        .zip(&e.spring)
+        .filter(|(t, _)| **t > 0.0 && t.is_finite())
+        .map(|(t, g)| (*t, *g))
+        .collect();
+    pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut out: Vec<(f64, f64)> = Vec::new();
+    for (t, g) in pairs {
+        match out.last_mut() {
+            Some(last) if (t - last.0).abs() <= 1e-9 * t => last.1 += g,
+            _ => out.push((t, g)),
+        }
+    }
+    let gmax = out.iter().fold(0.0f64, |m, p| m.max(p.1.abs()));
+    out.retain(|p| p.1 > 1e-10 * gmax);
+    out
+}
+
+/// The names of the study's families the figure selects, in study order.
+fn selected_families<'a>(study: &'a Study, spec: &PlotSpec) -> Vec<&'a str> {
+    study
+        .tissues
+        .iter()
+        .map(|t| t.name.as_str())
+        .filter(|n| selected(spec, n))
+        .collect()
 }
 
 #[cfg(test)]
