@@ -32,7 +32,9 @@ fn linear_and_time_sweeps_agree() {
     assert_eq!(code, 0, "{err}");
     let lin = std::fs::read_to_string(&lin).unwrap();
     let tim = std::fs::read_to_string(&tim).unwrap();
-    assert!(lin.starts_with("omega,storage,loss,method,dt,cycles,converged,last_change\n"));
+    assert!(lin.starts_with(
+        "omega,storage,loss,method,dt,cycles,converged,last_change,dissipative_storage,dissipative_loss\n"
+    ));
     assert!(tim.starts_with("omega,storage,loss,"));
     let (l, t) = (rows(&lin), rows(&tim));
     assert_eq!((l.len(), t.len()), (2, 2));

@@ -496,3 +496,20 @@ fn the_nonaffine_reading_is_not_passive() {
     assert!(min_loss(RateReading::Total) > 0.0);
     assert!(min_loss(RateReading::Nonaffine) < -1e-3);
 }
+
+/// In the linear regime the reference factor of `D` preconditions the
+/// solve so well that one CG iteration per step suffices (at most two) and
+/// it is never refactorised.
+#[test]
+fn the_velocity_solve_converges_in_one_or_two_iterations() {
+    let t = with(&small_disordered(), cases()[4].1);
+    let mut eng = OscillatoryEngine::new(&t, StrainMode::Shear).unwrap();
+    for k in 0..200 {
+        eng.step(1e-7 * (0.05 * k as f64).sin(), 0.01);
+    }
+    let s = eng.solve_stats().unwrap();
+    assert_eq!(s.solves, 200);
+    assert_eq!(s.refactorisations, 0);
+    assert!(s.iterations <= 2 * s.solves, "{s:?}");
+    assert!(!eng.failed());
+}

@@ -329,7 +329,13 @@ fn sweep_one(
     }
     let mut moduli: Moduli = (Vec::new(), Vec::new(), Vec::new());
     let mut blocks_out = None;
-    let mut csv = String::from("omega,storage,loss,method,dt,cycles,converged,last_change\n");
+    // dissipative_storage, dissipative_loss: the part of G* from the
+    // dissipative stress of the internal terms (time method; 0 with
+    // substrate friction alone, which does not enter the tissue stress;
+    // empty for the linear method)
+    let mut csv = String::from(
+        "omega,storage,loss,method,dt,cycles,converged,last_change,dissipative_storage,dissipative_loss\n",
+    );
     match a.method {
         MethodArg::Linear => {
             if a.blocks.is_some() {
@@ -366,7 +372,7 @@ fn sweep_one(
                 };
                 writeln!(
                     csv,
-                    "{:e},{:e},{:e},{name},{},,true,",
+                    "{:e},{:e},{:e},{name},{},,true,,,",
                     p.omega,
                     p.storage,
                     p.loss,
@@ -408,6 +414,12 @@ fn sweep_one(
                 crate::cmd::check_finite("sweep", r.storage, || at("storage modulus"))?;
                 crate::cmd::check_finite("sweep", r.loss, || at("loss modulus"))?;
                 crate::cmd::check_finite("sweep", r.schedule.dt, || at("time step"))?;
+                crate::cmd::check_finite("sweep", r.dissipative_storage, || {
+                    at("dissipative storage modulus")
+                })?;
+                crate::cmd::check_finite("sweep", r.dissipative_loss, || {
+                    at("dissipative loss modulus")
+                })?;
                 if let Some(c) = r.last_change {
                     crate::cmd::check_finite("sweep", c, || at("last relative change"))?;
                 }
@@ -423,14 +435,16 @@ fn sweep_one(
                 moduli.2.push(r.loss);
                 writeln!(
                     csv,
-                    "{:e},{:e},{:e},time,{:e},{},{},{}",
+                    "{:e},{:e},{:e},time,{:e},{},{},{},{:e},{:e}",
                     r.omega,
                     r.storage,
                     r.loss,
                     r.schedule.dt,
                     r.cycles,
                     r.converged,
-                    opt(r.last_change)
+                    opt(r.last_change),
+                    r.dissipative_storage,
+                    r.dissipative_loss
                 )?;
                 for b in &r.blocks {
                     writeln!(

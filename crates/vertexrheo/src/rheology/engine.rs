@@ -120,6 +120,12 @@ impl OscillatoryEngine {
         })
     }
 
+    /// Counters of the velocity solves of the internal dissipation (`None`
+    /// with substrate friction alone).
+    pub fn solve_stats(&self) -> Option<super::viscous::SolveStats> {
+        self.viscous.as_ref().map(|v| v.stats())
+    }
+
     /// Whether a velocity solve of the internal dissipation failed to
     /// converge (then the state is meaningless and the protocol stops).
     pub fn failed(&self) -> bool {

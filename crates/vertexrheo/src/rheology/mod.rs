@@ -61,7 +61,7 @@ pub mod sparse;
 pub mod spectrum;
 pub mod stability;
 pub mod time_domain;
-pub(crate) mod viscous;
+pub mod viscous;
 
 pub use backend::{backend, ResponseBackend};
 pub use blocks::{BlockEstimate, BlockFourier};

@@ -45,6 +45,19 @@ pub(crate) struct ViscousSolver {
     ap: Vec<f64>,
     rate: f64,
     failed: bool,
+    stats: SolveStats,
+}
+
+/// Counters of the velocity solves (for benchmarks and diagnostics).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct SolveStats {
+    /// Solves done.
+    pub solves: u64,
+    /// CG iterations over all solves (0 when the preconditioned start
+    /// already meets the tolerance).
+    pub iterations: u64,
+    /// Refactorisations of the preconditioner at the current state.
+    pub refactorisations: u64,
 }
 
 impl std::fmt::Debug for ViscousSolver {
@@ -113,7 +126,13 @@ impl ViscousSolver {
             ap: vec![0.0; n],
             rate: 0.0,
             failed: false,
+            stats: SolveStats::default(),
         })
+    }
+
+    /// Counters of the solves so far.
+    pub(crate) fn stats(&self) -> SolveStats {
+        self.stats
     }
 
     /// Whether a solve failed to converge (the engine's state is then
@@ -158,6 +177,7 @@ impl ViscousSolver {
             &mut self.rows,
         );
         self.rate = rate;
+        self.stats.solves += 1;
         for (i, f) in forces.iter().enumerate() {
             self.b[2 * i] = f[0];
             self.b[2 * i + 1] = f[1];
@@ -186,6 +206,7 @@ impl ViscousSolver {
                 self.failed = true;
                 return;
             }
+            self.stats.refactorisations += 1;
             match factorise(&self.rows, self.n, self.params.friction) {
                 Ok(f) => self.precond = Arc::new(f),
                 Err(_) => {
@@ -216,6 +237,7 @@ impl ViscousSolver {
             p.copy_from_slice(&z);
             let mut rz = dot(&r, &z);
             for _ in 0..max_it {
+                self.stats.iterations += 1;
                 self.apply(&p, &mut ap);
                 let pap = dot(&p, &ap);
                 if !(pap.is_finite() && pap > 0.0) {

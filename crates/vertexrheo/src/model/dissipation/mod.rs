@@ -25,6 +25,10 @@
 //! friction: `gamma`, `gJ`, `gP` and `zeta` in units of `gamma0`, `gA` in
 //! `gamma0/A0`.
 
+mod area;
+mod cell_friction;
+mod junction;
+mod perimeter;
 pub mod rows;
 
 pub use rows::{build_rows, neighbour_pairs, NeighbourPair, RateRows};

@@ -8,18 +8,8 @@
 //! time-domain engine (its current, strained state); both pass the unwrapped
 //! corners of every cell relative to any origin of that cell.
 //!
-//! Rows per term (corners `q_k` counter-clockwise, edge `e_k = q_{k+1} - q_k`,
-//! `u_k = e_k/|e_k|`, strain generator `G`):
-//! * junction viscosity: one row per edge of every cell with weight `gJ/2`
-//!   (each junction borders two cells), `J = -u_k` at corner `k` and `+u_k`
-//!   at corner `k+1`, `a = u_k . G e_k`;
-//! * perimeter viscosity: one row per cell, `J = dP/dq_k`, `a = sum_k
-//!   dP/dq_k . G q_k`, weight `gP`;
-//! * area viscosity: the same with the area, weight `gA`;
-//! * cell friction: two rows (x, y) per junction, the difference of the mean
-//!   corner velocities of the two cells it separates (`+1/n` on the corners
-//!   of the cell across, `-1/n` on its own), `a = (G r)_x` or `(G r)_y` with
-//!   `r` the vector between the two cell centres, weight `zeta`.
+//! Each term writes its rows in its own file: [`super::junction`],
+//! [`super::perimeter`], [`super::area`], [`super::cell_friction`].
 
 use super::Dissipation;
 use crate::geometry::{mat_vec, Mat2, Vec2};
@@ -117,7 +107,8 @@ impl RateRows {
         self.ends.push(self.dof.len());
     }
 
-    fn entry(&mut self, dof: usize, c: f64) {
+    /// Add entry `c` at degree of freedom `dof` to the row being built.
+    pub(super) fn entry(&mut self, dof: usize, c: f64) {
         self.dof.push(dof as u32);
         self.coeff.push(c);
     }
@@ -220,10 +211,49 @@ impl RateRows {
     }
 }
 
-/// Build the rate rows of `p` into `rows` from the corners of every cell:
-/// cell `c` has flat corners `offsets[c]..offsets[c + 1]` with vertices
-/// `vertex` and unwrapped positions `q` (relative to any origin of the
-/// cell); `g` is the strain generator of the affine derivatives.
+/// The corners of one cell as the builders see them: vertices and
+/// unwrapped positions relative to any origin of the cell.
+#[derive(Debug, Clone, Copy)]
+pub struct CellView<'a> {
+    /// Vertex of each corner.
+    pub vertex: &'a [u32],
+    /// Unwrapped position of each corner.
+    pub q: &'a [Vec2],
+}
+
+/// All cells' corners, flat: cell `c` is `offsets[c]..offsets[c + 1]`.
+#[derive(Debug, Clone, Copy)]
+pub struct Corners<'a> {
+    /// Per-cell offsets into the flat arrays.
+    pub offsets: &'a [usize],
+    /// Vertex of each corner.
+    pub vertex: &'a [u32],
+    /// Unwrapped position of each corner (relative to any origin of its
+    /// cell).
+    pub q: &'a [Vec2],
+}
+
+impl<'a> Corners<'a> {
+    /// Number of cells.
+    pub fn n_cells(&self) -> usize {
+        self.offsets.len() - 1
+    }
+
+    /// Cell `c`.
+    pub fn cell(&self, c: usize) -> CellView<'a> {
+        let (lo, hi) = (self.offsets[c], self.offsets[c + 1]);
+        CellView {
+            vertex: &self.vertex[lo..hi],
+            q: &self.q[lo..hi],
+        }
+    }
+}
+
+/// Build the rate rows of `p` into `rows` from the corners of every cell
+/// (`g`: the strain generator of the affine derivatives). Each term writes
+/// its own rows ([`super::junction`], [`super::perimeter`],
+/// [`super::area`], [`super::cell_friction`]); a new term adds its file and
+/// one line here.
 pub fn build_rows(
     p: &Dissipation,
     g: &Mat2,
@@ -234,98 +264,65 @@ pub fn build_rows(
     rows: &mut RateRows,
 ) {
     rows.clear();
-    let n_cells = offsets.len() - 1;
-    let (gj, gp, ga, zeta) = (
-        p.junction_viscosity,
-        p.perimeter_viscosity,
-        p.area_viscosity,
-        p.cell_friction,
-    );
-    let dot = |a: Vec2, b: Vec2| a[0] * b[0] + a[1] * b[1];
-    let mut g_a = [0.0; 2 * MAX_SIDES];
-    let mut g_p = [0.0; 2 * MAX_SIDES];
-    for c in 0..n_cells {
-        let (lo, hi) = (offsets[c], offsets[c + 1]);
-        let m = hi - lo;
-        let vs = &vertex[lo..hi];
-        if gj > 0.0 {
-            for k in 0..m {
-                let next = if k + 1 == m { 0 } else { k + 1 };
-                let (a, b) = (q[lo + k], q[lo + next]);
-                let e = [b[0] - a[0], b[1] - a[1]];
-                let l = dot(e, e).sqrt();
-                let u = [e[0] / l, e[1] / l];
-                rows.push_entries(0.5 * gj, dot(u, mat_vec(g, e)), |r| {
-                    let (va, vb) = (2 * vs[k] as usize, 2 * vs[next] as usize);
-                    r.entry(va, -u[0]);
-                    r.entry(va + 1, -u[1]);
-                    r.entry(vb, u[0]);
-                    r.entry(vb + 1, u[1]);
-                });
-            }
-        }
-        if gp > 0.0 || ga > 0.0 {
-            let mut cc = CellCorners {
-                m,
-                vertex: [0; MAX_SIDES],
-                q: [[0.0; 2]; MAX_SIDES],
-            };
-            cc.vertex[..m].copy_from_slice(vs);
-            cc.q[..m].copy_from_slice(&q[lo..hi]);
-            cc.gradients(&mut g_a, &mut g_p);
-            for (w, grad) in [(gp, &g_p), (ga, &g_a)] {
-                if w > 0.0 {
-                    let affine: f64 = (0..m)
-                        .map(|k| dot([grad[2 * k], grad[2 * k + 1]], mat_vec(g, q[lo + k])))
-                        .sum();
-                    rows.push_entries(w, affine, |r| {
-                        for k in 0..m {
-                            let v = 2 * vs[k] as usize;
-                            r.entry(v, grad[2 * k]);
-                            r.entry(v + 1, grad[2 * k + 1]);
-                        }
-                    });
-                }
-            }
-        }
+    let corners = Corners { offsets, vertex, q };
+    for c in 0..corners.n_cells() {
+        let cell = corners.cell(c);
+        super::junction::cell_rows(p.junction_viscosity, g, cell, rows);
+        super::perimeter::cell_rows(p.perimeter_viscosity, g, cell, rows);
+        super::area::cell_rows(p.area_viscosity, g, cell, rows);
     }
-    if zeta > 0.0 {
-        let mean = |c: usize| {
-            let (lo, hi) = (offsets[c], offsets[c + 1]);
-            let n = (hi - lo) as f64;
-            let s = q[lo..hi]
-                .iter()
-                .fold([0.0; 2], |s, x| [s[0] + x[0], s[1] + x[1]]);
-            [s[0] / n, s[1] / n]
-        };
-        for pair in pairs {
-            let [c0, c1] = pair.cells.map(|c| c as usize);
-            let [k0, k1] = pair.corner.map(|k| k as usize);
-            let (m0, m1) = (mean(c0), mean(c1));
-            // centre of c1 minus centre of c0, both measured from the shared vertex
-            let r = [
-                (m1[0] - q[k1][0]) - (m0[0] - q[k0][0]),
-                (m1[1] - q[k1][1]) - (m0[1] - q[k0][1]),
-            ];
-            let gr = mat_vec(g, r);
-            for (axis, &a) in gr.iter().enumerate() {
-                rows.push_entries(zeta, a, |rr| {
-                    for (c, sign) in [(c1, 1.0), (c0, -1.0)] {
-                        let (lo, hi) = (offsets[c], offsets[c + 1]);
-                        let w = sign / (hi - lo) as f64;
-                        for &v in &vertex[lo..hi] {
-                            rr.entry(2 * v as usize + axis, w);
-                        }
-                    }
-                });
-            }
-        }
-    }
+    super::cell_friction::pair_rows(p.cell_friction, g, &corners, pairs, rows);
 }
 
 impl RateRows {
-    fn push_entries(&mut self, weight: f64, affine: f64, fill: impl FnOnce(&mut Self)) {
+    /// Append a row of weight `weight` and affine derivative `affine` whose
+    /// entries `fill` adds with [`RateRows::entry`].
+    pub(super) fn push_entries(&mut self, weight: f64, affine: f64, fill: impl FnOnce(&mut Self)) {
         fill(self);
         self.push(weight, affine);
     }
+}
+
+/// The gradient `grad` (flat `[x0, y0, ...]` over the cell's corners) of a
+/// homogeneous, translation-invariant cell measure as a row: `J` on the
+/// corners' vertices and `a = sum_k grad_k . G q_k`.
+pub(super) fn gradient_row(
+    w: f64,
+    g: &Mat2,
+    cell: CellView<'_>,
+    grad: &[f64],
+    rows: &mut RateRows,
+) {
+    let m = cell.q.len();
+    let affine: f64 = (0..m)
+        .map(|k| {
+            let d = mat_vec(g, cell.q[k]);
+            grad[2 * k] * d[0] + grad[2 * k + 1] * d[1]
+        })
+        .sum();
+    rows.push_entries(w, affine, |r| {
+        for k in 0..m {
+            let v = 2 * cell.vertex[k] as usize;
+            r.entry(v, grad[2 * k]);
+            r.entry(v + 1, grad[2 * k + 1]);
+        }
+    });
+}
+
+/// Gradients of the cell's area and perimeter (flat, `2 m` each).
+pub(super) fn measure_gradients(
+    cell: CellView<'_>,
+) -> ([f64; 2 * MAX_SIDES], [f64; 2 * MAX_SIDES]) {
+    let m = cell.q.len();
+    let mut cc = CellCorners {
+        m,
+        vertex: [0; MAX_SIDES],
+        q: [[0.0; 2]; MAX_SIDES],
+    };
+    cc.vertex[..m].copy_from_slice(cell.vertex);
+    cc.q[..m].copy_from_slice(cell.q);
+    let mut g_a = [0.0; 2 * MAX_SIDES];
+    let mut g_p = [0.0; 2 * MAX_SIDES];
+    cc.gradients(&mut g_a, &mut g_p);
+    (g_a, g_p)
 }
