@@ -106,7 +106,10 @@ pub struct Spectrum {
     /// Strain mode of the couplings.
     pub mode: StrainMode,
     /// All `2 Nv` eigenvalues in ascending order (`K A0`), translations as
-    /// exact zeros.
+    /// exact zeros: of the Hessian with substrate friction alone, of
+    /// `H v = lambda (D/gamma) v` with internal dissipation (same signs and
+    /// zeros, by Sylvester's law of inertia; [`Spectrum::dos`] then counts
+    /// these).
     pub eigenvalues: Vec<f64>,
     /// Number of translation modes removed (2).
     pub translation_modes: usize,
