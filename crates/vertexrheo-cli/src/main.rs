@@ -61,6 +61,8 @@ enum Commands {
     Render(cmd::render::RenderArgs),
     /// Frequency sweep of the storage and loss moduli (CSV).
     Sweep(cmd::sweep::SweepArgs),
+    /// Step strain: the relaxation modulus G(t) after a strain step (CSV).
+    Step(cmd::step::StepArgs),
     /// Normal modes, density of states and relaxation spectrum (JSON).
     Spectrum(cmd::spectrum::SpectrumArgs),
     /// Benchmark the time-domain engine and a linear sweep (JSON).
@@ -200,6 +202,7 @@ impl Commands {
             Commands::Slopes(a) => vec![a.input.as_path()],
             Commands::Render(a) => paths(&a.inputs),
             Commands::Sweep(a) => paths(&a.inputs),
+            Commands::Step(a) => vec![a.input.as_path()],
             Commands::Spectrum(a) => paths(&a.inputs),
             Commands::Run(_)
             | Commands::Merge(_)
@@ -224,6 +227,7 @@ impl Commands {
                 a.members.as_deref(),
             ],
             Commands::Spectrum(a) => vec![a.output.as_deref()],
+            Commands::Step(a) => vec![a.output.as_deref()],
             Commands::Theory(a) => vec![a.output.as_deref()],
             Commands::Bench(a) => vec![a.output.as_deref()],
             Commands::Tissue(cmd::tissue::TissueCommand::Hex(a)) => vec![a.output.as_deref()],
@@ -251,6 +255,7 @@ fn dispatch(command: &Commands) -> anyhow::Result<()> {
         Commands::Slopes(a) => cmd::slopes::run(a),
         Commands::Render(a) => cmd::render::run(a),
         Commands::Sweep(a) => cmd::sweep::run(a),
+        Commands::Step(a) => cmd::step::run(a),
         Commands::Spectrum(a) => cmd::spectrum::run(a),
         Commands::Bench(a) => cmd::bench::run(a),
         Commands::Convert(a) => cmd::convert::run(a),

@@ -10,6 +10,7 @@ pub mod render;
 pub mod run;
 pub mod slopes;
 pub mod spectrum;
+pub mod step;
 pub mod sweep;
 pub mod theory;
 pub mod tissue;

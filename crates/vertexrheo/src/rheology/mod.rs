@@ -60,6 +60,7 @@ pub mod shift;
 pub mod sparse;
 pub mod spectrum;
 pub mod stability;
+pub mod step_strain;
 pub mod time_domain;
 pub mod viscous;
 
@@ -75,6 +76,10 @@ pub use linear::{
 pub use sparse::SparseResponse;
 pub use spectrum::{hessian_phase, HessianPhase, Phase, Spectrum, SpectrumOptions};
 pub use stability::{require_stable, stability, Stability, StabilityMethod, StabilityOptions};
+pub use step_strain::{
+    relaxation_modulus, relaxation_modulus_discrete, step_strain, StepStrainParams,
+    StepStrainResult,
+};
 pub use time_domain::{
     oscillate, oscillate_interruptible, oscillate_observed, schedule, settling_time, Sample,
     SampleOrder, Schedule, TimeDomainParams, TimeDomainResult,

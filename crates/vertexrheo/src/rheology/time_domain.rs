@@ -481,7 +481,7 @@ pub fn oscillate_interruptible(
 /// T1s due in the current state `F(e) (R + w)` of the engine. If one was
 /// performed, returns the new reference state `F(e)^{-1}` of the changed
 /// tissue (so that the engine continues at the same strain).
-fn t1_on_current_state(
+pub(super) fn t1_on_current_state(
     reference: &Tissue,
     engine: &OscillatoryEngine,
     mode: StrainMode,
