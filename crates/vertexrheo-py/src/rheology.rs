@@ -13,9 +13,11 @@ use vertexrheo::geometry::{Predeformation, StrainMode};
 use vertexrheo::model::ModelParams;
 use vertexrheo::resources;
 use vertexrheo::rheology::{
-    log_frequencies, oscillate_interruptible, require_force_free, require_stable, schedule,
+    log_frequencies, oscillate_interruptible, relaxation_modulus, relaxation_modulus_discrete,
+    require_force_free, require_stable, schedule, step_strain_stoppable,
     sweep_linear_discrete_stoppable, sweep_linear_stoppable, LinearMethod, LinearOptions,
-    RheologyError, Spectrum, SpectrumOptions, StabilityOptions, TimeDomainParams, FORCE_TOLERANCE,
+    RheologyError, Spectrum, SpectrumOptions, StabilityOptions, StepStrainParams, TimeDomainParams,
+    FORCE_TOLERANCE,
 };
 
 fn linear_method(path: &str) -> Result<LinearMethod> {
@@ -626,4 +628,111 @@ pub fn theory<'py>(
         vertexrheo::theory::theory_report(p0, gamma, k, a0, pre).map_err(|e| Error::input("", &e))
     })?;
     to_py(py, &r)
+}
+
+/// Step strain (``vertexrheo step``): an affine step to ``strain`` at
+/// ``t = 0``, then relaxation at fixed box, T1 transitions allowed unless
+/// ``t1=False``.
+///
+/// Returns a dict of float64 arrays ``time`` (``gamma0/(K A0)``) and
+/// ``relaxation_modulus`` (``G(t) = (sigma(t) - sigma_0)/strain``, ``K
+/// A0``), an int64 array ``t1_events`` (T1s performed up to each time) and
+/// ``method``. ``method="linear"``: the exact ``G(t) = G_eq + sum g_n
+/// exp(-t/tau_n)`` from the relaxation spectrum, with ``discrete=True`` the
+/// exact response of the time-stepping scheme. Ctrl-C stops the time
+/// method within 1000 steps (``KeyboardInterrupt``).
+#[pyfunction]
+#[pyo3(signature = (tissue, strain = StepStrainParams::default().strain, *, mode = "shear", t_max = StepStrainParams::default().t_max, points = StepStrainParams::default().points, dt = StepStrainParams::default().dt, method = "time", discrete = false, t1 = true))]
+#[allow(clippy::too_many_arguments)]
+pub fn step_strain<'py>(
+    py: Python<'py>,
+    tissue: PyRef<'_, PyTissue>,
+    strain: f64,
+    mode: &str,
+    t_max: f64,
+    points: usize,
+    dt: f64,
+    method: &str,
+    discrete: bool,
+    t1: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let t = tissue.tissue.clone();
+    drop(tissue);
+    let smode = strain_mode(mode)?;
+    let p = StepStrainParams {
+        strain,
+        t_max,
+        points,
+        dt,
+        t1: t1.then(vertexrheo::t1::T1Params::default),
+    };
+    p.validate().map_err(|e| Error::rheology("", &e))?;
+    if discrete && method != "linear" {
+        return Err(Error::Value("discrete=True applies to method=\"linear\" only".into()).into());
+    }
+    let (time, g, t1s): (Vec<f64>, Vec<f64>, Vec<i64>) = match method {
+        "time" => {
+            budget::check(&resources::tissue(
+                t.n_cells() as u64,
+                "the step-strain protocol",
+            ))?;
+            let r = interruptible(py, |cancel| {
+                require_force_free(&t, FORCE_TOLERANCE).map_err(|e| Error::rheology("", &e))?;
+                let stop = || cancel.requested();
+                step_strain_stoppable(&t, smode, &p, &stop).map_err(|e| Error::rheology("", &e))
+            })?;
+            let t1s = r
+                .steps
+                .iter()
+                .map(|&n| {
+                    r.t1_events
+                        .iter()
+                        .filter(|e| e.changed_topology() && e.time <= n as f64 * r.dt)
+                        .count() as i64
+                })
+                .collect();
+            (r.time, r.relaxation_modulus, t1s)
+        }
+        "linear" => {
+            budget::check(&resources::dense_spectrum(2 * t.n_vertices() as u64))?;
+            detached(py, || {
+                require_force_free(&t, FORCE_TOLERANCE).map_err(|e| Error::rheology("", &e))?;
+                let s = Spectrum::compute(&t, smode, &SpectrumOptions::default())
+                    .map_err(|e| Error::rheology("", &e))?;
+                let steps = p.sample_steps();
+                let times: Vec<f64> = steps.iter().map(|&n| n as f64 * p.dt).collect();
+                let g = if discrete {
+                    relaxation_modulus_discrete(&s, p.dt, &steps)
+                } else {
+                    relaxation_modulus(&s, &times)
+                };
+                let n = times.len();
+                Ok((times, g, vec![0; n]))
+            })?
+        }
+        _ => {
+            return Err(Error::Value(format!(
+                "unknown method '{method}' (expected time or linear)"
+            ))
+            .into())
+        }
+    };
+    if let Some(i) = g.iter().position(|x| !x.is_finite()) {
+        return Err(Error::Runtime(format!(
+            "step: relaxation modulus at t = {:e} is {}",
+            time[i], g[i]
+        ))
+        .into());
+    }
+    let d = PyDict::new(py);
+    d.set_item("time", vec1(py, time))?;
+    d.set_item("relaxation_modulus", vec1(py, g))?;
+    d.set_item("t1_events", numpy::PyArray1::from_vec(py, t1s))?;
+    let name = match (method, discrete) {
+        ("linear", true) => "linear-discrete",
+        ("linear", false) => "linear",
+        _ => "time",
+    };
+    d.set_item("method", name)?;
+    Ok(d)
 }

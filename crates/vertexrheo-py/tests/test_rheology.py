@@ -245,3 +245,21 @@ def test_spectrum_elements_rebuild_the_modulus(hex4):
         + (g * 1j * w[:, None] * tau / (1 + 1j * w[:, None] * tau)).sum(axis=1)
     )
     np.testing.assert_allclose(rebuilt, e.modulus(w), rtol=1e-9)
+
+
+def test_step_strain_equals_the_clis_and_its_exact_response(cli, tmp_path, hex4):
+    p = tmp_path / "t.json"
+    hex4.save(p)
+    args = ("--t-max", 5, "--points", 6)
+    csv = read_csv(cli.run("step", p, *args))
+    r = vr.step_strain(hex4, t_max=5, points=6)
+    np.testing.assert_allclose(r["time"], floats(csv["time"]), rtol=1e-12)
+    np.testing.assert_allclose(
+        r["relaxation_modulus"], floats(csv["relaxation_modulus"]), rtol=1e-12
+    )
+    exact = vr.step_strain(hex4, t_max=5, points=6, method="linear", discrete=True)
+    np.testing.assert_allclose(r["relaxation_modulus"], exact["relaxation_modulus"], rtol=1e-6)
+    assert r["method"] == "time" and exact["method"] == "linear-discrete"
+    assert r["t1_events"].dtype == np.int64 and not r["t1_events"].any()
+    with pytest.raises(ValueError, match="strain step 0"):
+        vr.step_strain(hex4, 0.0)

@@ -38,6 +38,7 @@ from ._core import (
     run_study,
     set_memory_limit,
     spectrum,
+    step_strain,
     sweep,
     theory,
 )
@@ -64,6 +65,7 @@ __all__ = [
     "run_study",
     "set_memory_limit",
     "spectrum",
+    "step_strain",
     "sweep",
     "theory",
 ]

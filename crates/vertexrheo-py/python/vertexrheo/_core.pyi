@@ -184,6 +184,18 @@ class Spectrum:
     def modulus(self, omega: _Floats) -> npt.NDArray[np.complex128]: ...
 
 def spectrum(tissue: Tissue, mode: str = "shear") -> Spectrum: ...
+def step_strain(
+    tissue: Tissue,
+    strain: float = ...,
+    *,
+    mode: str = "shear",
+    t_max: float = ...,
+    points: int = ...,
+    dt: float = ...,
+    method: Literal["time", "linear"] = "time",
+    discrete: bool = False,
+    t1: bool = True,
+) -> dict[str, Any]: ...
 def hessian_csc(
     tissue: Tissue, mode: str = "shear"
 ) -> Tuple[

@@ -77,8 +77,8 @@ pub use sparse::SparseResponse;
 pub use spectrum::{hessian_phase, HessianPhase, Phase, Spectrum, SpectrumOptions};
 pub use stability::{require_stable, stability, Stability, StabilityMethod, StabilityOptions};
 pub use step_strain::{
-    relaxation_modulus, relaxation_modulus_discrete, step_strain, StepStrainParams,
-    StepStrainResult,
+    relaxation_modulus, relaxation_modulus_discrete, step_strain, step_strain_stoppable,
+    StepStrainParams, StepStrainResult,
 };
 pub use time_domain::{
     oscillate, oscillate_interruptible, oscillate_observed, schedule, settling_time, Sample,

@@ -143,6 +143,21 @@ pub fn step_strain(
     mode: StrainMode,
     p: &StepStrainParams,
 ) -> Result<StepStrainResult, RheologyError> {
+    step_strain_stoppable(t, mode, p, &|| false)
+}
+
+/// Steps between two polls of the stop request of
+/// [`step_strain_stoppable`].
+pub const STOP_POLL_STEPS: usize = 1000;
+
+/// [`step_strain`], polling `stop` every [`STOP_POLL_STEPS`] steps and at
+/// every sample; `true` ends it with [`RheologyError::Interrupted`].
+pub fn step_strain_stoppable(
+    t: &Tissue,
+    mode: StrainMode,
+    p: &StepStrainParams,
+    stop: &super::Stop<'_>,
+) -> Result<StepStrainResult, RheologyError> {
     p.validate()?;
     let steps = p.sample_steps();
     let mut engine = OscillatoryEngine::new(t, mode)?;
@@ -164,6 +179,12 @@ pub fn step_strain(
                 c.step(0.0, p.dt);
             }
             n += 1;
+            if n.is_multiple_of(STOP_POLL_STEPS) && stop() {
+                return Err(RheologyError::Interrupted);
+            }
+        }
+        if stop() {
+            return Err(RheologyError::Interrupted);
         }
         if engine.failed() || control.as_ref().is_some_and(|c| c.failed()) {
             return Err(RheologyError::DissipationSolve(n));
