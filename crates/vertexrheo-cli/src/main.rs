@@ -63,6 +63,8 @@ enum Commands {
     Sweep(cmd::sweep::SweepArgs),
     /// Step strain: the relaxation modulus G(t) after a strain step (CSV).
     Step(cmd::step::StepArgs),
+    /// Quasistatic strain: relaxed stress and energy against strain (CSV).
+    Quasistatic(cmd::quasistatic::QuasistaticArgs),
     /// Normal modes, density of states and relaxation spectrum (JSON).
     Spectrum(cmd::spectrum::SpectrumArgs),
     /// Benchmark the time-domain engine and a linear sweep (JSON).
@@ -203,6 +205,7 @@ impl Commands {
             Commands::Render(a) => paths(&a.inputs),
             Commands::Sweep(a) => paths(&a.inputs),
             Commands::Step(a) => vec![a.input.as_path()],
+            Commands::Quasistatic(a) => vec![a.input.as_path()],
             Commands::Spectrum(a) => paths(&a.inputs),
             Commands::Run(_)
             | Commands::Merge(_)
@@ -228,6 +231,7 @@ impl Commands {
             ],
             Commands::Spectrum(a) => vec![a.output.as_deref()],
             Commands::Step(a) => vec![a.output.as_deref()],
+            Commands::Quasistatic(a) => vec![a.output.as_deref()],
             Commands::Theory(a) => vec![a.output.as_deref()],
             Commands::Bench(a) => vec![a.output.as_deref()],
             Commands::Tissue(cmd::tissue::TissueCommand::Hex(a)) => vec![a.output.as_deref()],
@@ -256,6 +260,7 @@ fn dispatch(command: &Commands) -> anyhow::Result<()> {
         Commands::Render(a) => cmd::render::run(a),
         Commands::Sweep(a) => cmd::sweep::run(a),
         Commands::Step(a) => cmd::step::run(a),
+        Commands::Quasistatic(a) => cmd::quasistatic::run(a),
         Commands::Spectrum(a) => cmd::spectrum::run(a),
         Commands::Bench(a) => cmd::bench::run(a),
         Commands::Convert(a) => cmd::convert::run(a),

@@ -10,10 +10,8 @@ use common::*;
 use vertexrheo::geometry::StrainMode;
 use vertexrheo::model::cell::CellCorners;
 use vertexrheo::model::dissipation::{tissue_rows, RateRows};
-use vertexrheo::model::{Dissipation, ModelParams, RateReading};
+use vertexrheo::model::{Dissipation, RateReading};
 use vertexrheo::rheology::*;
-use vertexrheo::solvers::{relax, RelaxParams, TilingClass};
-use vertexrheo::tiling::{disordered, DisorderedOptions};
 use vertexrheo::tissue::Tissue;
 
 const MODES: [StrainMode; 2] = [StrainMode::Shear, StrainMode::Bulk];
@@ -60,16 +58,7 @@ fn cases() -> Vec<(&'static str, Dissipation)> {
 }
 
 fn small_disordered() -> Tissue {
-    let mut t = disordered(&DisorderedOptions {
-        cells: 24,
-        side: 24f64.sqrt(),
-        seed: 3,
-        model: ModelParams::default().with_p0(3.5),
-        ..Default::default()
-    })
-    .unwrap();
-    relax(&RelaxParams::for_tiling(TilingClass::Disordered), &mut t).unwrap();
-    t
+    relaxed_disordered(24, 3.5, 3)
 }
 
 // ---------------------------------------------------------------------------

@@ -5,6 +5,7 @@ pub mod convert;
 pub mod ensemble;
 pub mod fit;
 pub mod measure;
+pub mod quasistatic;
 pub mod relax;
 pub mod render;
 pub mod run;

@@ -56,6 +56,7 @@ pub mod blocks;
 pub mod engine;
 pub mod krylov;
 pub mod linear;
+pub mod quasistatic;
 pub mod shift;
 pub mod sparse;
 pub mod spectrum;
@@ -73,6 +74,7 @@ pub use linear::{
     sweep_linear_stoppable, LinearMethod, LinearOptions, LinearPoint, LinearSweep, Shift, Stop,
     DENSE_MAX_DOFS,
 };
+pub use quasistatic::{quasistatic, QuasistaticParams, QuasistaticStep};
 pub use sparse::SparseResponse;
 pub use spectrum::{hessian_phase, HessianPhase, Phase, Spectrum, SpectrumOptions};
 pub use stability::{require_stable, stability, Stability, StabilityMethod, StabilityOptions};

@@ -64,3 +64,23 @@ pub fn fluid(nx: usize, p0: f64, sigma: f64, seed: u64) -> Tissue {
     .expect("FIRE converges");
     t
 }
+
+/// A relaxed disordered tiling of `cells` cells (box side `sqrt(cells)`,
+/// `A0 = 1`) at `p0`, seed `seed`, relaxed with the relaxation's defaults
+/// for disordered tilings (T1s on).
+pub fn relaxed_disordered(cells: usize, p0: f64, seed: u64) -> Tissue {
+    let mut t = vertexrheo::tiling::disordered(&vertexrheo::tiling::DisorderedOptions {
+        cells,
+        side: (cells as f64).sqrt(),
+        seed,
+        model: ModelParams::default().with_p0(p0),
+        ..Default::default()
+    })
+    .expect("valid tiling");
+    vertexrheo::solvers::relax(
+        &vertexrheo::solvers::RelaxParams::for_tiling(vertexrheo::solvers::TilingClass::Disordered),
+        &mut t,
+    )
+    .expect("relaxes");
+    t
+}

@@ -1,0 +1,83 @@
+//! `vertexrheo quasistatic tissue.json --strain-max E --steps N [--mode
+//! shear|bulk] [RELAX OPTIONS] -o aqs.csv`
+//!
+//! Quasistatic strain (`vertexrheo::rheology::quasistatic`): `N` affine
+//! increments to `E`, each followed by a full relaxation (the options of
+//! `vertexrheo relax`; `--t1 auto`: T1s on except for hexagonal tilings).
+//! CSV `strain,stress,energy,pressure,topology_changed,max_force`: the
+//! conjugate stress and the pressure in `K A0`, the energy per cell in
+//! `K A0^2`, `topology_changed` 1 when T1 transitions changed the topology
+//! in that step, the largest force after the relaxation in `K A0^{3/2}`.
+//! The first row is the unstrained input. The initial slope is the
+//! equilibrium modulus of the linear response (tested).
+
+use crate::cmd::relax::RelaxOptions;
+use crate::cmd::sweep::ModeArg;
+use crate::output::emit;
+use clap::Args;
+use std::fmt::Write as _;
+use std::path::PathBuf;
+use vertexrheo::io::read_tissue;
+use vertexrheo::rheology::{quasistatic, QuasistaticParams};
+
+/// Options of `quasistatic` (defaults from `QuasistaticParams`).
+#[derive(Debug, Args)]
+pub struct QuasistaticArgs {
+    /// Input tissue file.
+    pub input: PathBuf,
+    /// Largest strain E (non-zero, |E| <= 2).
+    #[arg(long, default_value_t = QuasistaticParams::default().strain_max, allow_hyphen_values = true, value_parser = crate::args::number)]
+    pub strain_max: f64,
+    /// Number of strain increments.
+    #[arg(long, default_value_t = QuasistaticParams::default().steps, value_parser = crate::args::count)]
+    pub steps: usize,
+    /// Strain mode.
+    #[arg(long, value_enum, default_value_t = ModeArg::Shear)]
+    pub mode: ModeArg,
+    /// Relaxation after each increment.
+    #[command(flatten)]
+    pub relax: RelaxOptions,
+    /// Output CSV (stdout if absent).
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+}
+
+/// Run `quasistatic`.
+pub fn run(a: &QuasistaticArgs) -> anyhow::Result<()> {
+    let (t, prov) = read_tissue(&a.input)?;
+    let p = QuasistaticParams {
+        strain_max: a.strain_max,
+        steps: a.steps,
+        relax: a.relax.params(prov.tiling_class())?,
+    };
+    p.validate()?;
+    crate::budget().check(&vertexrheo::resources::tissue(
+        t.n_cells() as u64,
+        "the quasistatic protocol",
+    ))?;
+    let rows = quasistatic(&t, a.mode.into(), &p)?;
+    let mut csv = String::from("strain,stress,energy,pressure,topology_changed,max_force\n");
+    for r in &rows {
+        for (name, v) in [
+            ("stress", r.stress),
+            ("energy", r.energy),
+            ("pressure", r.pressure),
+            ("max force", r.max_force),
+        ] {
+            crate::cmd::check_finite("quasistatic", v, || {
+                format!("{name} at strain {:e}", r.strain)
+            })?;
+        }
+        writeln!(
+            csv,
+            "{:e},{:e},{:e},{:e},{},{:e}",
+            r.strain,
+            r.stress,
+            r.energy,
+            r.pressure,
+            u8::from(r.t1),
+            r.max_force
+        )?;
+    }
+    emit(a.output.as_deref(), &csv)
+}

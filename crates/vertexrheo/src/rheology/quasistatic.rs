@@ -1,0 +1,135 @@
+//! Quasistatic shear (or bulk) strain: strain increments `de = E/N`, each
+//! applied affinely to box and vertices and followed by a full relaxation
+//! (FIRE with T1 transitions and Newton polishing,
+//! [`crate::solvers::relax`]); after every step the conjugate stress
+//! (`K A0`), the energy per cell (`K A0^2`), the pressure and whether a T1
+//! changed the topology.
+//!
+//! # Linear limit
+//!
+//! A strain `e` relaxed to its minimum gives `sigma(e) - sigma(0) = G_eq e
+//! + O(e^2)` with the equilibrium modulus of the exact linear response
+//! (`Spectrum::equilibrium_modulus`, the relaxed `G'(omega -> 0)`); checked
+//! in `tests/quasistatic.rs`.
+
+use super::RheologyError;
+use crate::geometry::{inverse, mat_mul, StrainMode};
+use crate::model::{average_stress, energy};
+use crate::solvers::{relax, RelaxParams};
+use crate::tissue::Tissue;
+use serde::{Deserialize, Serialize};
+
+/// Parameters of the quasistatic protocol (also the TOML schema).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct QuasistaticParams {
+    /// Largest strain `E` (default 0.2; `0 < |E| <= 2`, negative for the
+    /// opposite direction).
+    pub strain_max: f64,
+    /// Number of strain increments (default 40).
+    pub steps: usize,
+    /// The relaxation after each increment (default: the relaxation's
+    /// defaults with T1 transitions on).
+    pub relax: RelaxParams,
+}
+
+impl Default for QuasistaticParams {
+    fn default() -> Self {
+        QuasistaticParams {
+            strain_max: 0.2,
+            steps: 40,
+            relax: RelaxParams::for_tiling(crate::solvers::TilingClass::Disordered),
+        }
+    }
+}
+
+impl QuasistaticParams {
+    /// Check the ranges.
+    pub fn validate(&self) -> Result<(), RheologyError> {
+        if !(self.strain_max.is_finite() && self.strain_max != 0.0 && self.strain_max.abs() <= 2.0)
+        {
+            return Err(RheologyError::BadParameter(format!(
+                "largest strain {} must be non-zero, finite and |E| <= 2",
+                self.strain_max
+            )));
+        }
+        if self.steps == 0 || self.steps > 1_000_000 {
+            return Err(RheologyError::BadParameter(format!(
+                "steps {} must be in 1..=1000000",
+                self.steps
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// One relaxed step.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct QuasistaticStep {
+    /// Strain.
+    pub strain: f64,
+    /// Conjugate stress of the relaxed state (`K A0`).
+    pub stress: f64,
+    /// Energy per cell (`K A0^2`).
+    pub energy: f64,
+    /// Pressure `-(sigma_xx + sigma_yy)/2` (`K A0`).
+    pub pressure: f64,
+    /// Whether T1 transitions changed the topology in this step.
+    pub t1: bool,
+    /// Largest force after the relaxation (`K A0^{3/2}`).
+    pub max_force: f64,
+}
+
+/// Run the protocol on `t` (left unchanged); the first row is the
+/// unstrained state (relaxed as given).
+pub fn quasistatic(
+    t: &Tissue,
+    mode: StrainMode,
+    p: &QuasistaticParams,
+) -> Result<Vec<QuasistaticStep>, RheologyError> {
+    p.validate()?;
+    let mut state = t.clone();
+    let row = |s: &Tissue, e: f64, t1: bool| {
+        let sigma = average_stress(s);
+        QuasistaticStep {
+            strain: e,
+            stress: mode.conjugate_stress(&sigma),
+            energy: energy(s) / s.n_cells() as f64,
+            pressure: -0.5 * (sigma[0][0] + sigma[1][1]),
+            t1,
+            max_force: super::max_force(s),
+        }
+    };
+    let mut out = vec![row(&state, 0.0, false)];
+    let mut e_old = 0.0;
+    for k in 1..=p.steps {
+        let e = p.strain_max * k as f64 / p.steps as f64;
+        let finv = inverse(&mode.gradient(e_old))
+            .ok_or_else(|| RheologyError::BadParameter(format!("strain {e_old} is degenerate")))?;
+        let inc = mat_mul(&mode.gradient(e), &finv);
+        state
+            .deform(&inc)
+            .map_err(|err| RheologyError::BadParameter(format!("strain {e}: {err}")))?;
+        let before = contacts(&state);
+        relax(&p.relax, &mut state).map_err(|err| {
+            RheologyError::BadParameter(format!("relaxation at strain {e} failed: {err}"))
+        })?;
+        let r = row(&state, e, contacts(&state) != before);
+        if !(r.stress.is_finite() && r.energy.is_finite()) {
+            return Err(RheologyError::NonFinite(k));
+        }
+        out.push(r);
+        e_old = e;
+    }
+    Ok(out)
+}
+
+/// The vertex pairs joined by a junction (independent of image shifts, so
+/// re-wrapping vertices is not a change; a T1 is).
+fn contacts(t: &Tissue) -> std::collections::BTreeSet<(u32, u32)> {
+    t.topology
+        .junctions()
+        .iter()
+        .map(|j| (j.a.min(j.b), j.a.max(j.b)))
+        .collect()
+}
