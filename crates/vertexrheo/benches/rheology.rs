@@ -61,10 +61,9 @@ fn linear_sweep_2652_cells_sparse(bencher: divan::Bencher) {
     bencher.bench_local(|| sweep(&t, LinearMethod::Sparse));
 }
 
-#[divan::bench(args = [15, 51])]
-fn time_domain_step(bencher: divan::Bencher, nx: usize) {
-    let t = tissue(nx);
-    let mut eng = OscillatoryEngine::new(&t, StrainMode::Shear).expect("substrate friction alone");
+/// Engine steps of the oscillatory protocol on `t` (strain amplitude 1e-7).
+fn bench_steps(bencher: divan::Bencher, t: &vertexrheo::tissue::Tissue) {
+    let mut eng = OscillatoryEngine::new(t, StrainMode::Shear).expect("valid dissipation");
     let mut k = 0u64;
     bencher
         .counter(divan::counter::ItemsCount::new(t.n_vertices()))
@@ -72,6 +71,11 @@ fn time_domain_step(bencher: divan::Bencher, nx: usize) {
             k += 1;
             eng.step(1e-7 * (0.01 * k as f64).sin(), 0.00866);
         });
+}
+
+#[divan::bench(args = [15, 51])]
+fn time_domain_step(bencher: divan::Bencher, nx: usize) {
+    bench_steps(bencher, &tissue(nx));
 }
 
 /// The time-domain step with internal dissipation (junction viscosity 1
@@ -84,13 +88,8 @@ fn time_domain_step_internal_dissipation(bencher: divan::Bencher, nx: usize) {
         cell_friction: 1.0,
         ..vertexrheo::model::Dissipation::default()
     };
-    let t = tissue(nx).with_dissipation(d).expect("valid dissipation");
-    let mut eng = OscillatoryEngine::new(&t, StrainMode::Shear).expect("positive definite D");
-    let mut k = 0u64;
-    bencher
-        .counter(divan::counter::ItemsCount::new(t.n_vertices()))
-        .bench_local(|| {
-            k += 1;
-            eng.step(1e-7 * (0.01 * k as f64).sin(), 0.00866);
-        });
+    bench_steps(
+        bencher,
+        &tissue(nx).with_dissipation(d).expect("valid dissipation"),
+    );
 }

@@ -256,10 +256,7 @@ fn the_krylov_path_is_refused_with_internal_dissipation() {
         method: LinearMethod::Krylov,
         ..LinearOptions::default()
     };
-    match sweep_linear(&t, StrainMode::Shear, &[1.0], &opts) {
-        Err(RheologyError::BadParameter(m)) => assert!(m.contains("Krylov"), "{m}"),
-        other => panic!("expected a refusal, got {other:?}"),
-    }
+    assert_bad_parameter(sweep_linear(&t, StrainMode::Shear, &[1.0], &opts), "Krylov");
 }
 
 #[test]

@@ -66,9 +66,6 @@ fn bad_quasistatic_parameters_are_refused() {
             "steps 0",
         ),
     ] {
-        match quasistatic(&t, StrainMode::Shear, &p) {
-            Err(RheologyError::BadParameter(m)) => assert!(m.contains(expect), "{m}"),
-            other => panic!("expected a refusal, got {other:?}"),
-        }
+        assert_bad_parameter(quasistatic(&t, StrainMode::Shear, &p), expect);
     }
 }

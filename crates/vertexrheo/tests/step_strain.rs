@@ -107,9 +107,6 @@ fn bad_step_strain_parameters_are_refused() {
             "at least one sample",
         ),
     ] {
-        match step_strain(&t, StrainMode::Shear, &p) {
-            Err(RheologyError::BadParameter(m)) => assert!(m.contains(expect), "{m}"),
-            other => panic!("expected a refusal, got {other:?}"),
-        }
+        assert_bad_parameter(step_strain(&t, StrainMode::Shear, &p), expect);
     }
 }

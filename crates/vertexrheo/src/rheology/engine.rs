@@ -204,7 +204,7 @@ impl OscillatoryEngine {
         let s = self.kernel::<STRESS>(&f);
         let finv = inverse(&f).expect("the strain keeps the box non-degenerate");
         if self.viscous.is_some() {
-            self.viscous_update(&f, &finv, (e_new - e_old) / dt, dt);
+            self.viscous_update(&finv, (e_new - e_old) / dt, dt);
             return s;
         }
         let c = dt / self.friction;
@@ -218,16 +218,9 @@ impl OscillatoryEngine {
 
     /// The update with internal dissipation (module docs).
     #[inline(never)]
-    fn viscous_update(&mut self, f: &Mat2, finv: &Mat2, rate: f64, dt: f64) {
-        for c in 0..self.offsets.len() - 1 {
-            let (lo, hi) = (self.offsets[c], self.offsets[c + 1]);
-            let w0 = self.w[self.vertex[lo] as usize];
-            for k in lo..hi {
-                let wk = self.w[self.vertex[k] as usize];
-                let qr = self.q_ref[k];
-                self.corners[k] = mat_vec(f, [qr[0] + (wk[0] - w0[0]), qr[1] + (wk[1] - w0[1])]);
-            }
-        }
+    fn viscous_update(&mut self, finv: &Mat2, rate: f64, dt: f64) {
+        // `self.corners` holds the corners of this state, written by the
+        // kernel pass that computed the forces
         // the strain increment at the current state acts on deformed
         // corners: generator dF/de F^-1
         let g = mat_mul(&self.mode.generator(), finv);
@@ -296,7 +289,13 @@ impl OscillatoryEngine {
             let m = hi - lo;
             let vs = &self.vertex[lo..hi];
             let w0 = self.w[vs[0] as usize];
-            let q = &mut self.q[..m];
+            // with internal dissipation the corners are kept for the
+            // velocity solve of the same step (`viscous_update`)
+            let q = if self.corners.is_empty() {
+                &mut self.q[..m]
+            } else {
+                &mut self.corners[lo..hi]
+            };
             for k in 0..m {
                 let wk = self.w[vs[k] as usize];
                 let qr = self.q_ref[lo + k];

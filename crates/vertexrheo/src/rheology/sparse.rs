@@ -44,24 +44,17 @@ pub struct SparseResponse {
 }
 
 /// `H` and `D = gamma I + internal` on their common pattern (both
-/// triangles): `(col_ptr, row_idx, h, d)`.
-fn union_pattern(h: &Hessian, internal: &Hessian, friction: f64) -> Hessian2 {
+/// triangles, the diagonal always stored): `(col_ptr, row_idx, h, d)`.
+fn union_pattern(h: &Hessian, internal: &Hessian, friction: f64) -> UnionPattern {
     let n = h.n;
     let mut col_ptr = vec![0usize; n + 1];
     let mut row_idx = Vec::with_capacity(h.nnz() + internal.nnz());
     let (mut hv, mut dv) = (Vec::new(), Vec::new());
-    let empty = internal.n == 0;
     for c in 0..n {
         let a = &h.row_idx[h.col_ptr[c]..h.col_ptr[c + 1]];
         let av = &h.values[h.col_ptr[c]..h.col_ptr[c + 1]];
-        let (b, bv): (&[usize], &[f64]) = if empty {
-            (&[], &[])
-        } else {
-            (
-                &internal.row_idx[internal.col_ptr[c]..internal.col_ptr[c + 1]],
-                &internal.values[internal.col_ptr[c]..internal.col_ptr[c + 1]],
-            )
-        };
+        let b = &internal.row_idx[internal.col_ptr[c]..internal.col_ptr[c + 1]];
+        let bv = &internal.values[internal.col_ptr[c]..internal.col_ptr[c + 1]];
         let (mut i, mut j) = (0, 0);
         let mut diag_seen = false;
         loop {
@@ -95,7 +88,7 @@ fn union_pattern(h: &Hessian, internal: &Hessian, friction: f64) -> Hessian2 {
     (col_ptr, row_idx, hv, dv)
 }
 
-type Hessian2 = (Vec<usize>, Vec<usize>, Vec<f64>, Vec<f64>);
+type UnionPattern = (Vec<usize>, Vec<usize>, Vec<f64>, Vec<f64>);
 
 impl SparseResponse {
     /// Build the solver (symbolic factorisation) from second derivatives,

@@ -354,14 +354,9 @@ impl Spectrum {
         let gz = zeta * self.friction;
         let mut sum = C64::new(0.0, 0.0);
         for m in self.active() {
-            if m.beta == 0.0 && m.rate_stress == 0.0 {
-                sum +=
-                    prefactor * (C64::new(m.dsigma * m.xi, 0.0) / (C64::new(m.lambda, 0.0) + gz));
-            } else {
-                let left = prefactor * m.dsigma + zeta * m.rate_stress;
-                let right = C64::new(m.xi, 0.0) - rate * m.beta;
-                sum += left * right / (C64::new(m.lambda, 0.0) + gz);
-            }
+            let left = prefactor * m.dsigma + zeta * m.rate_stress;
+            let right = C64::new(m.xi, 0.0) - rate * m.beta;
+            sum += left * right / (C64::new(m.lambda, 0.0) + gz);
         }
         for m in self.floppy() {
             sum -= rate * (m.rate_stress * m.beta / self.friction);
@@ -399,11 +394,7 @@ impl Spectrum {
         self.active()
             .map(|m| {
                 let r = m.lambda / self.friction;
-                let g = if m.beta == 0.0 && m.rate_stress == 0.0 {
-                    -m.dsigma * m.xi / m.lambda
-                } else {
-                    -(m.dsigma - r * m.rate_stress) * (m.xi + r * m.beta) / m.lambda
-                };
+                let g = -(m.dsigma - r * m.rate_stress) * (m.xi + r * m.beta) / m.lambda;
                 (self.friction / m.lambda, g)
             })
             .collect()

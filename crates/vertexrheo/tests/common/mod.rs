@@ -84,3 +84,17 @@ pub fn relaxed_disordered(cells: usize, p0: f64, seed: u64) -> Tissue {
     .expect("relaxes");
     t
 }
+
+/// `r` is a [`vertexrheo::rheology::RheologyError::BadParameter`] whose
+/// message contains `expect`.
+pub fn assert_bad_parameter<T: std::fmt::Debug>(
+    r: Result<T, vertexrheo::rheology::RheologyError>,
+    expect: &str,
+) {
+    match r {
+        Err(vertexrheo::rheology::RheologyError::BadParameter(m)) => {
+            assert!(m.contains(expect), "{m}")
+        }
+        other => panic!("expected a refusal naming '{expect}', got {other:?}"),
+    }
+}

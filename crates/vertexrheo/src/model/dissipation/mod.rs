@@ -263,7 +263,10 @@ pub fn dissipation_derivatives(t: &Tissue, mode: StrainMode) -> DissipationDeriv
     let p = t.dissipation;
     let n = 2 * t.n_vertices();
     let mut rows = RateRows::default();
-    tissue_rows(t, mode, &mut rows);
+    // substrate friction alone has no rows: skip gathering the corners
+    if !p.is_substrate_only() {
+        tissue_rows(t, mode, &mut rows);
+    }
     let cv = mode.virial_factor() * t.pbox.area();
     let mut stress_rate = vec![0.0; n];
     rows.add_coupling(1.0 / cv, &mut stress_rate);

@@ -464,7 +464,15 @@ fn point_figure(input: &FigureInput, spec: &PlotSpec) -> Option<Figure> {
                     .iter()
                     .map(|g| g / e1)
                     .collect();
-                let lab = f.ensemble.label();
+                // the family too when the figure draws several
+                let several = sel
+                    .iter()
+                    .any(|g| g.ensemble.family != sel[0].ensemble.family);
+                let lab = if several {
+                    format!("{} {}", f.ensemble.family, f.ensemble.label())
+                } else {
+                    f.ensemble.label()
+                };
                 if !models.contains(&ft.model.as_str()) {
                     models.push(&ft.model);
                 }
