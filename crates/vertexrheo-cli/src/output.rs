@@ -93,3 +93,14 @@ pub fn check_outputs<'a>(
     }
     Ok(())
 }
+
+/// Serialise `rows` as CSV (header from the row type's field names, one
+/// serde row type per file) and [`emit`] it.
+pub fn emit_csv<R: serde::Serialize>(path: Option<&Path>, rows: &[R]) -> anyhow::Result<()> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for r in rows {
+        w.serialize(r)?;
+    }
+    let bytes = w.into_inner().map_err(|e| anyhow::anyhow!("{e}"))?;
+    emit(path, std::str::from_utf8(&bytes)?)
+}

@@ -13,9 +13,8 @@
 
 use crate::cmd::relax::RelaxOptions;
 use crate::cmd::sweep::ModeArg;
-use crate::output::emit;
+use crate::output::emit_csv;
 use clap::Args;
-use std::fmt::Write as _;
 use std::path::PathBuf;
 use vertexrheo::io::read_tissue;
 use vertexrheo::rheology::{quasistatic, QuasistaticParams};
@@ -56,7 +55,6 @@ pub fn run(a: &QuasistaticArgs) -> anyhow::Result<()> {
         "the quasistatic protocol",
     ))?;
     let rows = quasistatic(&t, a.mode.into(), &p)?;
-    let mut csv = String::from("strain,stress,energy,pressure,topology_changed,max_force\n");
     for r in &rows {
         for (name, v) in [
             ("stress", r.stress),
@@ -68,16 +66,28 @@ pub fn run(a: &QuasistaticArgs) -> anyhow::Result<()> {
                 format!("{name} at strain {:e}", r.strain)
             })?;
         }
-        writeln!(
-            csv,
-            "{:e},{:e},{:e},{:e},{},{:e}",
-            r.strain,
-            r.stress,
-            r.energy,
-            r.pressure,
-            u8::from(r.t1),
-            r.max_force
-        )?;
     }
-    emit(a.output.as_deref(), &csv)
+    let out: Vec<Row> = rows
+        .iter()
+        .map(|r| Row {
+            strain: r.strain,
+            stress: r.stress,
+            energy: r.energy,
+            pressure: r.pressure,
+            topology_changed: u8::from(r.t1),
+            max_force: r.max_force,
+        })
+        .collect();
+    emit_csv(a.output.as_deref(), &out)
+}
+
+/// One row of the CSV.
+#[derive(serde::Serialize)]
+struct Row {
+    strain: f64,
+    stress: f64,
+    energy: f64,
+    pressure: f64,
+    topology_changed: u8,
+    max_force: f64,
 }
