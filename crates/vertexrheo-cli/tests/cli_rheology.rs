@@ -150,3 +150,44 @@ fn bench_reports_its_figures() {
     assert!(v["vertex_steps_per_second"].as_f64().unwrap() > 0.0);
     assert!(v["linear_sweep_seconds"].as_f64().unwrap() >= 0.0);
 }
+
+/// `creep`: the time domain equals the exact discrete response
+/// (`--method linear --discrete`), the summary gives the linear limits.
+#[test]
+fn creep_time_and_linear_discrete_agree() {
+    let dir = tempfile::tempdir().unwrap();
+    let t = hex(dir.path(), "t.json", &[]);
+    let tim = dir.path().join("time.csv").display().to_string();
+    let lin = dir.path().join("lin.csv").display().to_string();
+    let sum = dir.path().join("s.json").display().to_string();
+    let common = ["--t-max", "5", "--points", "5"];
+    let mut a = vec!["creep", &t, "--summary", &sum, "-o", &tim];
+    a.extend_from_slice(&common);
+    let (code, _, err) = run(&a);
+    assert_eq!(code, 0, "{err}");
+    let mut a = vec!["creep", &t, "--method", "linear", "--discrete", "-o", &lin];
+    a.extend_from_slice(&common);
+    let (code, _, err) = run(&a);
+    assert_eq!(code, 0, "{err}");
+    let (tim, lin) = (
+        std::fs::read_to_string(&tim).unwrap(),
+        std::fs::read_to_string(&lin).unwrap(),
+    );
+    let header = "time,compliance,strain,strain_rate,held_stress,method,t1_events\n";
+    assert!(tim.starts_with(header) && lin.starts_with(header));
+    let (t, l) = (rows(&tim), rows(&lin));
+    assert_eq!((t.len(), l.len()), (5, 5));
+    for (a, b) in t.iter().zip(&l) {
+        assert_eq!(a[0], b[0]);
+        assert_eq!((a[5].as_str(), b[5].as_str()), ("time", "linear-discrete"));
+        for k in [1, 3] {
+            let (x, y): (f64, f64) = (a[k].parse().unwrap(), b[k].parse().unwrap());
+            assert!((x - y).abs() < 1e-6 * x.abs(), "{x} vs {y}");
+        }
+    }
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&sum).unwrap()).unwrap();
+    assert_eq!(s["end"], "completed");
+    let j0 = s["linear"]["glassy_compliance"].as_f64().unwrap();
+    assert!(j0 > 0.0 && s["linear"]["zero_shear_viscosity"].is_null());
+}

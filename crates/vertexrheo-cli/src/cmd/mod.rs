@@ -2,6 +2,7 @@
 
 pub mod bench;
 pub mod convert;
+pub mod creep;
 pub mod ensemble;
 pub mod fit;
 pub mod measure;

@@ -44,6 +44,19 @@ use crate::model::terms::{Model, MODEL};
 use crate::model::CellParams;
 use crate::tissue::Tissue;
 
+/// Largest number of stress evaluations of one stress-controlled step
+/// ([`OscillatoryEngine::step_at_stress`]).
+pub const MAX_CONTROL_EVALUATIONS: usize = 30;
+
+/// Residual of the stress control (`K A0`) below which an iteration that no
+/// longer halves it is taken as the round-off of the stress evaluation and
+/// accepted ([`OscillatoryEngine::step_at_stress`]).
+pub const CONTROL_NOISE: f64 = 1e-12;
+
+/// Smallest strain difference (relative to `1 + |e|`) from which the
+/// stress control updates its slope by a secant.
+const SECANT_MIN_STEP: f64 = 1e-9;
+
 /// Oscillatory-strain integrator state (see the module docs).
 #[derive(Debug, Clone)]
 pub struct OscillatoryEngine {
@@ -199,13 +212,40 @@ impl OscillatoryEngine {
     #[inline(always)]
     fn advance<const STRESS: bool>(&mut self, e_new: f64, dt: f64) -> Mat2 {
         let e_old = self.strain;
+        let s = self.prepare::<STRESS>(e_old, e_new, dt);
+        self.update(dt);
+        s
+    }
+
+    /// The affine increment from `e_old` to `e_new` and the forces of that
+    /// state (with internal dissipation also the velocity of the step); `w`
+    /// is not changed. With `STRESS`, the elastic stress tensor of the
+    /// state (else zero).
+    #[inline(always)]
+    fn prepare<const STRESS: bool>(&mut self, e_old: f64, e_new: f64, dt: f64) -> Mat2 {
         self.strain = e_new;
         let f = self.mode.gradient(e_new);
         let s = self.kernel::<STRESS>(&f);
-        let finv = inverse(&f).expect("the strain keeps the box non-degenerate");
         if self.viscous.is_some() {
-            self.viscous_update(&finv, (e_new - e_old) / dt, dt);
-            return s;
+            let finv = inverse(&f).expect("the strain keeps the box non-degenerate");
+            self.viscous_solve(&finv, (e_new - e_old) / dt);
+        }
+        s
+    }
+
+    /// The Euler update of `w` from the forces (or the velocity) of the
+    /// state [`OscillatoryEngine::prepare`]d last.
+    #[inline(always)]
+    fn update(&mut self, dt: f64) {
+        let finv = inverse(&self.mode.gradient(self.strain))
+            .expect("the strain keeps the box non-degenerate");
+        if let Some(vs) = self.viscous.as_ref() {
+            for (i, w) in self.w.iter_mut().enumerate() {
+                let d = mat_vec(&finv, vs.velocity(i));
+                w[0] += dt * d[0];
+                w[1] += dt * d[1];
+            }
+            return;
         }
         let c = dt / self.friction;
         for (w, fv) in self.w.iter_mut().zip(&self.forces) {
@@ -213,14 +253,82 @@ impl OscillatoryEngine {
             w[0] += c * d[0];
             w[1] += c * d[1];
         }
-        s
     }
 
-    /// The update with internal dissipation (module docs).
+    /// Stress control (the creep protocol): choose the strain `e` of the
+    /// next step so that the stress it measures, the conjugate stress of
+    /// the strained state before the update plus the dissipative stress of
+    /// the step (the `before` sample of [`OscillatoryEngine::step_sampling_before`]),
+    /// equals `target` within `tol` (`K A0`; or, below [`CONTROL_NOISE`],
+    /// when an iteration no longer halves the residual), then make the
+    /// Euler step.
+    /// Newton iteration from `guess` with the derivative `slope`
+    /// (`d sigma/d e` at fixed `w`, `K A0`), which is updated by the secant
+    /// of the iterates and carried to the next step; in the linear regime
+    /// the stress is affine in `e` and one correction suffices. Returns the
+    /// measured stress and the number of stress evaluations; fails with
+    /// [`RheologyError::StressControl`] after
+    /// [`MAX_CONTROL_EVALUATIONS`].
+    pub fn step_at_stress(
+        &mut self,
+        target: f64,
+        guess: f64,
+        slope: &mut f64,
+        tol: f64,
+        dt: f64,
+    ) -> Result<(f64, usize), RheologyError> {
+        let e_old = self.strain;
+        let mut e = guess;
+        let mut g = self.trial_stress(e_old, e, dt) - target;
+        let mut evaluations = 1;
+        while g.is_nan() || g.abs() > tol {
+            if evaluations >= MAX_CONTROL_EVALUATIONS
+                || !g.is_finite()
+                || !(slope.is_finite() && *slope != 0.0)
+            {
+                self.strain = e_old;
+                return Err(RheologyError::StressControl {
+                    residual: g,
+                    tolerance: tol,
+                    evaluations,
+                });
+            }
+            let e_next = e - g / *slope;
+            let g_next = self.trial_stress(e_old, e_next, dt) - target;
+            evaluations += 1;
+            // the secant only from strains far enough apart that the
+            // round-off of the stresses does not decide it
+            let secant = (g_next - g) / (e_next - e);
+            if secant.is_finite()
+                && secant != 0.0
+                && (e_next - e).abs() > SECANT_MIN_STEP * (1.0 + e.abs())
+            {
+                *slope = secant;
+            }
+            // no longer halving the residual at the round-off of a stress
+            // evaluation: as close as the arithmetic resolves
+            let stalled = g_next.abs() > 0.5 * g.abs() && g_next.abs() <= CONTROL_NOISE;
+            e = e_next;
+            g = g_next;
+            if stalled {
+                break;
+            }
+        }
+        self.update(dt);
+        Ok((g + target, evaluations))
+    }
+
+    /// The stress a step from `e_old` to strain `e` would measure (the
+    /// `before` sample), leaving `w` unchanged (`K A0`).
+    pub fn trial_stress(&mut self, e_old: f64, e: f64, dt: f64) -> f64 {
+        let s = self.prepare::<true>(e_old, e, dt);
+        self.mode.conjugate_stress(&s) + self.dissipative_stress()
+    }
+
+    /// The velocity solve of the internal dissipation (module docs) at the
+    /// state whose forces and corners the last kernel pass wrote.
     #[inline(never)]
-    fn viscous_update(&mut self, finv: &Mat2, rate: f64, dt: f64) {
-        // `self.corners` holds the corners of this state, written by the
-        // kernel pass that computed the forces
+    fn viscous_solve(&mut self, finv: &Mat2, rate: f64) {
         // the strain increment at the current state acts on deformed
         // corners: generator dF/de F^-1
         let g = mat_mul(&self.mode.generator(), finv);
@@ -236,11 +344,6 @@ impl OscillatoryEngine {
             &self.forces,
             rate,
         );
-        for (i, w) in self.w.iter_mut().enumerate() {
-            let d = mat_vec(finv, vs.velocity(i));
-            w[0] += dt * d[0];
-            w[1] += dt * d[1];
-        }
     }
 
     /// Dissipative conjugate stress of the last step (`K A0`, 0 with
@@ -290,7 +393,7 @@ impl OscillatoryEngine {
             let vs = &self.vertex[lo..hi];
             let w0 = self.w[vs[0] as usize];
             // with internal dissipation the corners are kept for the
-            // velocity solve of the same step (`viscous_update`)
+            // velocity solve of the same step (`viscous_solve`)
             let q = if self.corners.is_empty() {
                 &mut self.q[..m]
             } else {

@@ -53,10 +53,12 @@
 
 pub mod backend;
 pub mod blocks;
+pub mod creep;
 pub mod engine;
 pub mod krylov;
 pub mod linear;
 pub mod quasistatic;
+pub mod retardation;
 pub mod shift;
 pub mod sparse;
 pub mod spectrum;
@@ -67,6 +69,9 @@ pub mod viscous;
 
 pub use backend::{backend, ResponseBackend};
 pub use blocks::{BlockEstimate, BlockFourier};
+pub use creep::{
+    creep, creep_compliance_discrete, creep_stoppable, CreepEnd, CreepParams, CreepResult,
+};
 pub use engine::OscillatoryEngine;
 pub use krylov::{KrylovOptions, KrylovResponse, KrylovSolution};
 pub use linear::{
@@ -75,6 +80,7 @@ pub use linear::{
     DENSE_MAX_DOFS,
 };
 pub use quasistatic::{quasistatic, QuasistaticParams, QuasistaticStep};
+pub use retardation::Retardation;
 pub use sparse::SparseResponse;
 pub use spectrum::{hessian_phase, HessianPhase, Phase, Spectrum, SpectrumOptions};
 pub use stability::{require_stable, stability, Stability, StabilityMethod, StabilityOptions};
@@ -137,6 +143,17 @@ pub enum RheologyError {
     /// The velocity solve of the internal dissipation did not converge.
     #[error("the velocity solve of the internal dissipation did not converge at cycle {0}")]
     DissipationSolve(usize),
+    /// The stress control of the creep protocol did not reach its
+    /// tolerance ([`engine::OscillatoryEngine::step_at_stress`]).
+    #[error("the stress control did not converge: residual {residual:.3e} K A0 above the tolerance {tolerance:.1e} after {evaluations} stress evaluations (the imposed stress may exceed what the tissue can hold at this step)")]
+    StressControl {
+        /// Stress minus target after the last evaluation (`K A0`).
+        residual: f64,
+        /// Tolerance asked for (`K A0`).
+        tolerance: f64,
+        /// Stress evaluations done.
+        evaluations: usize,
+    },
     /// The caller asked to stop ([`linear::Stop`]).
     #[error("interrupted")]
     Interrupted,

@@ -400,6 +400,23 @@ impl Spectrum {
             .collect()
     }
 
+    /// The modes as the discrete schemes of the step-strain and creep
+    /// protocols use them: `(lambda, Xi_n, dsigma_n, beta_n, d_n)` of every
+    /// mode, with the eigenvalue and both elastic couplings of a decoupled
+    /// zero mode set to exactly 0 (no restoring force, no elastic coupling).
+    pub fn discrete_modes(&self) -> Vec<[f64; 5]> {
+        self.modes
+            .iter()
+            .map(|m| {
+                if m.zero && !self.zero_modes_coupled {
+                    [0.0, 0.0, 0.0, m.beta, m.rate_stress]
+                } else {
+                    [m.lambda, m.xi, m.dsigma, m.beta, m.rate_stress]
+                }
+            })
+            .collect()
+    }
+
     /// High-frequency viscosity `eta_inf = lim G''/omega` (`gamma0`):
     /// `eta_a - sum_n d_n beta_n / gamma` over all modes (0 for substrate
     /// friction alone, `>= 0` in general: the Schur complement of `D` in

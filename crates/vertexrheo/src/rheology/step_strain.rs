@@ -95,24 +95,7 @@ impl StepStrainParams {
                 self.strain
             ));
         }
-        if !(self.dt.is_finite() && self.dt > 0.0) {
-            return bad(format!("time step {} must be finite and > 0", self.dt));
-        }
-        if !(self.t_max.is_finite() && self.t_max >= self.dt) {
-            return bad(format!(
-                "t_max {} must be finite and >= the time step {}",
-                self.t_max, self.dt
-            ));
-        }
-        if self.t_max / self.dt > 1e9 {
-            return bad(format!(
-                "t_max/dt = {:.3e} steps is more than 1e9",
-                self.t_max / self.dt
-            ));
-        }
-        if self.points == 0 {
-            return bad("at least one sample is needed".into());
-        }
+        validate_schedule(self.dt, self.t_max, self.points)?;
         if let Some(t1) = &self.t1 {
             t1.validate().map_err(RheologyError::BadParameter)?;
         }
@@ -122,19 +105,49 @@ impl StepStrainParams {
     /// The sampled step indices: `points` log-spaced times from `dt` to
     /// `t_max`, rounded to steps, duplicates merged.
     pub fn sample_steps(&self) -> Vec<usize> {
-        let last = (self.t_max / self.dt).round().max(1.0) as usize;
-        let mut out: Vec<usize> = (0..self.points)
-            .map(|k| {
-                if self.points == 1 {
-                    return last;
-                }
-                let x = k as f64 / (self.points - 1) as f64;
-                ((last as f64).powf(x)).round().max(1.0) as usize
-            })
-            .collect();
-        out.dedup();
-        out
+        log_sample_steps(self.dt, self.t_max, self.points)
     }
+}
+
+/// Check a sampling schedule: time step `dt > 0`, `t_max >= dt`, at most
+/// `1e9` steps, at least one sample.
+pub(super) fn validate_schedule(dt: f64, t_max: f64, points: usize) -> Result<(), RheologyError> {
+    let bad = |m: String| Err(RheologyError::BadParameter(m));
+    if !(dt.is_finite() && dt > 0.0) {
+        return bad(format!("time step {dt} must be finite and > 0"));
+    }
+    if !(t_max.is_finite() && t_max >= dt) {
+        return bad(format!(
+            "t_max {t_max} must be finite and >= the time step {dt}"
+        ));
+    }
+    if t_max / dt > 1e9 {
+        return bad(format!(
+            "t_max/dt = {:.3e} steps is more than 1e9",
+            t_max / dt
+        ));
+    }
+    if points == 0 {
+        return bad("at least one sample is needed".into());
+    }
+    Ok(())
+}
+
+/// `points` log-spaced sample steps from `1` to `round(t_max/dt)`,
+/// duplicates merged.
+pub(super) fn log_sample_steps(dt: f64, t_max: f64, points: usize) -> Vec<usize> {
+    let last = (t_max / dt).round().max(1.0) as usize;
+    let mut out: Vec<usize> = (0..points)
+        .map(|k| {
+            if points == 1 {
+                return last;
+            }
+            let x = k as f64 / (points - 1) as f64;
+            ((last as f64).powf(x)).round().max(1.0) as usize
+        })
+        .collect();
+    out.dedup();
+    out
 }
 
 /// Run the step-strain protocol on `t` (the reference state, force-free).
@@ -246,19 +259,7 @@ pub fn relaxation_modulus(s: &Spectrum, times: &[f64]) -> Vec<f64> {
 /// each step in `steps` (ascending), time step `dt`.
 pub fn relaxation_modulus_discrete(s: &Spectrum, dt: f64, steps: &[usize]) -> Vec<f64> {
     let gamma = s.friction;
-    let modes: Vec<_> = s
-        .modes
-        .iter()
-        .map(|m| {
-            // decoupled zero modes: exactly no restoring force and no
-            // elastic coupling
-            if m.zero && !s.zero_modes_coupled {
-                (0.0, 0.0, 0.0, m.beta, m.rate_stress)
-            } else {
-                (m.lambda, m.xi, m.dsigma, m.beta, m.rate_stress)
-            }
-        })
-        .collect();
+    let modes = s.discrete_modes();
     let mut c = vec![0.0; modes.len()];
     let mut out = Vec::with_capacity(steps.len());
     let mut n = 0usize;
@@ -268,7 +269,7 @@ pub fn relaxation_modulus_discrete(s: &Spectrum, dt: f64, steps: &[usize]) -> Ve
         while n < target {
             let rate = if n == 0 { 1.0 / dt } else { 0.0 };
             delta_stress = s.affine_modulus + s.affine_viscosity * rate;
-            for (ck, &(lambda, xi, dsigma, beta, d)) in c.iter_mut().zip(&modes) {
+            for (ck, &[lambda, xi, dsigma, beta, d]) in c.iter_mut().zip(&modes) {
                 let next = (1.0 - lambda * dt / gamma) * *ck + (dt / gamma) * (xi - beta * rate);
                 delta_stress += dsigma * next + d * (next - *ck) / dt;
                 *ck = next;
