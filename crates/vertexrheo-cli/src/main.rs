@@ -234,7 +234,7 @@ impl Commands {
             ],
             Commands::Spectrum(a) => vec![a.output.as_deref()],
             Commands::Step(a) => vec![a.output.as_deref()],
-            Commands::Quasistatic(a) => vec![a.output.as_deref()],
+            Commands::Quasistatic(a) => vec![a.output.as_deref(), a.summary.as_deref()],
             Commands::Creep(a) => vec![a.output.as_deref(), a.summary.as_deref()],
             Commands::Theory(a) => vec![a.output.as_deref()],
             Commands::Bench(a) => vec![a.output.as_deref()],

@@ -9,15 +9,17 @@
 //! `K A0^2`, `topology_changed` 1 when T1 transitions changed the topology
 //! in that step, the largest force after the relaxation in `K A0^{3/2}`.
 //! The first row is the unstrained input. The initial slope is the
-//! equilibrium modulus of the linear response (tested).
+//! equilibrium modulus of the linear response (tested). `--summary`: the
+//! stress drops (strain, size, energy change, T1) and the yield point (the
+//! stress maximum along the loading; none if the stress still rises).
 
 use crate::cmd::relax::RelaxOptions;
 use crate::cmd::sweep::ModeArg;
-use crate::output::emit_csv;
+use crate::output::{emit, emit_csv, json};
 use clap::Args;
 use std::path::PathBuf;
 use vertexrheo::io::read_tissue;
-use vertexrheo::rheology::{quasistatic, QuasistaticParams};
+use vertexrheo::rheology::{analyse_quasistatic, quasistatic, QuasistaticParams};
 
 /// Options of `quasistatic` (defaults from `QuasistaticParams`).
 #[derive(Debug, Args)]
@@ -36,6 +38,10 @@ pub struct QuasistaticArgs {
     /// Relaxation after each increment.
     #[command(flatten)]
     pub relax: RelaxOptions,
+    /// Also write the analysis here (JSON: stress drops with their sizes,
+    /// yield strain and stress, steps with T1s).
+    #[arg(long)]
+    pub summary: Option<PathBuf>,
     /// Output CSV (stdout if absent).
     #[arg(short, long)]
     pub output: Option<PathBuf>,
@@ -78,7 +84,11 @@ pub fn run(a: &QuasistaticArgs) -> anyhow::Result<()> {
             max_force: r.max_force,
         })
         .collect();
-    emit_csv(a.output.as_deref(), &out)
+    emit_csv(a.output.as_deref(), &out)?;
+    if let Some(path) = &a.summary {
+        emit(Some(path), &json(&analyse_quasistatic(&rows))?)?;
+    }
+    Ok(())
 }
 
 /// One row of the CSV.

@@ -79,7 +79,10 @@ pub use linear::{
     sweep_linear_stoppable, LinearMethod, LinearOptions, LinearPoint, LinearSweep, Shift, Stop,
     DENSE_MAX_DOFS,
 };
-pub use quasistatic::{quasistatic, QuasistaticParams, QuasistaticStep};
+pub use quasistatic::{
+    analyse_quasistatic, quasistatic, QuasistaticAnalysis, QuasistaticParams, QuasistaticStep,
+    StressDrop,
+};
 pub use retardation::Retardation;
 pub use sparse::SparseResponse;
 pub use spectrum::{hessian_phase, HessianPhase, Phase, Spectrum, SpectrumOptions};

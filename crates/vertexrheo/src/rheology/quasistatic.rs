@@ -64,7 +64,7 @@ impl QuasistaticParams {
 }
 
 /// One relaxed step.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct QuasistaticStep {
     /// Strain.
     pub strain: f64,
@@ -132,4 +132,76 @@ fn contacts(t: &Tissue) -> std::collections::BTreeSet<(u32, u32)> {
         .iter()
         .map(|j| (j.a.min(j.b), j.a.max(j.b)))
         .collect()
+}
+
+/// A stress drop of a quasistatic run: the stress fell from one relaxed
+/// step to the next (a plastic event, an avalanche of T1s in a disordered
+/// tiling).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct StressDrop {
+    /// Strain after the drop.
+    pub strain: f64,
+    /// Size `sigma_{k-1} - sigma_k > 0` (`K A0`, along the loading).
+    pub size: f64,
+    /// Change of the energy per cell across the drop, `E_{k-1} - E_k`
+    /// (`K A0^2`; positive when the event released more energy than the
+    /// strain increment stored).
+    pub energy: f64,
+    /// Whether T1 transitions changed the topology in that step.
+    pub t1: bool,
+}
+
+/// Stress drops and yield point of a quasistatic run
+/// ([`analyse_quasistatic`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct QuasistaticAnalysis {
+    /// Every drop larger than `DROP_FLOOR` times the largest stress.
+    pub drops: Vec<StressDrop>,
+    /// The yield point: strain and stress of the stress maximum along the
+    /// loading (`None` if the stress still rises at the last step: not
+    /// yielded within the run).
+    pub yield_strain: Option<f64>,
+    /// The yield stress (`K A0`, minus that of the unstrained state).
+    pub yield_stress: Option<f64>,
+    /// Steps in which T1s changed the topology.
+    pub t1_steps: usize,
+}
+
+/// Drops smaller than this fraction of the largest stress are relaxation
+/// noise, not events.
+pub const DROP_FLOOR: f64 = 1e-6;
+
+/// Stress drops (along the loading direction, the sign of the strain) and
+/// the yield point of `steps` (as [`quasistatic`] returns them).
+pub fn analyse_quasistatic(steps: &[QuasistaticStep]) -> QuasistaticAnalysis {
+    let sign = steps
+        .last()
+        .map_or(1.0, |s| if s.strain < 0.0 { -1.0 } else { 1.0 });
+    let s0 = steps.first().map_or(0.0, |s| s.stress);
+    let load = |s: &QuasistaticStep| sign * (s.stress - s0);
+    let scale = steps.iter().map(|s| load(s).abs()).fold(0.0, f64::max);
+    let drops = steps
+        .windows(2)
+        .filter(|w| load(&w[0]) - load(&w[1]) > DROP_FLOOR * scale)
+        .map(|w| StressDrop {
+            strain: w[1].strain,
+            size: load(&w[0]) - load(&w[1]),
+            energy: w[0].energy - w[1].energy,
+            t1: w[1].t1,
+        })
+        .collect();
+    let peak = steps
+        .iter()
+        .enumerate()
+        .max_by(|a, b| load(a.1).total_cmp(&load(b.1)));
+    let (yield_strain, yield_stress) = match peak {
+        Some((k, s)) if k + 1 < steps.len() && k > 0 => (Some(s.strain), Some(s.stress - s0)),
+        _ => (None, None),
+    };
+    QuasistaticAnalysis {
+        drops,
+        yield_strain,
+        yield_stress,
+        t1_steps: steps.iter().filter(|s| s.t1).count(),
+    }
 }
