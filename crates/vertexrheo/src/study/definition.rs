@@ -282,7 +282,7 @@ pub fn first_difference(stored: &Value, asked: &Value) -> Option<Difference> {
     None
 }
 
-fn tissue_value(key: &TissueKey, fam: &TissueFamily) -> Map<String, Value> {
+pub(super) fn tissue_value(key: &TissueKey, fam: &TissueFamily) -> Map<String, Value> {
     let Value::Object(mut family) = serde_json::to_value(fam).expect("family serialises") else {
         unreachable!("a family serialises to an object")
     };

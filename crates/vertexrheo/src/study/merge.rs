@@ -6,6 +6,7 @@ use super::compute::{fit_moduli, FitSummary, PointResult};
 use super::definition::{point_definition, read_tissue_stamp, tissue_definition};
 use super::ensemble::{ensembles, phase_name, Ensemble};
 use super::points::{tissues, PointKey};
+use super::protocols::{protocol_definition, protocol_keys, ProtocolData, ProtocolPoint};
 use super::schema::Study;
 use super::store::Store;
 use super::StudyRunError;
@@ -104,6 +105,145 @@ pub fn load_points(study: &Study, store: &Store) -> Result<Vec<PointResult>, Stu
         });
     }
     Ok(out)
+}
+
+/// Load every protocol point of the study (as [`load_points`]).
+pub fn load_protocol_points(
+    study: &Study,
+    store: &Store,
+) -> Result<Vec<ProtocolPoint>, StudyRunError> {
+    let mut out = Vec::new();
+    let mut missing = Vec::new();
+    let mut total = 0;
+    for (t, fam) in tissues(study) {
+        for k in protocol_keys(study, &t) {
+            total += 1;
+            let id = k.id();
+            match store.load::<ProtocolPoint>("protocols", &id)? {
+                Some(p) => {
+                    protocol_definition(study, &k, fam)
+                        .check(&p.stamp())
+                        .map_err(|m| {
+                            DefinitionError::boxed(store, Item::Protocol, &id, m, CheckedBy::Merge)
+                        })?;
+                    out.push(p)
+                }
+                None => missing.push(id),
+            }
+        }
+    }
+    if let Some(first) = missing.first() {
+        return Err(StudyRunError::Incomplete {
+            missing: missing.len(),
+            total,
+            first: first.clone(),
+        });
+    }
+    Ok(out)
+}
+
+/// One row of `data/protocol-<name>.csv`: every sample of every point of
+/// the protocol entry, long format. `x` is time (step, creep) or strain
+/// (quasistatic); `y` is `G(t)`, `J(t)` or the stress; `linear` the exact
+/// linear prediction at the same `x` where computed (quasistatic: `G_eq x`
+/// above the unstrained stress); `t1` whether T1s changed the topology in
+/// that quasistatic step (empty otherwise).
+#[derive(serde::Serialize)]
+struct ProtocolRow<'a> {
+    family: &'a str,
+    p0: f64,
+    seed: u64,
+    predeform: &'a str,
+    value: Option<f64>,
+    x: f64,
+    y: f64,
+    linear: Option<f64>,
+    t1: Option<u8>,
+}
+
+/// The CSV of one protocol entry (module docs of [`ProtocolRow`]).
+pub fn protocol_csv(pts: &[ProtocolPoint], name: &str) -> String {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for p in pts.iter().filter(|p| p.key.protocol == name) {
+        let k = &p.key.tissue;
+        let row = |value, x, y, linear, t1| ProtocolRow {
+            family: &k.family,
+            p0: k.p0,
+            seed: k.seed,
+            predeform: k.predeform.as_deref().unwrap_or(""),
+            value,
+            x,
+            y,
+            linear,
+            t1,
+        };
+        let rows: Vec<ProtocolRow> = match &p.data {
+            None => Vec::new(),
+            Some(ProtocolData::Step {
+                strain,
+                time,
+                modulus,
+                linear,
+                ..
+            }) => (0..time.len())
+                .map(|i| {
+                    row(
+                        Some(*strain),
+                        time[i],
+                        modulus[i],
+                        linear.as_ref().map(|l| l[i]),
+                        None,
+                    )
+                })
+                .collect(),
+            Some(ProtocolData::Creep {
+                stress,
+                time,
+                compliance,
+                linear,
+                ..
+            }) => (0..time.len())
+                .map(|i| {
+                    row(
+                        Some(*stress),
+                        time[i],
+                        compliance[i],
+                        linear.as_ref().map(|l| l[i]),
+                        None,
+                    )
+                })
+                .collect(),
+            Some(ProtocolData::Quasistatic {
+                steps,
+                equilibrium_modulus,
+                ..
+            }) => {
+                let s0 = steps.first().map_or(0.0, |s| s.stress);
+                steps
+                    .iter()
+                    .map(|s| {
+                        row(
+                            None,
+                            s.strain,
+                            s.stress,
+                            equilibrium_modulus.map(|g| s0 + g * s.strain),
+                            Some(u8::from(s.t1)),
+                        )
+                    })
+                    .collect()
+            }
+        };
+        for r in rows {
+            w.serialize(r).expect("rows serialise");
+        }
+    }
+    let bytes = w.into_inner().expect("writing to memory");
+    let text = String::from_utf8(bytes).expect("CSV is UTF-8");
+    if text.is_empty() {
+        "family,p0,seed,predeform,value,x,y,linear,t1\n".into()
+    } else {
+        text
+    }
 }
 
 /// Fit every ensemble mean with the model of its phase.
@@ -289,7 +429,10 @@ impl PhaseRow {
 /// Fluid fraction per family, `p0` and pre-deformation (from the first
 /// strain mode's points; the phase does not depend on the mode).
 pub fn phase_table(study: &Study, pts: &[PointResult]) -> Vec<PhaseRow> {
-    let mode = study.analysis.modes[0];
+    let Some(&mode) = study.analysis.modes.first() else {
+        // a study of protocol points only has no moduli points
+        return Vec::new();
+    };
     let mut rows: Vec<PhaseRow> = Vec::new();
     for p in pts
         .iter()

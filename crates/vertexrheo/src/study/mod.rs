@@ -4,6 +4,7 @@
 //! Data flow: [`schema`] (the file) → [`points`] (expansion, shards) →
 //! [`compute`] (tissues and points, stored by [`store`] with the
 //! [`definition`] each was computed from, shared through the [`cache`]) →
+//! [`compute`] and [`protocols`] for the nonlinear protocols →
 //! [`merge`] ([`ensemble`] statistics, fits, tables) → [`figures`] and
 //! [`report`]. A stored result is reused, or merged, only if its
 //! definition is the one the study asks.
@@ -16,6 +17,7 @@ pub mod ensemble;
 pub mod figures;
 pub mod merge;
 pub mod points;
+pub mod protocols;
 pub mod report;
 pub mod run;
 pub mod schema;
@@ -82,6 +84,8 @@ pub enum Item {
     Tissue,
     /// A point file (`points/`).
     Point,
+    /// A protocol point file (`protocols/`).
+    Protocol,
 }
 
 /// Which check found a mismatch.
@@ -115,6 +119,7 @@ fn item_name(i: &Item) -> &'static str {
     match i {
         Item::Tissue => "tissue",
         Item::Point => "point",
+        Item::Protocol => "protocol point",
     }
 }
 
@@ -174,6 +179,7 @@ pub fn merge_study(study: &Study, store: &Store) -> Result<(), StudyRunError> {
     faer::set_global_parallelism(faer::Par::Seq);
     merge::check_tissues(study, store)?;
     let pts = merge::load_points(study, store)?;
+    let protocol_points = merge::load_protocol_points(study, store)?;
     store.remove_stale_temporaries()?;
     let fits = merge::fit_ensembles(study, &pts);
     let phases = merge::phase_table(study, &pts);
@@ -195,18 +201,25 @@ pub fn merge_study(study: &Study, store: &Store) -> Result<(), StudyRunError> {
         }
     }
     store.write_text("data/phases.csv", &merge::phases_csv(&phases))?;
+    for spec in &study.protocols {
+        store.write_text(
+            &format!("data/protocol-{}.csv", spec.name),
+            &merge::protocol_csv(&protocol_points, &spec.name),
+        )?;
+    }
     let input = figures::FigureInput {
         study,
         store,
         fits: &fits,
         points: &pts,
         phases: &phases,
+        protocols: &protocol_points,
     };
     let drawn =
         figures::draw_all(&input, &store.root().join("figures")).map_err(StudyRunError::Figure)?;
     store.write_text(
         "report.md",
-        &report::report(study, &fits, &phases, &drawn, &pts),
+        &report::report(study, &fits, &phases, &drawn, &pts, &protocol_points),
     )?;
     Ok(())
 }

@@ -72,6 +72,7 @@ pub fn report(
     phases: &[PhaseRow],
     drawn: &[super::figures::Drawn],
     points: &[super::compute::PointResult],
+    protocols: &[super::protocols::ProtocolPoint],
 ) -> String {
     let n_points = points.len();
     let mut s = String::new();
@@ -80,11 +81,13 @@ pub fn report(
         let _ = writeln!(s, "{}\n", study.description);
     }
     let f = &study.frequencies;
-    let _ = writeln!(
+    if !study.analysis.modes.is_empty() {
+        let _ = writeln!(
         s,
         "{} points; {} frequencies from {} to {} K A0/gamma; method {:?}. Units: moduli and springs K A0, dashpots gamma, times gamma/(K A0). G'' >= 0 is dissipation.\n",
         n_points, f.points, f.min, f.max, study.analysis.method
     );
+    }
     let failed: Vec<_> = points
         .iter()
         .filter_map(|p| p.failure.as_ref().map(|f| (p.key.id(), f)))
@@ -99,6 +102,38 @@ pub fn report(
             let _ = writeln!(s, "- `{id}`: {f}");
         }
         s.push('\n');
+    }
+    if !study.protocols.is_empty() {
+        let _ = writeln!(
+            s,
+            "## Protocol points\n\n{} protocol points (`data/protocol-<name>.csv`; times gamma0/(K A0), G(t) and stresses K A0, J(t) 1/(K A0), viscosities gamma0).\n",
+            protocols.len()
+        );
+        let _ = writeln!(
+            s,
+            "| protocol | kind | mode | points | failed |\n|---|---|---|---|---|"
+        );
+        for spec in &study.protocols {
+            let mine: Vec<_> = protocols
+                .iter()
+                .filter(|p| p.key.protocol == spec.name)
+                .collect();
+            let _ = writeln!(
+                s,
+                "| {} | {:?} | {} | {} | {} |",
+                spec.name,
+                spec.kind,
+                spec.mode().name(),
+                mine.len(),
+                mine.iter().filter(|p| p.failure.is_some()).count()
+            );
+        }
+        s.push('\n');
+        for p in protocols {
+            if let Some(f) = &p.failure {
+                let _ = writeln!(s, "- failed `{}`: {f}", p.key.id());
+            }
+        }
     }
     for d in drawn {
         let (i, name) = (&d.index, &d.stem);
@@ -128,7 +163,7 @@ pub fn report(
             s.push('\n');
         }
         match spec.kind {
-            _ if spec.kind.reads_tissues() => {}
+            _ if spec.kind.reads_tissues() || spec.kind.protocol().is_some() => {}
             PlotKind::FluidFraction => {
                 let _ = writeln!(s, "| family | p0 | pre-deformation | members | fluid | fraction |\n|---|---|---|---|---|---|");
                 for r in phases

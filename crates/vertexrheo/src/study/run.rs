@@ -9,6 +9,9 @@ use super::definition::{
     tissue_stamp, Definition,
 };
 use super::points::{points, tissues, PointKey, Shard, TissueKey};
+use super::protocols::{
+    compute_protocol, protocol_definition, protocol_keys, spec_of, ProtocolKey, ProtocolPoint,
+};
 use super::schema::Study;
 use super::store::Store;
 use super::{CheckedBy, DefinitionError, Item, StudyRunError};
@@ -25,6 +28,8 @@ pub trait StudyObserver: Sync {
     fn start(&self, _total: usize) {}
     /// A point was finished now (`computed`) or found done (`!computed`).
     fn point_done(&self, _key: &PointKey, _computed: bool) {}
+    /// A protocol point was finished now (`computed`) or found done.
+    fn protocol_done(&self, _key: &ProtocolKey, _computed: bool) {}
     /// A tissue was built (and relaxed).
     fn tissue_built(&self, _key: &TissueKey) {}
     /// Polled before each tissue is built and each point is computed;
@@ -87,6 +92,16 @@ pub fn check_results(study: &Study, results_root: &Path) -> Result<(), StudyRunE
                     })?;
             }
         }
+        for k in protocol_keys(study, &tkey) {
+            let id = k.id();
+            if let Some(p) = store.load::<ProtocolPoint>("protocols", &id)? {
+                protocol_definition(study, &k, fam)
+                    .check(&p.stamp())
+                    .map_err(|m| {
+                        DefinitionError::boxed(&store, Item::Protocol, &id, m, CheckedBy::Run)
+                    })?;
+            }
+        }
     }
     Ok(())
 }
@@ -116,6 +131,9 @@ pub fn clear_stale_results(study: &Study, results_root: &Path) -> Result<usize, 
             };
             wanted.insert(("points", k.id()), point_definition(study, &k, fam));
         }
+        for k in protocol_keys(study, &tkey) {
+            wanted.insert(("protocols", k.id()), protocol_definition(study, &k, fam));
+        }
         wanted.insert(("tissues", tkey.id()), tissue_definition(&tkey, fam));
     }
     let io = |path: &Path, source| IoError::Io {
@@ -123,7 +141,7 @@ pub fn clear_stale_results(study: &Study, results_root: &Path) -> Result<usize, 
         source,
     };
     let mut removed = 0;
-    for sub in ["tissues", "points"] {
+    for sub in ["tissues", "points", "protocols"] {
         let dir = store.root().join(sub);
         let entries = match std::fs::read_dir(&dir) {
             Ok(e) => e,
@@ -140,10 +158,12 @@ pub fn clear_stale_results(study: &Study, results_root: &Path) -> Result<usize, 
                 .strip_suffix(".json")
                 .and_then(|id| wanted.get(&(sub, id.to_string())).map(|d| (id, d)))
                 .is_some_and(|(id, def)| {
-                    let stamp = if sub == "tissues" {
-                        read_tissue_stamp(&store, id)
-                    } else {
-                        read_point_stamp(&store, id)
+                    let stamp = match sub {
+                        "tissues" => read_tissue_stamp(&store, id),
+                        "protocols" => store
+                            .load::<ProtocolPoint>("protocols", id)
+                            .map(|p| p.map(|p| p.stamp())),
+                        _ => read_point_stamp(&store, id),
                     };
                     matches!(stamp, Ok(Some(s)) if def.check(&s).is_ok())
                 });
@@ -207,7 +227,9 @@ pub fn run_study(
         .map(|(_, t)| t)
         .collect();
     let n_modes = study.analysis.modes.len();
-    observer.start(mine.len() * n_modes);
+    let per_tissue = |t: &TissueKey| n_modes + protocol_keys(study, t).len();
+    let total: usize = mine.iter().map(|(t, _)| per_tissue(t)).sum();
+    observer.start(total);
     let computed = AtomicUsize::new(0);
     let skipped = AtomicUsize::new(0);
     let failed = AtomicUsize::new(0);
@@ -261,6 +283,23 @@ pub fn run_study(
                 }
             };
             let mut todo = Vec::new();
+            let mut todo_protocols: Vec<(ProtocolKey, Definition)> = Vec::new();
+            for k in protocol_keys(study, tkey) {
+                let pid = k.id();
+                let pdef = protocol_definition(study, &k, fam);
+                if let Some(p) = store.load::<ProtocolPoint>("protocols", &pid)? {
+                    pdef.check(&p.stamp()).map_err(|m| {
+                        DefinitionError::boxed(&store, Item::Protocol, &pid, m, CheckedBy::Run)
+                    })?;
+                    if p.failure.is_some() {
+                        failed.fetch_add(1, Ordering::Relaxed);
+                    }
+                    skipped.fetch_add(1, Ordering::Relaxed);
+                    observer.protocol_done(&k, false);
+                } else {
+                    todo_protocols.push((k, pdef));
+                }
+            }
             for (k, pdef) in keys {
                 let pid = k.id();
                 if let Some(p) = store.load::<PointResult>("points", &pid)? {
@@ -285,7 +324,7 @@ pub fn run_study(
                     todo.push((k, pdef));
                 }
             }
-            if todo.is_empty() {
+            if todo.is_empty() && todo_protocols.is_empty() {
                 return Ok(());
             }
             // building may fail (a recorded, permanent point failure); the
@@ -326,6 +365,26 @@ pub fn run_study(
                 computed.fetch_add(1, Ordering::Relaxed);
                 observer.point_done(&k, true);
             }
+            for (k, pdef) in todo_protocols {
+                check()?;
+                let mode = spec_of(study, &k).mode();
+                let mut r = match &tissue {
+                    Ok(t) => t
+                        .clone()
+                        .with_dissipation(fam.dissipation())
+                        .map_err(|e| e.to_string())
+                        .and_then(|t| compute_protocol(study, &k, &t))
+                        .unwrap_or_else(|m| ProtocolPoint::failed(&k, mode, m)),
+                    Err(m) => ProtocolPoint::failed(&k, mode, format!("tissue {tid}: {m}")),
+                };
+                r.set_stamp(&pdef);
+                if r.failure.is_some() {
+                    failed.fetch_add(1, Ordering::Relaxed);
+                }
+                store.save("protocols", &k.id(), &r)?;
+                computed.fetch_add(1, Ordering::Relaxed);
+                observer.protocol_done(&k, true);
+            }
             Ok(())
         })
         .collect::<Result<Vec<()>, _>>()?;
@@ -334,7 +393,7 @@ pub fn run_study(
         super::merge_study(study, &store)?;
     }
     Ok(RunSummary {
-        points: mine.len() * n_modes,
+        points: total,
         computed: computed.into_inner(),
         skipped: skipped.into_inner(),
         failed: failed.into_inner(),
@@ -343,7 +402,11 @@ pub fn run_study(
     })
 }
 
-/// Number of points of a study.
+/// Number of points of a study (moduli and protocol points).
 pub fn count_points(study: &Study) -> usize {
     points(study).len()
+        + tissues(study)
+            .iter()
+            .map(|(t, _)| protocol_keys(study, t).len())
+            .sum::<usize>()
 }

@@ -63,6 +63,10 @@ pub struct Study {
     /// What to compute on each tissue.
     #[serde(default)]
     pub analysis: Analysis,
+    /// Protocol points (`study::protocols`): nonlinear protocols run on
+    /// the tissues.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub protocols: Vec<super::protocols::ProtocolSpec>,
     /// Figures.
     #[serde(default)]
     pub plots: Vec<PlotSpec>,
@@ -592,6 +596,39 @@ pub enum PlotKind {
     /// frequency, with its plateau and crossover in the report (paper Fig.
     /// S12).
     Slopes,
+    /// Step strain: `G(t)` of each `p0` (mean over seeds) against time,
+    /// the exact linear prediction dashed (protocol points).
+    Relaxation,
+    /// Creep: `J(t)` of each `p0` against time, the exact linear
+    /// prediction dashed (protocol points).
+    Creep,
+    /// Quasistatic strain: stress against strain of each tissue, steps
+    /// with T1s marked (protocol points).
+    StressStrain,
+    /// Quasistatic strain: yield strain and stress against `p0` (mean and
+    /// spread over seeds; protocol points).
+    Yield,
+}
+
+impl PlotKind {
+    /// The protocol kind a protocol figure draws (`None`: a moduli figure).
+    pub fn protocol(self) -> Option<super::protocols::ProtocolKind> {
+        use super::protocols::ProtocolKind as K;
+        match self {
+            PlotKind::Relaxation => Some(K::Step),
+            PlotKind::Creep => Some(K::Creep),
+            PlotKind::StressStrain | PlotKind::Yield => Some(K::Quasistatic),
+            _ => None,
+        }
+    }
+
+    /// The kind's name in study files.
+    pub fn name(self) -> String {
+        serde_json::to_value(self)
+            .ok()
+            .and_then(|v| v.as_str().map(String::from))
+            .unwrap_or_default()
+    }
 }
 
 impl PlotKind {
@@ -676,6 +713,9 @@ pub struct PlotSpec {
     /// ensembles near the transition.
     #[serde(default)]
     pub phase: Option<crate::rheology::Phase>,
+    /// Protocol figures: the protocol entry drawn (its `name`).
+    #[serde(default)]
+    pub protocol: Option<String>,
     /// Springs, dashpots, timescales: an inset zooming on the `p0` interval
     /// `[from, to]`, ordinate fitted to the data inside it (paper Fig. 3a:
     /// the constants near `p_c`). Default none.
@@ -741,9 +781,9 @@ impl Study {
             return Err("frequencies: points must be >= 1".into());
         }
         if !self.include.is_empty() {
-            if !self.tissues.is_empty() || !self.plots.is_empty() {
+            if !self.tissues.is_empty() || !self.plots.is_empty() || !self.protocols.is_empty() {
                 return Err(
-                    "a study with `include` is a collection: it cannot have [[tissues]] or [[plots]]"
+                    "a study with `include` is a collection: it cannot have [[tissues]], [[protocols]] or [[plots]]"
                         .into(),
                 );
             }
@@ -812,12 +852,43 @@ impl Study {
                 _ => {}
             }
         }
-        if self.analysis.modes.is_empty() {
-            return Err("analysis: modes list is empty".into());
+        if self.analysis.modes.is_empty() && self.protocols.is_empty() {
+            return Err("analysis: modes list is empty (and no [[protocols]])".into());
+        }
+        let mut protocol_names = std::collections::HashSet::new();
+        for p in &self.protocols {
+            p.validate(&self.tissues)?;
+            if !protocol_names.insert(&p.name) {
+                return Err(format!("protocol name '{}' used twice", p.name));
+            }
         }
         for p in &self.plots {
             if let Some(bad) = p.tissues.iter().find(|n| !names.contains(n)) {
                 return Err(format!("plots: unknown tissue family '{bad}'"));
+            }
+            if p.kind.protocol().is_some() {
+                let Some(name) = &p.protocol else {
+                    return Err(format!(
+                        "plots: a {} figure needs `protocol = \"<name>\"` (one of the [[protocols]])",
+                        p.kind.name()
+                    ));
+                };
+                match self.protocols.iter().find(|q| &q.name == name) {
+                    None => return Err(format!("plots: unknown protocol '{name}'")),
+                    Some(q) if Some(q.kind) != p.kind.protocol() => {
+                        return Err(format!(
+                            "plots: a {} figure cannot draw protocol '{name}', a {:?} protocol",
+                            p.kind.name(),
+                            q.kind
+                        ))
+                    }
+                    _ => {}
+                }
+            } else if p.protocol.is_some() {
+                return Err(format!(
+                    "plots: `protocol` is for the protocol figures, not {}",
+                    p.kind.name()
+                ));
             }
         }
         Ok(())

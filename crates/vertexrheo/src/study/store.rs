@@ -30,7 +30,7 @@ pub struct Store {
 impl Store {
     /// Open (creating the folders) `root`.
     pub fn open(root: &Path) -> Result<Self, IoError> {
-        for sub in ["", "tissues", "points", "data", "figures"] {
+        for sub in ["", "tissues", "points", "protocols", "data", "figures"] {
             let d = root.join(sub);
             std::fs::create_dir_all(&d).map_err(|source| IoError::Io {
                 path: d.display().to_string(),
@@ -51,12 +51,20 @@ impl Store {
     }
 
     /// Remove the stale temporary files of interrupted writes from the
-    /// store's folders (the root, `tissues/`, `points/`, `data/`,
-    /// `figures/`, `snapshots/`): those older than
+    /// store's folders (the root, `tissues/`, `points/`, `protocols/`,
+    /// `data/`, `figures/`, `snapshots/`): those older than
     /// [`STALE_TEMPORARY_AGE`]. Returns how many were removed.
     pub fn remove_stale_temporaries(&self) -> Result<usize, IoError> {
         let mut n = 0;
-        for sub in ["", "tissues", "points", "data", "figures", "snapshots"] {
+        for sub in [
+            "",
+            "tissues",
+            "points",
+            "protocols",
+            "data",
+            "figures",
+            "snapshots",
+        ] {
             n += remove_stale_temporaries(&self.root.join(sub), STALE_TEMPORARY_AGE)?;
         }
         Ok(n)

@@ -7,6 +7,7 @@
 //! tissues, and write the data they plot to `data/<figure>.csv`.
 
 mod models;
+mod nonlinear;
 mod phase;
 mod protocol;
 mod slopes;
@@ -84,6 +85,8 @@ pub struct FigureInput<'a> {
     pub points: &'a [PointResult],
     /// Solid/fluid table.
     pub phases: &'a [PhaseRow],
+    /// Every protocol point.
+    pub protocols: &'a [crate::study::protocols::ProtocolPoint],
 }
 
 /// A figure that was written.
@@ -186,6 +189,7 @@ pub fn figure(input: &FigureInput, spec: &PlotSpec, stem: &str) -> Result<Option
         PlotKind::Blocks => return protocol::blocks(input, spec, stem),
         PlotKind::Fits => return models::fits(input, spec),
         PlotKind::Slopes => return slopes::slopes(input, spec),
+        _ if spec.kind.protocol().is_some() => return nonlinear::figure(input, spec),
         _ => {}
     }
     let mut notes = match spec.kind {
@@ -700,7 +704,11 @@ fn point_figure(input: &FigureInput, spec: &PlotSpec) -> Option<Figure> {
         | PlotKind::StressSignal
         | PlotKind::Blocks
         | PlotKind::Fits
-        | PlotKind::Slopes => return None,
+        | PlotKind::Slopes
+        | PlotKind::Relaxation
+        | PlotKind::Creep
+        | PlotKind::StressStrain
+        | PlotKind::Yield => return None,
         PlotKind::Elements => {
             let mode = spec.mode.unwrap_or(StrainMode::Shear);
             let mut series = Vec::new();

@@ -1,0 +1,405 @@
+//! Figures of the protocol points (`study::protocols`): pure functions of
+//! the stored points, nothing is computed here but means over seeds.
+//!
+//! * `relaxation`: `G(t)` per `p0` and strain step (mean over seeds), the
+//!   exact linear `G(t)` dashed;
+//! * `creep`: `J(t)` per `p0` and stress, the exact linear `J(t)` dashed;
+//! * `stress-strain`: quasistatic stress against strain, one curve per
+//!   tissue, the steps with T1s marked, `G_eq e` dashed;
+//! * `yield`: yield strain and stress against `p0` (mean and standard
+//!   deviation over the seeds that yielded).
+
+use super::{selected, Built, FigureInput};
+use crate::plot::{xy_panel, Figure, Marker, Scale, Series, SeriesStyle};
+use crate::study::protocols::{ProtocolData, ProtocolPoint};
+use crate::study::schema::{PlotKind, PlotSpec};
+
+/// The points a figure draws: its protocol entry, its families, finished.
+fn chosen<'a>(input: &FigureInput<'a>, spec: &PlotSpec) -> Vec<&'a ProtocolPoint> {
+    input
+        .protocols
+        .iter()
+        .filter(|p| Some(&p.key.protocol) == spec.protocol.as_ref())
+        .filter(|p| selected(spec, &p.key.tissue.family) && p.data.is_some())
+        .collect()
+}
+
+/// A curve of a point: abscissa, ordinate, linear prediction (continuous),
+/// exact discrete response of the scheme.
+type Curve = (Vec<f64>, Vec<f64>, Option<Vec<f64>>, Option<Vec<f64>>);
+
+/// Mean of curves on one abscissa grid (`None` if the grids differ).
+fn mean(curves: &[&Curve]) -> Option<Curve> {
+    let first = curves.first()?;
+    if curves.iter().any(|c| c.0 != first.0) {
+        return None;
+    }
+    let n = curves.len() as f64;
+    let avg = |pick: &dyn Fn(&Curve) -> Option<&Vec<f64>>| -> Option<Vec<f64>> {
+        let all: Option<Vec<&Vec<f64>>> = curves.iter().map(|c| pick(c)).collect();
+        let all = all?;
+        Some(
+            (0..first.0.len())
+                .map(|i| all.iter().map(|v| v[i]).sum::<f64>() / n)
+                .collect(),
+        )
+    };
+    Some((
+        first.0.clone(),
+        avg(&|c| Some(&c.1))?,
+        avg(&|c| c.2.as_ref()),
+        avg(&|c| c.3.as_ref()),
+    ))
+}
+
+/// Groups of points with equal family, `p0` and value, in order.
+fn groups<'a>(pts: &[&'a ProtocolPoint]) -> Vec<(String, Vec<&'a ProtocolPoint>)> {
+    let mut out: Vec<(String, Vec<&ProtocolPoint>)> = Vec::new();
+    for p in pts {
+        let k = &p.key.tissue;
+        let mut label = format!("{} p0 = {}", k.family, k.p0);
+        if let Some(pd) = &k.predeform {
+            label.push_str(&format!(" {pd}"));
+        }
+        if let Some(v) = value(p) {
+            let name = match p.data.as_ref() {
+                Some(ProtocolData::Creep { .. }) => "S0",
+                _ => "E0",
+            };
+            label.push_str(&format!(", {name} = {v:.0e}"));
+        }
+        match out.iter_mut().find(|g| g.0 == label) {
+            Some(g) => g.1.push(p),
+            None => out.push((label, vec![p])),
+        }
+    }
+    out
+}
+
+/// The strain step or stress of a point.
+fn value(p: &ProtocolPoint) -> Option<f64> {
+    match p.data.as_ref()? {
+        ProtocolData::Step { strain, .. } => Some(*strain),
+        ProtocolData::Creep { stress, .. } => Some(*stress),
+        ProtocolData::Quasistatic { .. } => None,
+    }
+}
+
+/// Build a protocol figure.
+pub fn figure(input: &FigureInput, spec: &PlotSpec) -> Result<Option<Built>, String> {
+    let pts = chosen(input, spec);
+    if pts.is_empty() {
+        return Ok(None);
+    }
+    Ok(match spec.kind {
+        PlotKind::Relaxation | PlotKind::Creep => time_curves(&pts, spec.kind),
+        PlotKind::StressStrain => stress_strain(&pts),
+        PlotKind::Yield => yield_figure(&pts),
+        _ => None,
+    })
+}
+
+/// `G(t)` or `J(t)` against time, linear prediction dashed.
+fn time_curves(pts: &[&ProtocolPoint], kind: PlotKind) -> Option<Built> {
+    let curve = |p: &ProtocolPoint| -> Option<Curve> {
+        match p.data.as_ref()? {
+            ProtocolData::Step {
+                time,
+                modulus,
+                linear,
+                discrete,
+                ..
+            } => Some((
+                time.clone(),
+                modulus.clone(),
+                linear.clone(),
+                discrete.clone(),
+            )),
+            ProtocolData::Creep {
+                time,
+                compliance,
+                linear,
+                discrete,
+                ..
+            } => Some((
+                time.clone(),
+                compliance.clone(),
+                linear.clone(),
+                discrete.clone(),
+            )),
+            ProtocolData::Quasistatic { .. } => None,
+        }
+    };
+    let mut series = Vec::new();
+    let mut notes = Vec::new();
+    let mut all_positive = true;
+    let mut drawn = Vec::new();
+    for (label, members) in groups(pts) {
+        let curves: Vec<Curve> = members.iter().filter_map(|p| curve(p)).collect();
+        let refs: Vec<&Curve> = curves.iter().collect();
+        let Some((x, y, lin, discrete)) = mean(&refs) else {
+            notes.push(format!(
+                "{label}: members on different time grids, not averaged"
+            ));
+            continue;
+        };
+        all_positive &= y.iter().all(|v| *v > 0.0);
+        if let Some(l) = &lin {
+            all_positive &= l.iter().all(|v| *v > 0.0);
+        }
+        if let Some(d) = &discrete {
+            let dev = y
+                .iter()
+                .zip(d)
+                .map(|(a, b)| ((a - b) / b).abs())
+                .fold(0.0, f64::max);
+            notes.push(format!(
+                "{label} ({} seeds): largest relative departure from the exact linear response of the time-stepping scheme {dev:.2e}",
+                members.len()
+            ));
+        }
+        let t1: usize = members
+            .iter()
+            .map(|p| match p.data.as_ref() {
+                Some(ProtocolData::Step { t1_events, .. })
+                | Some(ProtocolData::Creep { t1_events, .. }) => *t1_events,
+                _ => 0,
+            })
+            .sum();
+        if t1 > 0 {
+            notes.push(format!("{label}: {t1} T1 transitions in all"));
+        }
+        for p in &members {
+            if let Some(ProtocolData::Creep {
+                apparent_viscosity: Some(eta),
+                linear_viscosity: Some(eta0),
+                ..
+            }) = p.data.as_ref()
+            {
+                notes.push(format!(
+                    "{} seed {}: creep viscosity S0/rate = {eta:.4} gamma0, linear eta_0 = {eta0:.4}",
+                    label, p.key.tissue.seed
+                ));
+            }
+        }
+        drawn.push((label, x, y, lin));
+    }
+    for (i, (label, x, y, lin)) in drawn.into_iter().enumerate() {
+        if let Some(l) = lin {
+            series.push(Series::new("", x.clone(), l, SeriesStyle::dashed(i)));
+        }
+        series.push(Series::new(
+            label,
+            x,
+            y,
+            SeriesStyle::line_markers(i, Marker::Circle),
+        ));
+    }
+    if series.is_empty() {
+        return None;
+    }
+    series.push(Series::new(
+        "exact linear",
+        Vec::new(),
+        Vec::new(),
+        SeriesStyle::dashed(0).with_colour(crate::plot::Colour::BLACK),
+    ));
+    let y_scale = if all_positive {
+        Scale::Log
+    } else {
+        Scale::Linear
+    };
+    let (title, y_label) = match kind {
+        PlotKind::Creep => ("creep", "J(t) [1/(K A0)]"),
+        _ => ("stress relaxation", "G(t) [K A0]"),
+    };
+    let panel = xy_panel(title, "t [γ/(K A0)]", y_label, Scale::Log, y_scale, series);
+    Some((Figure::single(panel), notes))
+}
+
+/// Quasistatic stress against strain, T1 steps marked.
+fn stress_strain(pts: &[&ProtocolPoint]) -> Option<Built> {
+    let mut series = Vec::new();
+    let mut notes = Vec::new();
+    let mut colour = 0;
+    let mut last_group = String::new();
+    for (label, members) in groups(pts) {
+        if label != last_group {
+            last_group = label.clone();
+        }
+        for (j, p) in members.iter().enumerate() {
+            let Some(ProtocolData::Quasistatic {
+                steps,
+                analysis,
+                equilibrium_modulus,
+            }) = p.data.as_ref()
+            else {
+                continue;
+            };
+            let s0 = steps.first().map_or(0.0, |s| s.stress);
+            let x: Vec<f64> = steps.iter().map(|s| s.strain).collect();
+            let y: Vec<f64> = steps.iter().map(|s| s.stress - s0).collect();
+            let (tx, ty): (Vec<f64>, Vec<f64>) = steps
+                .iter()
+                .filter(|s| s.t1)
+                .map(|s| (s.strain, s.stress - s0))
+                .unzip();
+            let name = if j == 0 { label.clone() } else { String::new() };
+            series.push(Series::new(name, x.clone(), y, SeriesStyle::line(colour)));
+            if !tx.is_empty() {
+                series.push(Series::new(
+                    "",
+                    tx,
+                    ty,
+                    SeriesStyle::markers(colour, Marker::OpenTriangle),
+                ));
+            }
+            if let (0, Some(g)) = (j, equilibrium_modulus) {
+                let xm = x.last().copied().unwrap_or(0.0) * 0.25;
+                series.push(Series::new(
+                    "",
+                    vec![0.0, xm],
+                    vec![0.0, g * xm],
+                    SeriesStyle::dashed(colour),
+                ));
+            }
+            notes.push(format!(
+                "{label} seed {}: {} stress drops, {} steps with T1s{}",
+                p.key.tissue.seed,
+                analysis.drops.len(),
+                analysis.t1_steps,
+                match (analysis.yield_strain, analysis.yield_stress) {
+                    (Some(e), Some(s)) => format!(", yield at strain {e:.4}, stress {s:.4} K A0"),
+                    _ => ", not yielded".into(),
+                }
+            ));
+        }
+        colour += 1;
+    }
+    if series.is_empty() {
+        return None;
+    }
+    series.push(Series::new(
+        "T1 in the step",
+        Vec::new(),
+        Vec::new(),
+        SeriesStyle::markers(0, Marker::OpenTriangle).with_colour(crate::plot::Colour::BLACK),
+    ));
+    series.push(Series::new(
+        "G_eq e (linear)",
+        Vec::new(),
+        Vec::new(),
+        SeriesStyle::dashed(0).with_colour(crate::plot::Colour::BLACK),
+    ));
+    let panel = xy_panel(
+        "quasistatic strain",
+        "strain",
+        "σ - σ0 [K A0]",
+        Scale::Linear,
+        Scale::Linear,
+        series,
+    );
+    Some((Figure::single(panel), notes))
+}
+
+/// One `p0` of a family: its yield points `(strain, stress)` and members.
+type YieldRow = (f64, Vec<(f64, f64)>, usize);
+
+/// Yield strain and stress against `p0`.
+fn yield_figure(pts: &[&ProtocolPoint]) -> Option<Built> {
+    // per family: p0 -> yield values of the seeds that yielded
+    let mut fams: Vec<(String, Vec<YieldRow>)> = Vec::new();
+    for p in pts {
+        let Some(ProtocolData::Quasistatic { analysis, .. }) = p.data.as_ref() else {
+            continue;
+        };
+        let k = &p.key.tissue;
+        let i = match fams.iter().position(|f| f.0 == k.family) {
+            Some(i) => i,
+            None => {
+                fams.push((k.family.clone(), Vec::new()));
+                fams.len() - 1
+            }
+        };
+        let rows = &mut fams[i].1;
+        let j = match rows.iter().position(|r| r.0 == k.p0) {
+            Some(j) => j,
+            None => {
+                rows.push((k.p0, Vec::new(), 0));
+                rows.len() - 1
+            }
+        };
+        rows[j].2 += 1;
+        if let (Some(e), Some(s)) = (analysis.yield_strain, analysis.yield_stress) {
+            rows[j].1.push((e, s));
+        }
+    }
+    let stats = |v: &[f64]| {
+        let n = v.len() as f64;
+        let m = v.iter().sum::<f64>() / n;
+        let sd = (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / n).sqrt();
+        (m, sd)
+    };
+    let mut strain_series = Vec::new();
+    let mut stress_series = Vec::new();
+    let mut notes = Vec::new();
+    for (c, (fam, mut rows)) in fams.into_iter().enumerate() {
+        rows.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let (mut x, mut es, mut esd, mut ss, mut ssd) = (vec![], vec![], vec![], vec![], vec![]);
+        for (p0, vals, members) in &rows {
+            if vals.is_empty() {
+                notes.push(format!(
+                    "{fam} p0 = {p0}: none of {members} yielded within the run"
+                ));
+                continue;
+            }
+            let (e, de) = stats(&vals.iter().map(|v| v.0).collect::<Vec<_>>());
+            let (s, ds) = stats(&vals.iter().map(|v| v.1).collect::<Vec<_>>());
+            notes.push(format!(
+                "{fam} p0 = {p0}: yield strain {e:.4} ± {de:.4}, yield stress {s:.4} ± {ds:.4} K A0 ({} of {members} yielded)",
+                vals.len()
+            ));
+            x.push(*p0);
+            es.push(e);
+            esd.push(de);
+            ss.push(s);
+            ssd.push(ds);
+        }
+        strain_series.push(
+            Series::new(
+                fam.clone(),
+                x.clone(),
+                es,
+                SeriesStyle::line_markers(c, Marker::Circle),
+            )
+            .with_err(esd),
+        );
+        stress_series.push(
+            Series::new(fam, x, ss, SeriesStyle::line_markers(c, Marker::Square)).with_err(ssd),
+        );
+    }
+    let a = xy_panel(
+        "yield strain",
+        "p0",
+        "yield strain",
+        Scale::Linear,
+        Scale::Linear,
+        strain_series,
+    );
+    let b = xy_panel(
+        "yield stress",
+        "p0",
+        "yield stress [K A0]",
+        Scale::Linear,
+        Scale::Linear,
+        stress_series,
+    );
+    Some((
+        Figure {
+            title: String::new(),
+            panels: vec![a, b],
+            columns: 2,
+        },
+        notes,
+    ))
+}
