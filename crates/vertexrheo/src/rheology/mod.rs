@@ -55,6 +55,7 @@ pub mod backend;
 pub mod blocks;
 pub mod engine;
 pub mod krylov;
+pub mod laos;
 pub mod linear;
 pub mod quasistatic;
 pub mod shift;
@@ -69,6 +70,7 @@ pub use backend::{backend, ResponseBackend};
 pub use blocks::{BlockEstimate, BlockFourier};
 pub use engine::OscillatoryEngine;
 pub use krylov::{KrylovOptions, KrylovResponse, KrylovSolution};
+pub use laos::{laos, onset_amplitude, LaosParams, LaosResult, LaosRow, SignalPoint};
 pub use linear::{
     resolve, sweep_linear, sweep_linear_discrete, sweep_linear_discrete_stoppable,
     sweep_linear_stoppable, LinearMethod, LinearOptions, LinearPoint, LinearSweep, Shift, Stop,
