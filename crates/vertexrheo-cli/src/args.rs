@@ -52,6 +52,30 @@ pub fn number(s: &str) -> Result<f64, String> {
     }
 }
 
+/// A closed range of finite numbers `A..B` (`A <= B`), or one number `A`
+/// (the range `A..A`), as in `--amplitudes 0.01..0.5`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NumberRange {
+    /// Lower end.
+    pub lo: f64,
+    /// Upper end (`>= lo`).
+    pub hi: f64,
+}
+
+/// Parse `A..B` or `A` into a [`NumberRange`] of numbers `> 0`.
+pub fn positive_range(s: &str) -> Result<NumberRange, String> {
+    let (a, b) = match s.split_once("..") {
+        Some((a, b)) => (a, b),
+        None => (s, s),
+    };
+    let lo = positive(a).map_err(|e| format!("start '{}' {e}", a.trim()))?;
+    let hi = positive(b).map_err(|e| format!("end '{}' {e}", b.trim()))?;
+    if lo > hi {
+        return Err(format!("range {lo}..{hi} is empty (start above end)"));
+    }
+    Ok(NumberRange { lo, hi })
+}
+
 /// The dissipation options of `tissue`, `sweep` and `spectrum`: each
 /// unset option keeps the tissue's value (the tissue file's, else the
 /// default of [`vertexrheo::model::Dissipation`]: friction 1, no internal
@@ -126,5 +150,14 @@ mod tests {
         assert!(count("0").is_err());
         assert!(count("-2").is_err());
         assert!(number("x").is_err());
+        assert_eq!(
+            positive_range("0.01..0.5"),
+            Ok(NumberRange { lo: 0.01, hi: 0.5 })
+        );
+        assert_eq!(positive_range("0.2"), Ok(NumberRange { lo: 0.2, hi: 0.2 }));
+        assert!(positive_range("0.5..0.1").is_err());
+        assert!(positive_range("0..0.1").is_err());
+        assert!(positive_range("a..0.1").is_err());
+        assert!(positive_range("0.1..").is_err());
     }
 }

@@ -65,6 +65,9 @@ enum Commands {
     Step(cmd::step::StepArgs),
     /// Quasistatic strain: relaxed stress and energy against strain (CSV).
     Quasistatic(cmd::quasistatic::QuasistaticArgs),
+    /// Large-amplitude oscillatory shear: harmonics, Chebyshev
+    /// coefficients and Lissajous cycles against the amplitude (CSV).
+    Laos(cmd::laos::LaosArgs),
     /// Normal modes, density of states and relaxation spectrum (JSON).
     Spectrum(cmd::spectrum::SpectrumArgs),
     /// Benchmark the time-domain engine and a linear sweep (JSON).
@@ -206,6 +209,7 @@ impl Commands {
             Commands::Sweep(a) => paths(&a.inputs),
             Commands::Step(a) => vec![a.input.as_path()],
             Commands::Quasistatic(a) => vec![a.input.as_path()],
+            Commands::Laos(a) => vec![a.input.as_path()],
             Commands::Spectrum(a) => paths(&a.inputs),
             Commands::Run(_)
             | Commands::Merge(_)
@@ -232,6 +236,11 @@ impl Commands {
             Commands::Spectrum(a) => vec![a.output.as_deref()],
             Commands::Step(a) => vec![a.output.as_deref()],
             Commands::Quasistatic(a) => vec![a.output.as_deref()],
+            Commands::Laos(a) => vec![
+                a.output.as_deref(),
+                a.lissajous_output.as_deref(),
+                a.summary.as_deref(),
+            ],
             Commands::Theory(a) => vec![a.output.as_deref()],
             Commands::Bench(a) => vec![a.output.as_deref()],
             Commands::Tissue(cmd::tissue::TissueCommand::Hex(a)) => vec![a.output.as_deref()],
@@ -261,6 +270,7 @@ fn dispatch(command: &Commands) -> anyhow::Result<()> {
         Commands::Sweep(a) => cmd::sweep::run(a),
         Commands::Step(a) => cmd::step::run(a),
         Commands::Quasistatic(a) => cmd::quasistatic::run(a),
+        Commands::Laos(a) => cmd::laos::run(a),
         Commands::Spectrum(a) => cmd::spectrum::run(a),
         Commands::Bench(a) => cmd::bench::run(a),
         Commands::Convert(a) => cmd::convert::run(a),
