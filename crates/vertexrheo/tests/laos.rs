@@ -139,3 +139,32 @@ fn laos_is_interruptible_and_refuses_bad_parameters() {
         "amplitude_max < 1",
     );
 }
+
+/// T1 transitions during the protocol: a relaxed disordered tiling (64
+/// cells, `p0 = 3.7`) sheared at `e0 = 0.8` rearranges during the start-up
+/// and reaches a steady state; the row is finite and its harmonics are
+/// those of the analysed block.
+#[test]
+fn large_amplitude_with_t1_transitions_reaches_a_steady_state() {
+    let t = relaxed_disordered(64, 3.7, 3);
+    let p = params(0.8, 0.8, 1, 1e-5);
+    let r = laos(&t, StrainMode::Shear, &p, &|| false, None).unwrap();
+    let row = &r.rows[0];
+    println!(
+        "t1_total {} t1_per_cycle {} cycles {} converged {} storage1 {} i3_i1 {} (linear {:?})",
+        row.t1_total,
+        row.t1_per_cycle,
+        row.cycles,
+        row.converged,
+        row.storage1(),
+        row.i3_i1,
+        r.linear_discrete
+    );
+    assert!(row.t1_total > 0, "{row:?}");
+    assert!(row.converged);
+    assert!(row.storage1() > 0.0 && row.loss1() > 0.0 && row.i3_i1 > 0.01);
+    let no_t1 = LaosParams { t1: None, ..p };
+    let fixed = laos(&t, StrainMode::Shear, &no_t1, &|| false, None).unwrap();
+    assert_eq!(fixed.rows[0].t1_total, 0);
+    assert_ne!(fixed.rows[0].storage1(), row.storage1());
+}
