@@ -122,6 +122,14 @@ fn the_last_cycle_is_kept_for_lissajous_figures() {
     let stress: Vec<f64> = c.iter().map(|s| s.stress).collect();
     let h = vertexrheo::rheology::laos::harmonics::harmonic(&stress, 100, 0.2, 1).unwrap();
     assert!((h.storage - row.storage1()).abs() < 1e-6 * row.storage1());
+    // the honeycomb's shear stress is odd in the strain: no 2nd harmonic
+    let h2 = vertexrheo::rheology::laos::harmonics::harmonic(&stress, 100, 0.2, 2).unwrap();
+    println!(
+        "I_2/I_1 = {:.3e}, I_3/I_1 = {:.3e}",
+        h2.intensity() / h.intensity(),
+        row.i3_i1
+    );
+    assert!(h2.intensity() < 1e-6 * h.intensity());
 }
 
 #[test]

@@ -39,12 +39,15 @@
 //! # Sampling
 //!
 //! 100 samples a cycle by default (the paper's 25 suffice for `G*_1`):
-//! the 5th harmonic aliases with the `M - 5`-th and `M + 5`-th, which a
-//! stress jump at a T1 (spectrum falling as `1/n`) populates at a few
-//! percent of `I_5` with `M = 25` (the 20th and 30th) but below 1% with
-//! `M = 100`. At `omega = 1` the time step is unchanged in size (800 steps
-//! of 0.00785 a cycle, against 750 of 0.00838 with 25 samples); a sample
-//! costs one stress evaluation and one T1 test.
+//! harmonic `m` aliases onto `n` when `m = k M +- n`, so the 5th harmonic
+//! picks up the 20th and 30th at `M = 25`, the 95th and 105th at
+//! `M = 100`. For a smooth, weakly nonlinear signal (harmonics falling as
+//! `e0^(n-1)`) both are negligible; for a stress that jumps at a T1 (a
+//! spectrum falling as `1/n`) the aliases are bounded by `(1/20 + 1/30) /
+//! (1/5) = 42%` of `I_5` at `M = 25` and by `10%` at `M = 100`. At
+//! `omega = 1` the time step is about the same (800 steps of 0.00785 a
+//! cycle, against 750 of 0.00838 with 25 samples); a sample costs one
+//! stress evaluation and one T1 test.
 //!
 //! # Tolerance
 //!
@@ -527,6 +530,19 @@ mod tests {
         };
         assert_eq!(one.amplitudes(), vec![0.1]);
         assert!(one.validate().is_ok());
+    }
+
+    /// The TOML schema: every field defaults, unknown fields are refused.
+    #[test]
+    fn toml_schema_defaults_and_refuses_unknown_fields() {
+        let p: LaosParams = toml::from_str("omega = 2.0\namplitude_max = 0.3\nt1 = {}").unwrap();
+        assert_eq!(p.omega, 2.0);
+        assert_eq!(p.amplitude_max, 0.3);
+        assert_eq!(p.samples_per_cycle, 100);
+        assert_eq!(p.t1, Some(T1Params::default()));
+        let back: LaosParams = toml::from_str(&toml::to_string(&p).unwrap()).unwrap();
+        assert_eq!(back, p);
+        assert!(toml::from_str::<LaosParams>("amplitude = 0.1").is_err());
     }
 
     #[test]
