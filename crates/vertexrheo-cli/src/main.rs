@@ -67,6 +67,9 @@ enum Commands {
     Quasistatic(cmd::quasistatic::QuasistaticArgs),
     /// Creep under an imposed stress: the compliance J(t) (CSV).
     Creep(cmd::creep::CreepArgs),
+    /// Large-amplitude oscillatory shear: harmonics, Chebyshev
+    /// coefficients and Lissajous cycles against the amplitude (CSV).
+    Laos(cmd::laos::LaosArgs),
     /// Normal modes, density of states and relaxation spectrum (JSON).
     Spectrum(cmd::spectrum::SpectrumArgs),
     /// Benchmark the time-domain engine and a linear sweep (JSON).
@@ -209,6 +212,7 @@ impl Commands {
             Commands::Step(a) => vec![a.input.as_path()],
             Commands::Quasistatic(a) => vec![a.input.as_path()],
             Commands::Creep(a) => vec![a.input.as_path()],
+            Commands::Laos(a) => vec![a.input.as_path()],
             Commands::Spectrum(a) => paths(&a.inputs),
             Commands::Run(_)
             | Commands::Merge(_)
@@ -236,6 +240,11 @@ impl Commands {
             Commands::Step(a) => vec![a.output.as_deref()],
             Commands::Quasistatic(a) => vec![a.output.as_deref(), a.summary.as_deref()],
             Commands::Creep(a) => vec![a.output.as_deref(), a.summary.as_deref()],
+            Commands::Laos(a) => vec![
+                a.output.as_deref(),
+                a.lissajous_output.as_deref(),
+                a.summary.as_deref(),
+            ],
             Commands::Theory(a) => vec![a.output.as_deref()],
             Commands::Bench(a) => vec![a.output.as_deref()],
             Commands::Tissue(cmd::tissue::TissueCommand::Hex(a)) => vec![a.output.as_deref()],
@@ -266,6 +275,7 @@ fn dispatch(command: &Commands) -> anyhow::Result<()> {
         Commands::Step(a) => cmd::step::run(a),
         Commands::Quasistatic(a) => cmd::quasistatic::run(a),
         Commands::Creep(a) => cmd::creep::run(a),
+        Commands::Laos(a) => cmd::laos::run(a),
         Commands::Spectrum(a) => cmd::spectrum::run(a),
         Commands::Bench(a) => cmd::bench::run(a),
         Commands::Convert(a) => cmd::convert::run(a),

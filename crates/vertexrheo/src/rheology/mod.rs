@@ -56,6 +56,7 @@ pub mod blocks;
 pub mod creep;
 pub mod engine;
 pub mod krylov;
+pub mod laos;
 pub mod linear;
 pub mod quasistatic;
 pub mod retardation;
@@ -74,6 +75,7 @@ pub use creep::{
 };
 pub use engine::OscillatoryEngine;
 pub use krylov::{KrylovOptions, KrylovResponse, KrylovSolution};
+pub use laos::{laos, onset_amplitude, LaosParams, LaosResult, LaosRow, SignalPoint};
 pub use linear::{
     resolve, sweep_linear, sweep_linear_discrete, sweep_linear_discrete_stoppable,
     sweep_linear_stoppable, LinearMethod, LinearOptions, LinearPoint, LinearSweep, Shift, Stop,
