@@ -54,6 +54,7 @@
 pub mod backend;
 pub mod blocks;
 pub mod engine;
+pub mod flow;
 pub mod krylov;
 pub mod linear;
 pub mod quasistatic;
@@ -68,6 +69,10 @@ pub mod viscous;
 pub use backend::{backend, ResponseBackend};
 pub use blocks::{BlockEstimate, BlockFourier};
 pub use engine::OscillatoryEngine;
+pub use flow::{
+    flow, reduce_shear_box, startup_stress, steady_shear, zero_rate_viscosity, FlowParams,
+    FlowPoint, FlowSample,
+};
 pub use krylov::{KrylovOptions, KrylovResponse, KrylovSolution};
 pub use linear::{
     resolve, sweep_linear, sweep_linear_discrete, sweep_linear_discrete_stoppable,
