@@ -168,3 +168,43 @@ fn bad_flow_parameters_are_refused() {
     );
     assert_eq!(stopped, Err(RheologyError::Interrupted));
 }
+
+/// Synthetic Herschel–Bulkley data with 2% Gaussian noise (seeded), sem
+/// given: the fit recovers every constant within three standard errors,
+/// and the automatic choice keeps the yield stress.
+#[test]
+fn herschel_bulkley_recovers_noisy_synthetic_constants() {
+    use rand::SeedableRng;
+    use rand_distr::{Distribution, Normal};
+    use vertexrheo::fit::{fit_flow_curve, FlowCurveData, FlowModel};
+    let (sy, k, n) = (0.03, 0.4, 0.55);
+    let model = FlowModel::HerschelBulkley;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+    let noise = Normal::new(0.0, 1.0).unwrap();
+    let rate: Vec<f64> = (0..16)
+        .map(|i| 10f64.powf(-4.0 + 0.25 * i as f64))
+        .collect();
+    let exact: Vec<f64> = rate.iter().map(|&r| model.stress(&[sy, k, n], r)).collect();
+    let sem: Vec<f64> = exact.iter().map(|s| 0.02 * s).collect();
+    let stress = exact
+        .iter()
+        .zip(&sem)
+        .map(|(s, e)| s + e * noise.sample(&mut rng))
+        .collect();
+    let d = FlowCurveData {
+        rate,
+        stress,
+        sem: Some(sem),
+    };
+    let f = fit_flow_curve(&d, model).unwrap();
+    assert!(f.converged && f.good, "{f:?}");
+    assert_eq!(f.weighting, "sem");
+    for (name, v) in [("sigma_y", sy), ("k", k), ("n", n)] {
+        let (p, e) = (f.parameters.get(name).unwrap(), f.stderr.get(name).unwrap());
+        let e = e.expect("a standard error");
+        assert!(e > 0.0 && e < 0.2 * v, "{name}: {p} +- {e}");
+        assert!((p - v).abs() < 3.0 * e, "{name}: {p} +- {e} vs {v}");
+    }
+    let auto = fit_flow_curve(&d, FlowModel::Auto).unwrap();
+    assert_eq!(auto.model, "herschel-bulkley", "{:?}", auto.candidates);
+}

@@ -26,11 +26,14 @@
 //! * [`select`]: choice of model by BIC (`auto`, `maxwell:auto`).
 //! * [`collapse`]: rescaled moduli of the paper's collapse figures.
 //! * [`slopes`]: local exponents `d ln G / d ln omega`.
+//! * [`flow_curve`]: Herschel–Bulkley, power-law and Newtonian fits of a
+//!   flow curve (steady shear stress against rate).
 
 pub mod bounds;
 pub mod choice;
 pub mod collapse;
 pub mod csv;
+pub mod flow_curve;
 mod guess;
 pub mod lm;
 pub mod models;
@@ -42,6 +45,10 @@ pub mod slopes;
 pub use choice::{FitChoice, ParseFitChoiceError};
 pub use collapse::{collapse, write_collapse_csv, CollapseElement, CollapseOptions, CollapsePoint};
 pub use csv::{parse_moduli_csv, read_moduli_csv, CsvError, CsvProblem, ModuliData};
+pub use flow_curve::{
+    fit_flow_curve, FlowCandidate, FlowCurveData, FlowFit, FlowFitError, FlowModel,
+    ParseFlowModelError,
+};
 pub use models::{
     burgers_pq_modulus, maxwell_element, sls_modulus, Model, ModelSpec, ParseModelError,
 };
