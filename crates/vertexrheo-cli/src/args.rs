@@ -43,6 +43,20 @@ pub fn count(s: &str) -> Result<usize, String> {
     }
 }
 
+/// A range of positive numbers `R1..R2` (`0 < R1 <= R2`, finite), e.g.
+/// the shear rates of `flow --rates 1e-3..0.1`.
+pub fn positive_range(s: &str) -> Result<(f64, f64), String> {
+    let Some((a, b)) = s.split_once("..") else {
+        return Err("must be a range R1..R2".into());
+    };
+    let (a, b) = (positive(a)?, positive(b)?);
+    if a <= b {
+        Ok((a, b))
+    } else {
+        Err("must be a range R1..R2 with R1 <= R2".into())
+    }
+}
+
 /// Any finite number.
 pub fn number(s: &str) -> Result<f64, String> {
     match s.trim().parse::<f64>() {
@@ -112,6 +126,15 @@ impl DissipationArgs {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn ranges() {
+        assert_eq!(positive_range("1e-3..0.1"), Ok((1e-3, 0.1)));
+        assert_eq!(positive_range("2..2"), Ok((2.0, 2.0)));
+        assert!(positive_range("0.1..1e-3").is_err());
+        assert!(positive_range("0..1").is_err());
+        assert!(positive_range("1").is_err());
+    }
 
     #[test]
     fn rules() {

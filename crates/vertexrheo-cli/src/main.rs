@@ -53,7 +53,8 @@ enum Commands {
     /// relaxed moduli, alpha, bulk modulus), optionally pre-deformed.
     Theory(cmd::theory::TheoryArgs),
     /// Fit viscoelastic models (SLS, Burgers, Jeffreys, generalised
-    /// Maxwell, fractional) to a moduli CSV.
+    /// Maxwell, fractional) to a moduli CSV, or Herschel-Bulkley to a flow
+    /// curve.
     Fit(cmd::fit::FitArgs),
     /// Local exponents d ln G'/d ln w and d ln G''/d ln w of a moduli CSV.
     Slopes(cmd::slopes::SlopesArgs),
@@ -65,6 +66,8 @@ enum Commands {
     Step(cmd::step::StepArgs),
     /// Quasistatic strain: relaxed stress and energy against strain (CSV).
     Quasistatic(cmd::quasistatic::QuasistaticArgs),
+    /// Steady shear: the flow curve, steady stress against shear rate (CSV).
+    Flow(cmd::flow::FlowArgs),
     /// Normal modes, density of states and relaxation spectrum (JSON).
     Spectrum(cmd::spectrum::SpectrumArgs),
     /// Benchmark the time-domain engine and a linear sweep (JSON).
@@ -206,6 +209,7 @@ impl Commands {
             Commands::Sweep(a) => paths(&a.inputs),
             Commands::Step(a) => vec![a.input.as_path()],
             Commands::Quasistatic(a) => vec![a.input.as_path()],
+            Commands::Flow(a) => vec![a.input.as_path()],
             Commands::Spectrum(a) => paths(&a.inputs),
             Commands::Run(_)
             | Commands::Merge(_)
@@ -232,6 +236,7 @@ impl Commands {
             Commands::Spectrum(a) => vec![a.output.as_deref()],
             Commands::Step(a) => vec![a.output.as_deref()],
             Commands::Quasistatic(a) => vec![a.output.as_deref()],
+            Commands::Flow(a) => vec![a.output.as_deref()],
             Commands::Theory(a) => vec![a.output.as_deref()],
             Commands::Bench(a) => vec![a.output.as_deref()],
             Commands::Tissue(cmd::tissue::TissueCommand::Hex(a)) => vec![a.output.as_deref()],
@@ -261,6 +266,7 @@ fn dispatch(command: &Commands) -> anyhow::Result<()> {
         Commands::Sweep(a) => cmd::sweep::run(a),
         Commands::Step(a) => cmd::step::run(a),
         Commands::Quasistatic(a) => cmd::quasistatic::run(a),
+        Commands::Flow(a) => cmd::flow::run(a),
         Commands::Spectrum(a) => cmd::spectrum::run(a),
         Commands::Bench(a) => cmd::bench::run(a),
         Commands::Convert(a) => cmd::convert::run(a),

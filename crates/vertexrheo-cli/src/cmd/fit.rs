@@ -1,4 +1,9 @@
-//! `vertexrheo fit`: fit a viscoelastic model to a moduli CSV file.
+//! `vertexrheo fit`: fit a viscoelastic model to a moduli CSV file, or a
+//! flow-curve model (`herschel-bulkley`, `power-law`, `newtonian`,
+//! `flow-auto`) to the CSV of `vertexrheo flow` (columns `rate,stress`
+//! and optionally `stress_sem`, read by name; other columns ignored). The
+//! flow models are a separate choice, not a `ModelSpec`: those are models
+//! of the complex modulus.
 
 use crate::output::write_with as write_atomic;
 use anyhow::{Context, Result};
@@ -6,8 +11,27 @@ use clap::{Args, ValueEnum};
 use std::io::Write;
 use std::path::PathBuf;
 use vertexrheo::fit::{
-    collapse, fit, read_moduli_csv, write_collapse_csv, CollapseElement, CollapseOptions, ModelSpec,
+    collapse, fit, fit_flow_curve, read_moduli_csv, write_collapse_csv, CollapseElement,
+    CollapseOptions, FlowCurveData, FlowModel, ModelSpec,
 };
+
+/// A `--model`: of the moduli, or of a flow curve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum FitModel {
+    /// A model of `G*(omega)`.
+    Moduli(ModelSpec),
+    /// A model of the steady stress against the shear rate.
+    Flow(FlowModel),
+}
+
+fn parse_model(s: &str) -> Result<FitModel, String> {
+    if let Ok(m) = s.parse::<FlowModel>() {
+        return Ok(FitModel::Flow(m));
+    }
+    s.parse::<ModelSpec>().map(FitModel::Moduli).map_err(|e| {
+        format!("{e}; or a flow-curve model: herschel-bulkley, power-law, newtonian, flow-auto")
+    })
+}
 
 /// Reference element of the collapse.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -28,9 +52,11 @@ pub struct FitArgs {
     /// Model: sls | burgers | jeffreys (sls + parallel dashpot eta_inf) |
     /// burgers-jeffreys (burgers + parallel dashpot eta_inf) | maxwell:N (N
     /// elements + parallel spring E0) | maxwell-fluid:N (no spring) |
-    /// maxwell:auto | fractional | auto.
-    #[arg(long, short = 'm', default_value = "auto", value_parser = |s: &str| s.parse::<ModelSpec>())]
-    pub model: ModelSpec,
+    /// maxwell:auto | fractional | auto; for a flow curve (the CSV of
+    /// `vertexrheo flow`): herschel-bulkley (sigma_y + k rate^n) |
+    /// power-law | newtonian | flow-auto (lowest BIC of the three).
+    #[arg(long, short = 'm', default_value = "auto", value_parser = parse_model)]
+    pub model: FitModel,
     /// Write the JSON result here (atomically) instead of standard output.
     #[arg(long, short = 'o')]
     pub output: Option<PathBuf>,
@@ -47,7 +73,10 @@ pub struct FitArgs {
 
 /// Run `vertexrheo fit`.
 pub fn run(args: &FitArgs) -> Result<()> {
-    let spec = args.model;
+    let spec = match args.model {
+        FitModel::Moduli(spec) => spec,
+        FitModel::Flow(model) => return run_flow(args, model),
+    };
     let data = read_moduli_csv(&args.input)?;
     let res = fit(&data, spec).with_context(|| format!("{}: fit failed", args.input.display()))?;
     // Compute the collapse before writing anything, so that an error leaves no output.
@@ -71,6 +100,61 @@ pub fn run(args: &FitArgs) -> Result<()> {
     }
     if let (Some(path), Some(points)) = (&args.collapse, points) {
         write_atomic(path, |w| write_collapse_csv(&points, w))?;
+    }
+    Ok(())
+}
+
+/// One row of a flow-curve CSV (other columns are ignored).
+#[derive(serde::Deserialize)]
+struct FlowRow {
+    rate: f64,
+    stress: f64,
+    #[serde(default)]
+    stress_sem: Option<f64>,
+}
+
+/// Read the flow curve of `vertexrheo flow` (`#` comment lines allowed).
+fn read_flow_csv(path: &std::path::Path) -> Result<FlowCurveData> {
+    let mut r = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .trim(csv::Trim::All)
+        .from_path(path)
+        .with_context(|| format!("{}: cannot read", path.display()))?;
+    let mut d = FlowCurveData::default();
+    let mut sems = Vec::new();
+    for (i, row) in r.deserialize::<FlowRow>().enumerate() {
+        let row = row.with_context(|| {
+            format!(
+                "{}: not a flow curve (columns rate,stress[,stress_sem]) at data row {}",
+                path.display(),
+                i + 1
+            )
+        })?;
+        d.rate.push(row.rate);
+        d.stress.push(row.stress);
+        sems.push(row.stress_sem);
+    }
+    if d.rate.is_empty() {
+        anyhow::bail!("{}: no data rows", path.display());
+    }
+    if sems.iter().all(Option::is_some) {
+        d.sem = Some(sems.into_iter().flatten().collect());
+    }
+    Ok(d)
+}
+
+/// `fit` of a flow-curve model.
+fn run_flow(args: &FitArgs, model: FlowModel) -> Result<()> {
+    if args.collapse.is_some() {
+        anyhow::bail!("--collapse applies to the moduli models only");
+    }
+    let data = read_flow_csv(&args.input)?;
+    let res = fit_flow_curve(&data, model)
+        .with_context(|| format!("{}: fit failed", args.input.display()))?;
+    let json = serde_json::to_string_pretty(&res)?;
+    match &args.output {
+        Some(path) => write_atomic(path, |w| writeln!(w, "{json}"))?,
+        None => writeln!(std::io::stdout().lock(), "{json}")?,
     }
     Ok(())
 }

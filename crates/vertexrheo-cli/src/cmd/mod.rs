@@ -4,6 +4,7 @@ pub mod bench;
 pub mod convert;
 pub mod ensemble;
 pub mod fit;
+pub mod flow;
 pub mod measure;
 pub mod quasistatic;
 pub mod relax;
