@@ -63,8 +63,12 @@ fn the_low_rate_viscosity_of_a_fluid_is_eta0() {
         rel_err(loss_ratio, eta0, 1e-12) < 1e-4,
         "{loss_ratio} {eta0}"
     );
+    // blocks of time 20 keep the run (to t ~ 400) at strain 4e-4: with the
+    // default 200 the strain reaches 4e-3, where the floppy fluid is
+    // already nonlinear (viscosity 4% lower)
     let p = FlowParams {
         rel_tol: 1e-4,
+        block_time_max: 20.0,
         ..FlowParams::default()
     };
     let r = steady_shear(&t, StrainMode::Shear, 1e-6, &p, &mut |_| {}, &|| false).unwrap();

@@ -113,7 +113,7 @@ pub struct FlowParams {
     pub max_step_strain: f64,
     /// Strain per block (default 0.1; module docs, "Steady state").
     pub block_strain: f64,
-    /// Longest block (default 20): at rates below `block_strain /
+    /// Longest block (default 200): at rates below `block_strain /
     /// block_time_max` a block is this long in time instead.
     pub block_time_max: f64,
     /// Stress samples per block (default 20).
@@ -151,7 +151,7 @@ impl Default for FlowParams {
             dt: 0.00866,
             max_step_strain: 1e-3,
             block_strain: 0.1,
-            block_time_max: 20.0,
+            block_time_max: 200.0,
             samples_per_block: 20,
             window_blocks: 10,
             rel_tol: 1e-3,
