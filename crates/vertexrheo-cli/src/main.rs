@@ -53,7 +53,8 @@ enum Commands {
     /// relaxed moduli, alpha, bulk modulus), optionally pre-deformed.
     Theory(cmd::theory::TheoryArgs),
     /// Fit viscoelastic models (SLS, Burgers, Jeffreys, generalised
-    /// Maxwell, fractional) to a moduli CSV.
+    /// Maxwell, fractional) to a moduli CSV, or Herschel-Bulkley to a flow
+    /// curve.
     Fit(cmd::fit::FitArgs),
     /// Local exponents d ln G'/d ln w and d ln G''/d ln w of a moduli CSV.
     Slopes(cmd::slopes::SlopesArgs),
@@ -70,6 +71,8 @@ enum Commands {
     /// Large-amplitude oscillatory shear: harmonics, Chebyshev
     /// coefficients and Lissajous cycles against the amplitude (CSV).
     Laos(cmd::laos::LaosArgs),
+    /// Steady shear: the flow curve, steady stress against shear rate (CSV).
+    Flow(cmd::flow::FlowArgs),
     /// Normal modes, density of states and relaxation spectrum (JSON).
     Spectrum(cmd::spectrum::SpectrumArgs),
     /// Benchmark the time-domain engine and a linear sweep (JSON).
@@ -213,6 +216,7 @@ impl Commands {
             Commands::Quasistatic(a) => vec![a.input.as_path()],
             Commands::Creep(a) => vec![a.input.as_path()],
             Commands::Laos(a) => vec![a.input.as_path()],
+            Commands::Flow(a) => vec![a.input.as_path()],
             Commands::Spectrum(a) => paths(&a.inputs),
             Commands::Run(_)
             | Commands::Merge(_)
@@ -245,6 +249,7 @@ impl Commands {
                 a.lissajous_output.as_deref(),
                 a.summary.as_deref(),
             ],
+            Commands::Flow(a) => vec![a.output.as_deref()],
             Commands::Theory(a) => vec![a.output.as_deref()],
             Commands::Bench(a) => vec![a.output.as_deref()],
             Commands::Tissue(cmd::tissue::TissueCommand::Hex(a)) => vec![a.output.as_deref()],
@@ -276,6 +281,7 @@ fn dispatch(command: &Commands) -> anyhow::Result<()> {
         Commands::Quasistatic(a) => cmd::quasistatic::run(a),
         Commands::Creep(a) => cmd::creep::run(a),
         Commands::Laos(a) => cmd::laos::run(a),
+        Commands::Flow(a) => cmd::flow::run(a),
         Commands::Spectrum(a) => cmd::spectrum::run(a),
         Commands::Bench(a) => cmd::bench::run(a),
         Commands::Convert(a) => cmd::convert::run(a),

@@ -5,6 +5,7 @@ pub mod convert;
 pub mod creep;
 pub mod ensemble;
 pub mod fit;
+pub mod flow;
 pub mod laos;
 pub mod measure;
 pub mod quasistatic;

@@ -55,6 +55,7 @@ pub mod backend;
 pub mod blocks;
 pub mod creep;
 pub mod engine;
+pub mod flow;
 pub mod krylov;
 pub mod laos;
 pub mod linear;
@@ -74,6 +75,10 @@ pub use creep::{
     creep, creep_compliance_discrete, creep_stoppable, CreepEnd, CreepParams, CreepResult,
 };
 pub use engine::OscillatoryEngine;
+pub use flow::{
+    flow, reduce_shear_box, startup_stress, steady_shear, zero_rate_viscosity, FlowParams,
+    FlowPoint, FlowSample,
+};
 pub use krylov::{KrylovOptions, KrylovResponse, KrylovSolution};
 pub use laos::{laos, onset_amplitude, LaosParams, LaosResult, LaosRow, SignalPoint};
 pub use linear::{
