@@ -1,7 +1,8 @@
 //! Fits of a flow curve (steady shear stress against shear rate, from
 //! `vertexrheo flow`): Herschel–Bulkley `sigma = sigma_y + k rate^n`
 //! (`sigma_y >= 0` the yield stress in `K A0`, `k > 0` the consistency in
-//! `K A0 (gamma0/(K A0))^n`, `n > 0` the flow index), and its special cases
+//! `K A0 (gamma0/(K A0))^n`, `0 < n <= FLOW_INDEX_MAX` the flow index), and
+//! its special cases
 //! power law (`sigma_y = 0`) and Newtonian (`sigma_y = 0`, `n = 1`, `k` the
 //! viscosity `eta` in `gamma0`); [`FlowModel::Auto`] fits all three and
 //! keeps the lowest BIC.
@@ -292,6 +293,12 @@ struct Problem<'a> {
 /// Internal parameters are logs, kept within `[-LOG_BOUND, LOG_BOUND]`.
 const LOG_BOUND: f64 = 60.0;
 
+/// Largest flow index `n`: beyond it a flow curve is a step, which no
+/// power law describes (a fit that wants it is a poor fit, not a
+/// constant; regression: a curve flat over four rates with a jump at the
+/// fifth gave `n = 18.7`, `k = 1.3e17`).
+pub const FLOW_INDEX_MAX: f64 = 3.0;
+
 impl Problem<'_> {
     fn evaluate(&self, want_jac: bool) -> (DVector<f64>, Option<DMatrix<f64>>) {
         let p: Vec<f64> = self.theta.iter().map(|v| v.exp()).collect();
@@ -332,6 +339,14 @@ impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_> {
 
     fn set_params(&mut self, x: &DVector<f64>) {
         self.theta = x.map(|v| v.clamp(-LOG_BOUND, LOG_BOUND));
+        let n_index = match self.model {
+            FlowModel::HerschelBulkley => Some(2),
+            FlowModel::PowerLaw => Some(1),
+            _ => None,
+        };
+        if let Some(i) = n_index {
+            self.theta[i] = self.theta[i].min(FLOW_INDEX_MAX.ln());
+        }
     }
 
     fn params(&self) -> DVector<f64> {
@@ -369,7 +384,7 @@ fn starts(d: &FlowCurveData, model: FlowModel) -> Vec<Vec<f64>> {
     let ly: Vec<f64> = upper.iter().map(|&i| d.stress[i].ln()).collect();
     let (a, b) = line(&lx, &ly);
     let n0 = if b.is_finite() {
-        b.clamp(0.05, 5.0)
+        b.clamp(0.05, FLOW_INDEX_MAX)
     } else {
         1.0
     };
@@ -603,5 +618,25 @@ mod tests {
             "bingham".parse::<FlowModel>(),
             Err(ParseFlowModelError("bingham".into()))
         );
+    }
+}
+
+#[cfg(test)]
+mod bound_tests {
+    use super::*;
+
+    #[test]
+    fn a_flow_index_stays_within_its_bound() {
+        // regression: flat over four rates, a jump at the fifth
+        let d = FlowCurveData {
+            rate: vec![1e-3, 3.16e-3, 1e-2, 3.16e-2, 1e-1],
+            stress: vec![0.0756, 0.0757, 0.0756, 0.0758, 0.2],
+            sem: None,
+        };
+        let f = fit_flow_curve(&d, FlowModel::HerschelBulkley).unwrap();
+        let n = f.parameters.get("n").unwrap();
+        assert!(n <= FLOW_INDEX_MAX * (1.0 + 1e-12), "n = {n}");
+        let k = f.parameters.get("k").unwrap();
+        assert!(k.is_finite() && k < 1e4, "k = {k}");
     }
 }

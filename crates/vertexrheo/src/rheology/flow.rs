@@ -258,7 +258,7 @@ impl FlowParams {
 }
 
 /// The steady state at one shear rate (one row of the flow curve).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct FlowPoint {
     /// Shear rate (`K A0 / gamma0`).
     pub rate: f64,

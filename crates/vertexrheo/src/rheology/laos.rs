@@ -222,7 +222,7 @@ impl LaosParams {
 }
 
 /// One sample of the kept last cycle (for Lissajous–Bowditch figures).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SignalPoint {
     /// Time since the start of the run (`gamma0/(K A0)`).
     pub time: f64,
@@ -236,7 +236,7 @@ pub struct SignalPoint {
 }
 
 /// The result at one amplitude.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LaosRow {
     /// Strain amplitude `e0`.
     pub amplitude: f64,

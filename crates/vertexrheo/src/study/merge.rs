@@ -143,8 +143,9 @@ pub fn load_protocol_points(
 }
 
 /// One row of `data/protocol-<name>.csv`: every sample of every point of
-/// the protocol entry, long format. `x` is time (step, creep) or strain
-/// (quasistatic); `y` is `G(t)`, `J(t)` or the stress; `linear` the exact
+/// the protocol entry, long format. `x` is time (step, creep), strain
+/// (quasistatic), the amplitude (LAOS) or the rate (flow); `y` is `G(t)`,
+/// `J(t)`, the stress, `G'_1` or the flow stress; `linear` the exact
 /// linear prediction at the same `x` where computed (quasistatic: `G_eq x`
 /// above the unstrained stress); `t1` whether T1s changed the topology in
 /// that quasistatic step (empty otherwise).
@@ -232,6 +233,14 @@ pub fn protocol_csv(pts: &[ProtocolPoint], name: &str) -> String {
                     })
                     .collect()
             }
+            Some(ProtocolData::Laos { rows, .. }) => rows
+                .iter()
+                .map(|r| row(Some(r.amplitude), r.amplitude, r.storage1(), None, None))
+                .collect(),
+            Some(ProtocolData::Flow { points, .. }) => points
+                .iter()
+                .map(|q| row(None, q.rate, q.stress, None, None))
+                .collect(),
         };
         for r in rows {
             w.serialize(r).expect("rows serialise");

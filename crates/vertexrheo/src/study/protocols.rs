@@ -23,15 +23,18 @@
 use super::definition::{tissue_value, Definition};
 use super::points::TissueKey;
 use super::schema::{Study, TissueFamily};
+use crate::fit::{fit_flow_curve, FlowCurveData, FlowModel};
 use crate::geometry::StrainMode;
 use crate::rheology::{
-    analyse_quasistatic, creep, creep_compliance_discrete, quasistatic, relaxation_modulus,
-    relaxation_modulus_discrete, step_strain, CreepEnd, CreepParams, Phase, QuasistaticAnalysis,
+    analyse_quasistatic, creep, creep_compliance_discrete, flow, laos, onset_amplitude,
+    quasistatic, relaxation_modulus, relaxation_modulus_discrete, step_strain, zero_rate_viscosity,
+    CreepEnd, CreepParams, FlowParams, FlowPoint, LaosParams, LaosRow, Phase, QuasistaticAnalysis,
     QuasistaticParams, QuasistaticStep, Retardation, Spectrum, SpectrumOptions, StepStrainParams,
     DENSE_MAX_DOFS,
 };
 use crate::tissue::Tissue;
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 
 /// Kinds of protocol.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -43,6 +46,12 @@ pub enum ProtocolKind {
     Creep,
     /// Quasistatic strain with T1s ([`crate::rheology::quasistatic`]).
     Quasistatic,
+    /// Large-amplitude oscillatory shear ([`crate::rheology::laos`]; the
+    /// amplitudes are in its parameters).
+    Laos,
+    /// Steady shear, the flow curve ([`crate::rheology::flow`]; the rates
+    /// are in its parameters), with a Herschel–Bulkley fit.
+    Flow,
 }
 
 impl ProtocolKind {
@@ -51,7 +60,7 @@ impl ProtocolKind {
         match self {
             ProtocolKind::Step => Some("strain"),
             ProtocolKind::Creep => Some("stress"),
-            ProtocolKind::Quasistatic => None,
+            ProtocolKind::Quasistatic | ProtocolKind::Laos | ProtocolKind::Flow => None,
         }
     }
 }
@@ -99,6 +108,10 @@ pub enum ProtocolParams {
     Creep(CreepParams),
     /// Quasistatic strain.
     Quasistatic(QuasistaticParams),
+    /// LAOS.
+    Laos(LaosParams),
+    /// Steady shear.
+    Flow(FlowParams),
 }
 
 impl ProtocolSpec {
@@ -144,6 +157,19 @@ impl ProtocolSpec {
                 let p: QuasistaticParams = table.try_into().map_err(bad)?;
                 p.validate().map_err(|e| e.to_string())?;
                 ProtocolParams::Quasistatic(p)
+            }
+            ProtocolKind::Laos => {
+                let p: LaosParams = table.try_into().map_err(bad)?;
+                p.validate().map_err(|e| e.to_string())?;
+                ProtocolParams::Laos(p)
+            }
+            ProtocolKind::Flow => {
+                if self.mode() != StrainMode::Shear {
+                    return Err("a flow protocol needs mode = \"shear\"".into());
+                }
+                let p: FlowParams = table.try_into().map_err(bad)?;
+                p.validate().map_err(|e| e.to_string())?;
+                ProtocolParams::Flow(p)
             }
         };
         Ok(p)
@@ -303,6 +329,45 @@ pub enum ProtocolData {
         /// The linear equilibrium modulus `G_eq` (initial slope), if computed.
         equilibrium_modulus: Option<f64>,
     },
+    /// LAOS.
+    Laos {
+        /// Frequency (`K A0/gamma0`).
+        omega: f64,
+        /// Exact linear `G'_dt, G''_dt` of the same scheme (`K A0`).
+        linear_discrete: [f64; 2],
+        /// Continuous linear `G', G''` (`K A0`).
+        linear_continuous: [f64; 2],
+        /// One row per amplitude, with its last cycle.
+        rows: Vec<LaosRow>,
+        /// Amplitude where `G'_1` departs by 1% from `G'_dt`.
+        onset: Option<f64>,
+    },
+    /// Steady shear.
+    Flow {
+        /// One point per rate.
+        points: Vec<FlowPoint>,
+        /// Herschel–Bulkley fit of the converged points.
+        fit: Option<FlowFitSummary>,
+        /// Why the fit failed.
+        fit_error: Option<String>,
+        /// The linear zero-rate viscosity `eta_0` of a fluid (`gamma0`).
+        linear_viscosity: Option<f64>,
+    },
+}
+
+/// A flow-curve fit as stored (`fit::FlowFit` without its candidates).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FlowFitSummary {
+    /// Model (`herschel-bulkley`).
+    pub model: String,
+    /// `sigma_y` (`K A0`), `k` (`K A0 (gamma0/(K A0))^n`), `n`.
+    pub parameters: BTreeMap<String, f64>,
+    /// Standard errors.
+    pub stderr: BTreeMap<String, Option<f64>>,
+    /// Rms relative residual.
+    pub rms_relative_residual: f64,
+    /// Within the fit's quality threshold.
+    pub good: bool,
 }
 
 /// A stored protocol point.
@@ -410,6 +475,45 @@ pub fn compute_protocol(
                 analysis: analyse_quasistatic(&steps),
                 steps,
                 equilibrium_modulus: s.map(|s| s.equilibrium_modulus()),
+            }
+        }
+        ProtocolParams::Laos(p) => {
+            let r = laos(t, mode, &p, &|| false, None).map_err(e)?;
+            ProtocolData::Laos {
+                omega: r.omega,
+                onset: onset_amplitude(&r.rows, r.linear_discrete[0], 0.01),
+                linear_discrete: r.linear_discrete,
+                linear_continuous: r.linear_continuous,
+                rows: r.rows,
+            }
+        }
+        ProtocolParams::Flow(p) => {
+            let points = flow(t, mode, &p, &|| false).map_err(e)?;
+            let ok: Vec<&FlowPoint> = points.iter().filter(|q| q.converged).collect();
+            let data = FlowCurveData {
+                rate: ok.iter().map(|q| q.rate).collect(),
+                stress: ok.iter().map(|q| q.stress).collect(),
+                sem: Some(ok.iter().map(|q| q.stress_sem).collect()),
+            };
+            let (fit, fit_error) = match fit_flow_curve(&data, FlowModel::HerschelBulkley) {
+                Ok(f) => (
+                    Some(FlowFitSummary {
+                        model: f.model.clone(),
+                        parameters: f.parameters.0.iter().cloned().collect(),
+                        stderr: f.stderr.0.iter().cloned().collect(),
+                        rms_relative_residual: f.rms_relative_residual,
+                        good: f.good,
+                    }),
+                    None,
+                ),
+                Err(err) => (None, Some(err.to_string())),
+            };
+            let fluid = s.filter(|s| s.phase == Phase::Fluid);
+            ProtocolData::Flow {
+                points,
+                fit,
+                fit_error,
+                linear_viscosity: fluid.map(zero_rate_viscosity),
             }
         }
     };

@@ -608,6 +608,17 @@ pub enum PlotKind {
     /// Quasistatic strain: yield strain and stress against `p0` (mean and
     /// spread over seeds; protocol points).
     Yield,
+    /// LAOS: first harmonic relative to the linear response and `I3/I1`
+    /// against the amplitude (protocol points).
+    Laos,
+    /// LAOS: Lissajous–Bowditch cycles (stress against strain and against
+    /// strain rate) of one tissue at `amplitudes` (protocol points).
+    Lissajous,
+    /// LAOS: the onset amplitude against `p0` (protocol points).
+    LaosOnset,
+    /// Steady shear: the flow curve with its Herschel–Bulkley fit
+    /// (protocol points).
+    FlowCurve,
 }
 
 impl PlotKind {
@@ -618,6 +629,8 @@ impl PlotKind {
             PlotKind::Relaxation => Some(K::Step),
             PlotKind::Creep => Some(K::Creep),
             PlotKind::StressStrain | PlotKind::Yield => Some(K::Quasistatic),
+            PlotKind::Laos | PlotKind::Lissajous | PlotKind::LaosOnset => Some(K::Laos),
+            PlotKind::FlowCurve => Some(K::Flow),
             _ => None,
         }
     }
@@ -716,6 +729,10 @@ pub struct PlotSpec {
     /// Protocol figures: the protocol entry drawn (its `name`).
     #[serde(default)]
     pub protocol: Option<String>,
+    /// Lissajous: the amplitudes drawn (the swept ones nearest these;
+    /// default the smallest, middle and largest).
+    #[serde(default, deserialize_with = "positive_list")]
+    pub amplitudes: Vec<f64>,
     /// Springs, dashpots, timescales: an inset zooming on the `p0` interval
     /// `[from, to]`, ordinate fitted to the data inside it (paper Fig. 3a:
     /// the constants near `p_c`). Default none.

@@ -36,10 +36,10 @@
 //! softening; `v_3 > 0` shear thickening, `v_3 < 0` thinning.
 
 use crate::rheology::RheologyError;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Coefficients of harmonic `n` (module docs).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Harmonic {
     /// Harmonic number.
     pub n: usize,

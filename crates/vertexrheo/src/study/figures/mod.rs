@@ -6,6 +6,8 @@
 //! ([`phase`]) and model comparisons ([`models`]) also read the stored
 //! tissues, and write the data they plot to `data/<figure>.csv`.
 
+mod flow;
+mod laos;
 mod models;
 mod nonlinear;
 mod phase;
@@ -189,6 +191,10 @@ pub fn figure(input: &FigureInput, spec: &PlotSpec, stem: &str) -> Result<Option
         PlotKind::Blocks => return protocol::blocks(input, spec, stem),
         PlotKind::Fits => return models::fits(input, spec),
         PlotKind::Slopes => return slopes::slopes(input, spec),
+        PlotKind::Laos | PlotKind::Lissajous | PlotKind::LaosOnset => {
+            return laos::figure(input, spec)
+        }
+        PlotKind::FlowCurve => return flow::figure(input, spec),
         _ if spec.kind.protocol().is_some() => return nonlinear::figure(input, spec),
         _ => {}
     }
@@ -708,7 +714,11 @@ fn point_figure(input: &FigureInput, spec: &PlotSpec) -> Option<Figure> {
         | PlotKind::Relaxation
         | PlotKind::Creep
         | PlotKind::StressStrain
-        | PlotKind::Yield => return None,
+        | PlotKind::Yield
+        | PlotKind::Laos
+        | PlotKind::Lissajous
+        | PlotKind::LaosOnset
+        | PlotKind::FlowCurve => return None,
         PlotKind::Elements => {
             let mode = spec.mode.unwrap_or(StrainMode::Shear);
             let mut series = Vec::new();

@@ -15,7 +15,7 @@ use crate::study::protocols::{ProtocolData, ProtocolPoint};
 use crate::study::schema::{PlotKind, PlotSpec};
 
 /// The points a figure draws: its protocol entry, its families, finished.
-fn chosen<'a>(input: &FigureInput<'a>, spec: &PlotSpec) -> Vec<&'a ProtocolPoint> {
+pub(super) fn chosen<'a>(input: &FigureInput<'a>, spec: &PlotSpec) -> Vec<&'a ProtocolPoint> {
     input
         .protocols
         .iter()
@@ -81,7 +81,7 @@ fn value(p: &ProtocolPoint) -> Option<f64> {
     match p.data.as_ref()? {
         ProtocolData::Step { strain, .. } => Some(*strain),
         ProtocolData::Creep { stress, .. } => Some(*stress),
-        ProtocolData::Quasistatic { .. } => None,
+        _ => None,
     }
 }
 
@@ -127,7 +127,7 @@ fn time_curves(pts: &[&ProtocolPoint], kind: PlotKind) -> Option<Built> {
                 linear.clone(),
                 discrete.clone(),
             )),
-            ProtocolData::Quasistatic { .. } => None,
+            _ => None,
         }
     };
     let mut series = Vec::new();
@@ -173,12 +173,24 @@ fn time_curves(pts: &[&ProtocolPoint], kind: PlotKind) -> Option<Built> {
             if let Some(ProtocolData::Creep {
                 apparent_viscosity: Some(eta),
                 linear_viscosity: Some(eta0),
+                time,
+                discrete,
+                stress,
                 ..
             }) = p.data.as_ref()
             {
+                // the linear prediction's own apparent viscosity at the
+                // same two last samples: the retarded modes still creep
+                let n = time.len();
+                let linear_late = discrete.as_ref().filter(|_| n >= 2).map(|d| {
+                    stress * (time[n - 1] - time[n - 2]) / (stress * (d[n - 1] - d[n - 2]))
+                });
                 notes.push(format!(
-                    "{} seed {}: creep viscosity S0/rate = {eta:.4} gamma0, linear eta_0 = {eta0:.4}",
-                    label, p.key.tissue.seed
+                    "{} seed {}: creep viscosity S0/rate at t = {:.0}: {eta:.4} gamma0 (the exact linear response at the same times: {}); eta_0 = {eta0:.4} is its limit t -> inf",
+                    label,
+                    p.key.tissue.seed,
+                    time.last().copied().unwrap_or(0.0),
+                    linear_late.map_or("-".into(), |v| format!("{v:.4}"))
                 ));
             }
         }
@@ -302,17 +314,19 @@ fn stress_strain(pts: &[&ProtocolPoint]) -> Option<Built> {
     Some((Figure::single(panel), notes))
 }
 
-/// One `p0` of a family: its yield points `(strain, stress)` and members.
-type YieldRow = (f64, Vec<(f64, f64)>, usize);
+/// One `p0` of a family: the values of its seeds and its member count.
+type P0Values = (f64, Vec<f64>, usize);
 
-/// Yield strain and stress against `p0`.
-fn yield_figure(pts: &[&ProtocolPoint]) -> Option<Built> {
-    // per family: p0 -> yield values of the seeds that yielded
-    let mut fams: Vec<(String, Vec<YieldRow>)> = Vec::new();
+/// Mean and standard deviation over the seeds of `value` (skipping points
+/// without one) against `p0`, one series per family; notes per `p0`.
+pub(super) fn per_p0(
+    pts: &[&ProtocolPoint],
+    what: &str,
+    value: impl Fn(&ProtocolPoint) -> Option<f64>,
+) -> (Vec<Series>, Vec<String>) {
+    // family -> p0 -> (values, members), in order of appearance
+    let mut fams: Vec<(String, Vec<P0Values>)> = Vec::new();
     for p in pts {
-        let Some(ProtocolData::Quasistatic { analysis, .. }) = p.data.as_ref() else {
-            continue;
-        };
         let k = &p.key.tissue;
         let i = match fams.iter().position(|f| f.0 == k.family) {
             Some(i) => i,
@@ -330,54 +344,51 @@ fn yield_figure(pts: &[&ProtocolPoint]) -> Option<Built> {
             }
         };
         rows[j].2 += 1;
-        if let (Some(e), Some(s)) = (analysis.yield_strain, analysis.yield_stress) {
-            rows[j].1.push((e, s));
+        if let Some(v) = value(p).filter(|v| v.is_finite()) {
+            rows[j].1.push(v);
         }
     }
-    let stats = |v: &[f64]| {
-        let n = v.len() as f64;
-        let m = v.iter().sum::<f64>() / n;
-        let sd = (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / n).sqrt();
-        (m, sd)
-    };
-    let mut strain_series = Vec::new();
-    let mut stress_series = Vec::new();
+    let mut series = Vec::new();
     let mut notes = Vec::new();
     for (c, (fam, mut rows)) in fams.into_iter().enumerate() {
         rows.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let (mut x, mut es, mut esd, mut ss, mut ssd) = (vec![], vec![], vec![], vec![], vec![]);
+        let (mut x, mut m, mut sd) = (vec![], vec![], vec![]);
         for (p0, vals, members) in &rows {
             if vals.is_empty() {
-                notes.push(format!(
-                    "{fam} p0 = {p0}: none of {members} yielded within the run"
-                ));
+                notes.push(format!("{fam} p0 = {p0}: no {what} (none of {members})"));
                 continue;
             }
-            let (e, de) = stats(&vals.iter().map(|v| v.0).collect::<Vec<_>>());
-            let (s, ds) = stats(&vals.iter().map(|v| v.1).collect::<Vec<_>>());
+            let n = vals.len() as f64;
+            let mean = vals.iter().sum::<f64>() / n;
+            let dev = (vals.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n).sqrt();
             notes.push(format!(
-                "{fam} p0 = {p0}: yield strain {e:.4} ± {de:.4}, yield stress {s:.4} ± {ds:.4} K A0 ({} of {members} yielded)",
+                "{fam} p0 = {p0}: {what} {mean:.4} ± {dev:.4} (sd over {} of {members} seeds)",
                 vals.len()
             ));
             x.push(*p0);
-            es.push(e);
-            esd.push(de);
-            ss.push(s);
-            ssd.push(ds);
+            m.push(mean);
+            sd.push(dev);
         }
-        strain_series.push(
-            Series::new(
-                fam.clone(),
-                x.clone(),
-                es,
-                SeriesStyle::line_markers(c, Marker::Circle),
-            )
-            .with_err(esd),
-        );
-        stress_series.push(
-            Series::new(fam, x, ss, SeriesStyle::line_markers(c, Marker::Square)).with_err(ssd),
+        series.push(
+            Series::new(fam, x, m, SeriesStyle::line_markers(c, Marker::Circle)).with_err(sd),
         );
     }
+    (series, notes)
+}
+
+/// Yield strain and stress against `p0`.
+fn yield_figure(pts: &[&ProtocolPoint]) -> Option<Built> {
+    let analysis = |p: &ProtocolPoint| match p.data.as_ref() {
+        Some(ProtocolData::Quasistatic { analysis, .. }) => Some(analysis.clone()),
+        _ => None,
+    };
+    let (strain_series, mut notes) = per_p0(pts, "yield strain", |p| {
+        analysis(p).and_then(|a| a.yield_strain)
+    });
+    let (stress_series, stress_notes) = per_p0(pts, "yield stress [K A0]", |p| {
+        analysis(p).and_then(|a| a.yield_stress)
+    });
+    notes.extend(stress_notes);
     let a = xy_panel(
         "yield strain",
         "p0",
