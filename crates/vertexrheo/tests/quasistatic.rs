@@ -63,6 +63,7 @@ fn the_analysis_finds_drops_and_the_stress_maximum() {
         energy: 0.0,
         pressure: 0.0,
         t1,
+        t1_events: usize::from(t1),
         max_force: 0.0,
     };
     let rows = [
@@ -109,6 +110,9 @@ fn the_honeycomb_yields_by_a_t1_at_a_finite_strain() {
     assert!(a.yield_stress.unwrap() > 0.0);
     let first = a.drops.first().expect("a drop");
     assert!(first.t1, "the first drop is a T1");
+    // every junction along the shear flips at once in the regular tiling
+    let k = rows.iter().position(|r| r.strain == first.strain).unwrap();
+    assert!(rows[k].t1_events >= 1, "{:?}", rows[k]);
 }
 
 #[test]

@@ -4,10 +4,11 @@
 //! Quasistatic strain (`vertexrheo::rheology::quasistatic`): `N` affine
 //! increments to `E`, each followed by a full relaxation (the options of
 //! `vertexrheo relax`; `--t1 auto`: T1s on except for hexagonal tilings).
-//! CSV `strain,stress,energy,pressure,topology_changed,max_force`: the
+//! CSV `strain,stress,energy,pressure,topology_changed,t1_events,max_force`: the
 //! conjugate stress and the pressure in `K A0`, the energy per cell in
 //! `K A0^2`, `topology_changed` 1 when T1 transitions changed the topology
-//! in that step, the largest force after the relaxation in `K A0^{3/2}`.
+//! in that step, `t1_events` the net T1 transitions of the step (half the
+//! junctions that differ before and after it), the largest force after the relaxation in `K A0^{3/2}`.
 //! The first row is the unstrained input. The initial slope is the
 //! equilibrium modulus of the linear response (tested). `--summary`: the
 //! stress drops (strain, size, energy change, T1) and the yield point (the
@@ -81,6 +82,7 @@ pub fn run(a: &QuasistaticArgs) -> anyhow::Result<()> {
             energy: r.energy,
             pressure: r.pressure,
             topology_changed: u8::from(r.t1),
+            t1_events: r.t1_events,
             max_force: r.max_force,
         })
         .collect();
@@ -99,5 +101,6 @@ struct Row {
     energy: f64,
     pressure: f64,
     topology_changed: u8,
+    t1_events: usize,
     max_force: f64,
 }

@@ -76,6 +76,11 @@ pub struct QuasistaticStep {
     pub pressure: f64,
     /// Whether T1 transitions changed the topology in this step.
     pub t1: bool,
+    /// Net T1 transitions of this step: half the junctions (vertex pairs)
+    /// that differ between the topologies before and after it (a T1
+    /// removes one and adds one; one undone within the step is not
+    /// counted).
+    pub t1_events: usize,
     /// Largest force after the relaxation (`K A0^{3/2}`).
     pub max_force: f64,
 }
@@ -89,18 +94,19 @@ pub fn quasistatic(
 ) -> Result<Vec<QuasistaticStep>, RheologyError> {
     p.validate()?;
     let mut state = t.clone();
-    let row = |s: &Tissue, e: f64, t1: bool| {
+    let row = |s: &Tissue, e: f64, t1_events: usize| {
         let sigma = average_stress(s);
         QuasistaticStep {
             strain: e,
             stress: mode.conjugate_stress(&sigma),
             energy: energy(s) / s.n_cells() as f64,
             pressure: -0.5 * (sigma[0][0] + sigma[1][1]),
-            t1,
+            t1: t1_events > 0,
+            t1_events,
             max_force: super::max_force(s),
         }
     };
-    let mut out = vec![row(&state, 0.0, false)];
+    let mut out = vec![row(&state, 0.0, 0)];
     let mut e_old = 0.0;
     for k in 1..=p.steps {
         let e = p.strain_max * k as f64 / p.steps as f64;
@@ -114,7 +120,8 @@ pub fn quasistatic(
         relax(&p.relax, &mut state).map_err(|err| {
             RheologyError::BadParameter(format!("relaxation at strain {e} failed: {err}"))
         })?;
-        let r = row(&state, e, contacts(&state) != before);
+        let changed = contacts(&state).symmetric_difference(&before).count() / 2;
+        let r = row(&state, e, changed);
         if !(r.stress.is_finite() && r.energy.is_finite()) {
             return Err(RheologyError::NonFinite(k));
         }
