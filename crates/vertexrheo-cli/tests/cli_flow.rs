@@ -37,7 +37,10 @@ fn flow_writes_the_flow_curve() {
         assert!((v[4] - v[1] / v[0]).abs() < 1e-12 * v[4].abs().max(1.0));
         assert!(v[5] <= 3.0 + 1e-9 && v[5] >= 2.0, "strain {}", v[5]);
     }
-    assert_one_line_error(&["flow", &t, "--rates", "1..0.1"], "is empty (start above end)");
+    assert_one_line_error(
+        &["flow", &t, "--rates", "1..0.1"],
+        "is empty (start above end)",
+    );
 }
 
 #[test]

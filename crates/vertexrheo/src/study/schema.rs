@@ -608,6 +608,10 @@ pub enum PlotKind {
     /// Quasistatic strain: yield strain and stress against `p0` (mean and
     /// spread over seeds; protocol points).
     Yield,
+    /// Creep at several stresses: the late strain rate against `S0` per
+    /// tissue, the stress above which it flows (the run reached the strain
+    /// limit) bracketed in the notes (protocol points).
+    CreepFlow,
     /// LAOS: first harmonic relative to the linear response and `I3/I1`
     /// against the amplitude (protocol points).
     Laos,
@@ -627,7 +631,7 @@ impl PlotKind {
         use super::protocols::ProtocolKind as K;
         match self {
             PlotKind::Relaxation => Some(K::Step),
-            PlotKind::Creep => Some(K::Creep),
+            PlotKind::Creep | PlotKind::CreepFlow => Some(K::Creep),
             PlotKind::StressStrain | PlotKind::Yield => Some(K::Quasistatic),
             PlotKind::Laos | PlotKind::Lissajous | PlotKind::LaosOnset => Some(K::Laos),
             PlotKind::FlowCurve => Some(K::Flow),

@@ -715,6 +715,7 @@ fn point_figure(input: &FigureInput, spec: &PlotSpec) -> Option<Figure> {
         | PlotKind::Creep
         | PlotKind::StressStrain
         | PlotKind::Yield
+        | PlotKind::CreepFlow
         | PlotKind::Laos
         | PlotKind::Lissajous
         | PlotKind::LaosOnset

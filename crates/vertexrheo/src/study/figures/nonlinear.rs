@@ -7,7 +7,10 @@
 //! * `stress-strain`: quasistatic stress against strain, one curve per
 //!   tissue, the steps with T1s marked, `G_eq e` dashed;
 //! * `yield`: yield strain and stress against `p0` (mean and standard
-//!   deviation over the seeds that yielded).
+//!   deviation over the seeds that yielded);
+//! * `creep-flow`: creep at several stresses, the late strain rate against
+//!   `S0` per tissue (runs that reached the strain limit open), and the
+//!   bracket of the stress above which the tissue flows.
 
 use super::{selected, Built, FigureInput};
 use crate::plot::{xy_panel, Figure, Marker, Scale, Series, SeriesStyle};
@@ -95,6 +98,7 @@ pub fn figure(input: &FigureInput, spec: &PlotSpec) -> Result<Option<Built>, Str
         PlotKind::Relaxation | PlotKind::Creep => time_curves(&pts, spec.kind),
         PlotKind::StressStrain => stress_strain(&pts),
         PlotKind::Yield => yield_figure(&pts),
+        PlotKind::CreepFlow => creep_flow(&pts),
         _ => None,
     })
 }
@@ -413,4 +417,104 @@ fn yield_figure(pts: &[&ProtocolPoint]) -> Option<Built> {
         },
         notes,
     ))
+}
+
+/// One creep run: `S0`, its late strain rate, whether it flowed.
+type CreepRun = (f64, f64, bool);
+
+/// The late strain rate of creep runs against `S0`, and the flow bracket.
+fn creep_flow(pts: &[&ProtocolPoint]) -> Option<Built> {
+    // per tissue: (S0, late rate, flowed)
+    let mut tissues: Vec<(String, Vec<CreepRun>)> = Vec::new();
+    for p in pts {
+        let Some(ProtocolData::Creep {
+            stress,
+            time,
+            compliance,
+            end,
+            ..
+        }) = p.data.as_ref()
+        else {
+            continue;
+        };
+        let n = time.len();
+        if n < 2 {
+            continue;
+        }
+        let rate = stress * (compliance[n - 1] - compliance[n - 2]) / (time[n - 1] - time[n - 2]);
+        let k = &p.key.tissue;
+        let name = format!("{} p0 = {} seed {}", k.family, k.p0, k.seed);
+        let flowed = *end == crate::rheology::CreepEnd::StrainLimit;
+        match tissues.iter_mut().find(|t| t.0 == name) {
+            Some(t) => t.1.push((*stress, rate.abs(), flowed)),
+            None => tissues.push((name, vec![(*stress, rate.abs(), flowed)])),
+        }
+    }
+    let mut series = Vec::new();
+    let mut notes = Vec::new();
+    for (c, (name, mut rows)) in tissues.into_iter().enumerate() {
+        rows.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let positive = |v: &[CreepRun], flowed: bool| -> (Vec<f64>, Vec<f64>) {
+            v.iter()
+                .filter(|r| r.2 == flowed && r.1 > 0.0)
+                .map(|r| (r.0, r.1))
+                .unzip()
+        };
+        let (xa, ya) = positive(&rows, false);
+        let (xf, yf) = positive(&rows, true);
+        series.push(Series::new(
+            name.clone(),
+            xa,
+            ya,
+            SeriesStyle::line_markers(c, Marker::Circle),
+        ));
+        if !xf.is_empty() {
+            series.push(Series::new(
+                "",
+                xf,
+                yf,
+                SeriesStyle::markers(c, Marker::OpenCircle),
+            ));
+        }
+        let held = rows
+            .iter()
+            .filter(|r| !r.2)
+            .map(|r| r.0)
+            .fold(None, |m: Option<f64>, v| Some(m.map_or(v, |m| m.max(v))));
+        let flows = rows
+            .iter()
+            .filter(|r| r.2)
+            .map(|r| r.0)
+            .fold(None, |m: Option<f64>, v| Some(m.map_or(v, |m| m.min(v))));
+        notes.push(format!(
+            "{name}: {}",
+            match (held, flows) {
+                (Some(h), Some(f)) if h < f =>
+                    format!("held at S0 <= {h}, flowed to the strain limit at S0 >= {f} K A0"),
+                (Some(h), Some(f)) =>
+                    format!("not monotonic: held up to {h}, flowed from {f} K A0 (T1 history)"),
+                (Some(h), None) => format!("held at every S0 up to {h} K A0"),
+                (None, Some(f)) => format!("flowed at every S0, from {f} K A0"),
+                (None, None) => "no runs".into(),
+            }
+        ));
+    }
+    if series.is_empty() {
+        return None;
+    }
+    series.push(Series::new(
+        "reached the strain limit (flows)",
+        Vec::new(),
+        Vec::new(),
+        SeriesStyle::markers(0, Marker::OpenCircle).with_colour(crate::plot::Colour::BLACK),
+    ));
+    let panel = xy_panel(
+        "creep: late strain rate",
+        "imposed stress S0 [K A0]",
+        "late strain rate [K A0/γ]",
+        Scale::Log,
+        Scale::Log,
+        series,
+    );
+    Some((Figure::single(panel), notes))
 }
