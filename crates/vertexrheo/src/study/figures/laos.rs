@@ -113,12 +113,14 @@ fn sweep(pts: &[&ProtocolPoint]) -> Option<Built> {
         Vec::new(),
         SeriesStyle::dashed(0).with_colour(crate::plot::Colour::BLACK),
     ));
+    // ratios span decades when G'' is small (near p_c): log when positive
+    let positive = first.iter().all(|s| s.y.iter().all(|v| *v > 0.0));
     let a = xy_panel(
         "first harmonic / linear",
         "strain amplitude e0",
         "G1 / G_lin",
         Scale::Log,
-        Scale::Linear,
+        if positive { Scale::Log } else { Scale::Linear },
         first,
     );
     let b = xy_panel(
