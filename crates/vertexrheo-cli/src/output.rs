@@ -65,7 +65,9 @@ fn canonical(path: &Path) -> Option<std::path::PathBuf> {
 }
 
 /// Refuse, before anything runs, an output path that is one of the inputs
-/// or another output of the same command (compared as canonical paths).
+/// or another output of the same command (compared as canonical paths), or
+/// whose folder does not exist (so a command with several outputs writes
+/// all of them or none).
 pub fn check_outputs<'a>(
     inputs: impl IntoIterator<Item = &'a Path>,
     outputs: impl IntoIterator<Item = Option<&'a Path>>,
@@ -74,7 +76,17 @@ pub fn check_outputs<'a>(
         inputs.into_iter().map(|p| (p, canonical(p))).collect();
     let mut seen: Vec<(&Path, std::path::PathBuf)> = Vec::new();
     for out in outputs.into_iter().flatten() {
-        let Some(c) = canonical(out) else { continue };
+        let Some(c) = canonical(out) else {
+            let dir = out
+                .parent()
+                .filter(|d| !d.as_os_str().is_empty())
+                .unwrap_or(Path::new("."));
+            anyhow::bail!(
+                "cannot write {}: folder {} does not exist",
+                out.display(),
+                dir.display()
+            );
+        };
         if let Some((i, _)) = inputs.iter().find(|(_, ci)| ci.as_ref() == Some(&c)) {
             anyhow::bail!(
                 "output {} is the input file {}: choose another output path",

@@ -143,7 +143,22 @@ fn bad_flow_parameters_are_refused() {
                 window_blocks: 5,
                 ..FlowParams::default()
             },
-            "must be even and >= 4",
+            "must be even and in 4..=10000",
+        ),
+        (
+            // regression: an unbounded window overflowed the block count
+            FlowParams {
+                window_blocks: usize::MAX - 1,
+                ..FlowParams::default()
+            },
+            "must be even and in 4..=10000",
+        ),
+        (
+            FlowParams {
+                points: 1,
+                ..FlowParams::default()
+            },
+            "one point for the rate range",
         ),
         (
             FlowParams {

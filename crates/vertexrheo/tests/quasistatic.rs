@@ -110,9 +110,21 @@ fn the_honeycomb_yields_by_a_t1_at_a_finite_strain() {
     assert!(a.yield_stress.unwrap() > 0.0);
     let first = a.drops.first().expect("a drop");
     assert!(first.t1, "the first drop is a T1");
-    // every junction along the shear flips at once in the regular tiling
     let k = rows.iter().position(|r| r.strain == first.strain).unwrap();
     assert!(rows[k].t1_events >= 1, "{:?}", rows[k]);
+}
+
+#[test]
+fn one_t1_is_counted_once() {
+    // regression: counting the vertex pairs of the junctions counted each
+    // T1 twice (two pairs leave, two join)
+    let t = hex(4, 3.6, 0.0, 0);
+    let mut after = t.clone();
+    let j = after.topology.junctions()[0];
+    let ev = vertexrheo::t1::t1_transition(&mut after, &j, 0.03);
+    assert!(ev.changed_topology());
+    assert_eq!(net_t1_transitions(&t, &after), 1);
+    assert_eq!(net_t1_transitions(&t, &t), 0);
 }
 
 #[test]

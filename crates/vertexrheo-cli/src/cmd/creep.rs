@@ -11,7 +11,9 @@
 //! to `t`. `--method linear`: the exact linear `J(t)` of the retardation
 //! spectrum, or with `--discrete` the exact response of the time-stepping
 //! scheme. `--summary`: JSON with the late strain rate, the apparent
-//! viscosity `S0/rate`, and the linear `J(0)`, `J_e` and `eta_0` (fluid).
+//! viscosity `S0/rate`, and the linear `J(0)`, `J_e` and `eta_0` (fluid;
+//! `linear` is null when the response has no retardation spectrum:
+//! negative relaxation weights, as with the non-affine rates).
 //! The input must be force-free.
 
 use crate::cmd::check_all_finite;
@@ -138,8 +140,12 @@ pub fn run(a: &CreepArgs) -> anyhow::Result<()> {
             2 * t.n_vertices() as u64,
         ))?;
         let s = Spectrum::compute(&t, mode, &SpectrumOptions::default())?;
-        let r = Retardation::of(&s)?;
-        Some((s, r))
+        match Retardation::of(&s) {
+            Ok(r) => Some((s, r)),
+            Err(e) if a.method == CreepMethod::Linear => return Err(e.into()),
+            // the summary of a measured creep then has no linear limits
+            Err(_) => None,
+        }
     } else {
         None
     };

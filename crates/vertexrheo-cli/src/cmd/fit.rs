@@ -111,9 +111,15 @@ struct FlowRow {
     stress: f64,
     #[serde(default)]
     stress_sem: Option<f64>,
+    /// `vertexrheo flow`'s steady-state flag (`1`/`0`); rows without the
+    /// steady state are left out of the fit.
+    #[serde(default)]
+    converged: Option<u8>,
 }
 
-/// Read the flow curve of `vertexrheo flow` (`#` comment lines allowed).
+/// Read the flow curve of `vertexrheo flow` (`#` comment lines allowed),
+/// leaving out the rates that did not reach the steady state
+/// (`converged = 0`: start-up transients, not flow stresses).
 fn read_flow_csv(path: &std::path::Path) -> Result<FlowCurveData> {
     let mut r = csv::ReaderBuilder::new()
         .comment(Some(b'#'))
@@ -122,6 +128,7 @@ fn read_flow_csv(path: &std::path::Path) -> Result<FlowCurveData> {
         .with_context(|| format!("{}: cannot read", path.display()))?;
     let mut d = FlowCurveData::default();
     let mut sems = Vec::new();
+    let mut unsteady = 0usize;
     for (i, row) in r.deserialize::<FlowRow>().enumerate() {
         let row = row.with_context(|| {
             format!(
@@ -130,12 +137,24 @@ fn read_flow_csv(path: &std::path::Path) -> Result<FlowCurveData> {
                 i + 1
             )
         })?;
+        if row.converged == Some(0) {
+            unsteady += 1;
+            continue;
+        }
         d.rate.push(row.rate);
         d.stress.push(row.stress);
         sems.push(row.stress_sem);
     }
     if d.rate.is_empty() {
-        anyhow::bail!("{}: no data rows", path.display());
+        anyhow::bail!(
+            "{}: no data rows{}",
+            path.display(),
+            if unsteady > 0 {
+                format!(" that reached the steady state ({unsteady} did not)")
+            } else {
+                String::new()
+            }
+        );
     }
     if sems.iter().all(Option::is_some) {
         d.sem = Some(sems.into_iter().flatten().collect());

@@ -14,8 +14,9 @@
 //! with `w_i = max(sem_i, SEM_FLOOR |sigma_i|)` when every row has a
 //! standard error (the block-mean errors of `vertexrheo flow`; the floor
 //! keeps a deterministic, converged point with an error at round-off from
-//! outweighing all others), else `w_i = sigma_i` (relative residuals; the
-//! stresses must then be positive). Starts: a least-squares line through
+//! outweighing all others), else `w_i = sigma_i` (relative residuals).
+//! Every stress must be positive (the starts and the quality are taken on
+//! `ln sigma` and relative to `sigma`). Starts: a least-squares line through
 //! `ln sigma` against `ln rate` of the upper half of the rates (`k`, `n`),
 //! with `sigma_y` `0.9`, `0.5` and `0.1` of the lowest stress (the stress
 //! of the power part subtracted from the line's `k`), each also perturbed
@@ -199,7 +200,7 @@ impl FlowFit {
 }
 
 /// Check the data: equal lengths, rates finite and `> 0`, stresses finite
-/// (and `> 0` when the weighting is relative), errors finite and `>= 0`.
+/// and `> 0`, errors finite and `>= 0`.
 fn check(d: &FlowCurveData) -> Result<(), FlowFitError> {
     let sems = d.sem.as_ref().map_or(d.rate.len(), Vec::len);
     if d.stress.len() != d.rate.len() || sems != d.rate.len() {

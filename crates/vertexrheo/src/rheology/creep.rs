@@ -17,7 +17,8 @@
 //! unstrained control run of the same steps (as in the step-strain
 //! protocol: a residual force of the reference state drifts the stress as
 //! `~ f t`), until a T1 changes the topology; then the reference-state
-//! stress. T1 transitions are checked at every sample. The run ends at
+//! stress. T1 transitions are checked at every sample and every
+//! [`super::step_strain::T1_CHECK_STEPS`] steps. The run ends at
 //! `t_max`, or early when `|e|` exceeds `strain_max` (a fluid flowing, or a
 //! solid yielding), which is reported ([`CreepEnd`]).
 //!
@@ -34,8 +35,9 @@
 
 use super::engine::OscillatoryEngine;
 use super::spectrum::Spectrum;
-use super::step_strain::{log_sample_steps, validate_schedule, STOP_POLL_STEPS};
-use super::time_domain::t1_on_current_state;
+use super::step_strain::{
+    log_sample_steps, t1_check, validate_schedule, STOP_POLL_STEPS, T1_CHECK_STEPS,
+};
 use super::RheologyError;
 use crate::geometry::StrainMode;
 use crate::t1::{T1Event, T1Params};
@@ -218,53 +220,60 @@ pub fn creep_stoppable(
         end: CreepEnd::Completed,
         evaluations: 0,
     };
-    let (mut e_prev, mut n) = (0.0, 0usize);
-    let mut held = 0.0;
-    'samples: for &target in &steps {
-        while n < target {
-            let base = match control.as_mut() {
-                Some(c) => c.step_sampling_before(0.0, p.dt),
-                None => reference_stress,
-            };
-            let e = engine.strain();
-            let guess = if n == 0 {
-                p.stress / slope
-            } else {
-                2.0 * e - e_prev
-            };
-            let (s, evals) =
-                engine.step_at_stress(base + p.stress, guess, &mut slope, tol, p.dt)?;
-            out.evaluations += evals;
-            held = s - base;
-            e_prev = e;
-            n += 1;
-            if n.is_multiple_of(STOP_POLL_STEPS) && stop() {
-                return Err(RheologyError::Interrupted);
-            }
-            if engine.failed() || control.as_ref().is_some_and(|c| c.failed()) {
-                return Err(RheologyError::DissipationSolve(n));
-            }
-            if engine.strain().abs() > p.strain_max {
-                out.end = CreepEnd::StrainLimit;
-                record(&mut out, n, engine.strain(), e_prev, held, p);
-                break 'samples;
-            }
-        }
-        if stop() {
+    let mut e_prev = 0.0;
+    let last = steps.last().copied().unwrap_or(0);
+    let mut samples = steps.iter().copied().peekable();
+    for n in 1..=last {
+        let base = match control.as_mut() {
+            Some(c) => c.step_sampling_before(0.0, p.dt),
+            None => reference_stress,
+        };
+        let e_old = engine.strain();
+        let guess = if n == 1 {
+            p.stress / slope
+        } else {
+            2.0 * e_old - e_prev
+        };
+        let (s, evals) = engine.step_at_stress(base + p.stress, guess, &mut slope, tol, p.dt)?;
+        out.evaluations += evals;
+        let held = s - base;
+        e_prev = e_old;
+        if n.is_multiple_of(STOP_POLL_STEPS) && stop() {
             return Err(RheologyError::Interrupted);
+        }
+        if engine.failed() || control.as_ref().is_some_and(|c| c.failed()) {
+            return Err(RheologyError::DissipationSolve(n));
         }
         let e = engine.strain();
         if !e.is_finite() {
             return Err(RheologyError::NonFinite(n));
         }
-        record(&mut out, n, e, e_prev, held, p);
-        if let Some(t1) = &p.t1 {
+        if e.abs() > p.strain_max {
+            out.end = CreepEnd::StrainLimit;
+            record(&mut out, n, e, e_prev, held, p);
+            break;
+        }
+        let sampled = samples.next_if_eq(&n).is_some();
+        if sampled {
+            if stop() {
+                return Err(RheologyError::Interrupted);
+            }
+            record(&mut out, n, e, e_prev, held, p);
+        }
+        if let Some(t1) =
+            p.t1.as_ref()
+                .filter(|_| sampled || n.is_multiple_of(T1_CHECK_STEPS))
+        {
             let time = n as f64 * p.dt;
-            if let Some(next) =
-                t1_on_current_state(&reference, &engine, mode, e, t1, time, &mut out.t1_events)
-            {
-                engine = OscillatoryEngine::new(&next, mode)?.at_strain(e);
-                reference = next;
+            if t1_check(
+                &mut reference,
+                &mut engine,
+                mode,
+                e,
+                t1,
+                time,
+                &mut out.t1_events,
+            )? {
                 control = None;
             }
         }

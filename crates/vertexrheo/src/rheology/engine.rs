@@ -308,6 +308,12 @@ impl OscillatoryEngine {
             // no longer halving the residual at the round-off of a stress
             // evaluation: as close as the arithmetic resolves
             let stalled = g_next.abs() > 0.5 * g.abs() && g_next.abs() <= CONTROL_NOISE;
+            if stalled && g_next.abs() > g.abs() {
+                // keep the better iterate: its forces again for the update
+                g = self.trial_stress(e_old, e, dt) - target;
+                evaluations += 1;
+                break;
+            }
             e = e_next;
             g = g_next;
             if stalled {

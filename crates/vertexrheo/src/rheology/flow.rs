@@ -185,6 +185,12 @@ impl FlowParams {
         if self.points == 0 {
             return bad("at least one shear rate is needed".into());
         }
+        if self.points == 1 && self.rate_min != self.rate_max {
+            return bad(format!(
+                "one point for the rate range {}..{}: give one rate (rate_min = rate_max) or more points",
+                self.rate_min, self.rate_max
+            ));
+        }
         for (name, v) in [
             ("time step", self.dt),
             ("max_step_strain", self.max_step_strain),
@@ -211,9 +217,12 @@ impl FlowParams {
         if self.samples_per_block == 0 {
             return bad("samples_per_block must be >= 1".into());
         }
-        if self.window_blocks < 4 || !self.window_blocks.is_multiple_of(2) {
+        if self.window_blocks < 4
+            || !self.window_blocks.is_multiple_of(2)
+            || self.window_blocks > 10_000
+        {
             return bad(format!(
-                "window_blocks {} must be even and >= 4",
+                "window_blocks {} must be even and in 4..=10000",
                 self.window_blocks
             ));
         }

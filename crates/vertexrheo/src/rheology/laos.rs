@@ -160,6 +160,11 @@ impl LaosParams {
                 self.points
             ));
         }
+        if a != b && self.points == 1 {
+            return bad(format!(
+                "one point for the amplitude range {a}..{b}: give one amplitude (min = max) or more points"
+            ));
+        }
         if self.samples_per_cycle < 11 {
             return bad(format!(
                 "samples per cycle {} must be >= 11 (the 5th harmonic needs more than 10)",

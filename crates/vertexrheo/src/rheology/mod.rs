@@ -87,8 +87,8 @@ pub use linear::{
     DENSE_MAX_DOFS,
 };
 pub use quasistatic::{
-    analyse_quasistatic, quasistatic, QuasistaticAnalysis, QuasistaticParams, QuasistaticStep,
-    StressDrop,
+    analyse_quasistatic, net_t1_transitions, quasistatic, QuasistaticAnalysis, QuasistaticParams,
+    QuasistaticStep, StressDrop,
 };
 pub use retardation::Retardation;
 pub use sparse::SparseResponse;

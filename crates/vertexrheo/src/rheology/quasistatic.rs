@@ -76,10 +76,7 @@ pub struct QuasistaticStep {
     pub pressure: f64,
     /// Whether T1 transitions changed the topology in this step.
     pub t1: bool,
-    /// Net T1 transitions of this step: half the junctions (vertex pairs)
-    /// that differ between the topologies before and after it (a T1
-    /// removes one and adds one; one undone within the step is not
-    /// counted).
+    /// Net T1 transitions of this step ([`net_t1_transitions`]).
     pub t1_events: usize,
     /// Largest force after the relaxation (`K A0^{3/2}`).
     pub max_force: f64,
@@ -116,12 +113,18 @@ pub fn quasistatic(
         state
             .deform(&inc)
             .map_err(|err| RheologyError::BadParameter(format!("strain {e}: {err}")))?;
-        let before = contacts(&state);
+        let (before, before_tissue) = (contacts(&state), state.clone());
         relax(&p.relax, &mut state).map_err(|err| {
             RheologyError::BadParameter(format!("relaxation at strain {e} failed: {err}"))
         })?;
-        let changed = contacts(&state).symmetric_difference(&before).count() / 2;
-        let r = row(&state, e, changed);
+        let net = net_t1_transitions(&before_tissue, &state);
+        // a T1 that joins the same vertex pairs through other images (tiny
+        // tilings) changes neither count's sets equally: either marks it
+        let r = row(&state, e, net);
+        let r = QuasistaticStep {
+            t1: r.t1 || contacts(&state) != before,
+            ..r
+        };
         if !(r.stress.is_finite() && r.energy.is_finite()) {
             return Err(RheologyError::NonFinite(k));
         }
@@ -129,6 +132,21 @@ pub fn quasistatic(
         e_old = e;
     }
     Ok(out)
+}
+
+/// Net T1 transitions between two topologies of the same tissue: half the
+/// neighbouring cell pairs that differ (a T1 on the junction of cells `A`,
+/// `B` separates them and joins the two cells at its ends, `C`, `D`); a T1
+/// undone within the step is not counted.
+pub fn net_t1_transitions(before: &Tissue, after: &Tissue) -> usize {
+    let pairs = |t: &Tissue| -> std::collections::BTreeSet<(u32, u32)> {
+        t.topology
+            .junctions()
+            .iter()
+            .map(|j| (j.cells[0].min(j.cells[1]), j.cells[0].max(j.cells[1])))
+            .collect()
+    };
+    pairs(before).symmetric_difference(&pairs(after)).count() / 2
 }
 
 /// The vertex pairs joined by a junction (independent of image shifts, so

@@ -13,7 +13,7 @@
 //! dissipation the first step has the strain rate `E0/dt`, whose
 //! dissipative stress is the discrete image of the parallel dashpot's
 //! `eta_inf delta(t)`; it is in the first sample only. T1 transitions are
-//! checked at every sample (as in the oscillatory protocol).
+//! checked at every sample and every [`T1_CHECK_STEPS`] steps.
 //!
 //! # Exact linear response
 //!
@@ -163,6 +163,35 @@ pub fn step_strain(
 /// [`step_strain_stoppable`].
 pub const STOP_POLL_STEPS: usize = 1000;
 
+/// Steps between two T1 checks of the step-strain and creep protocols
+/// (besides the check at every sample): the samples are log-spaced, so
+/// late gaps hold thousands of steps in which a junction could shrink
+/// through zero unchecked.
+pub const T1_CHECK_STEPS: usize = 25;
+
+/// The T1 check of the step-strain and creep protocols on the engine's
+/// current state at strain `e`: if a T1 was performed, the changed state
+/// becomes the engine's reference at the same strain and `true` is
+/// returned (the caller's control run no longer applies).
+pub(super) fn t1_check(
+    reference: &mut Tissue,
+    engine: &mut OscillatoryEngine,
+    mode: StrainMode,
+    e: f64,
+    t1: &T1Params,
+    time: f64,
+    log: &mut Vec<T1Event>,
+) -> Result<bool, RheologyError> {
+    match t1_on_current_state(reference, engine, mode, e, t1, time, log) {
+        Some(next) => {
+            *engine = OscillatoryEngine::new(&next, mode)?.at_strain(e);
+            *reference = next;
+            Ok(true)
+        }
+        None => Ok(false),
+    }
+}
+
 /// [`step_strain`], polling `stop` every [`STOP_POLL_STEPS`] steps and at
 /// every sample; `true` ends it with [`RheologyError::Interrupted`].
 pub fn step_strain_stoppable(
@@ -184,46 +213,48 @@ pub fn step_strain_stoppable(
     let mut reference = t.clone();
     let mut t1_events = Vec::new();
     let mut modulus = Vec::with_capacity(steps.len());
-    let mut n = 0usize;
-    for &target in &steps {
-        while n < target {
-            engine.step(p.strain, p.dt);
-            if let Some(c) = control.as_mut() {
-                c.step(0.0, p.dt);
-            }
-            n += 1;
-            if n.is_multiple_of(STOP_POLL_STEPS) && stop() {
-                return Err(RheologyError::Interrupted);
-            }
+    let last = steps.last().copied().unwrap_or(0);
+    let mut samples = steps.iter().copied().peekable();
+    for n in 1..=last {
+        engine.step(p.strain, p.dt);
+        if let Some(c) = control.as_mut() {
+            c.step(0.0, p.dt);
         }
-        if stop() {
+        if n.is_multiple_of(STOP_POLL_STEPS) && stop() {
             return Err(RheologyError::Interrupted);
         }
-        if engine.failed() || control.as_ref().is_some_and(|c| c.failed()) {
-            return Err(RheologyError::DissipationSolve(n));
+        let sampled = samples.next_if_eq(&n).is_some();
+        if sampled {
+            if stop() {
+                return Err(RheologyError::Interrupted);
+            }
+            if engine.failed() || control.as_ref().is_some_and(|c| c.failed()) {
+                return Err(RheologyError::DissipationSolve(n));
+            }
+            let base = match control.as_mut() {
+                Some(c) => c.stress(),
+                None => reference_stress,
+            };
+            let g = (engine.stress() - base) / p.strain;
+            if !g.is_finite() {
+                return Err(RheologyError::NonFinite(n));
+            }
+            modulus.push(g);
         }
-        let base = match control.as_mut() {
-            Some(c) => c.stress(),
-            None => reference_stress,
-        };
-        let g = (engine.stress() - base) / p.strain;
-        if !g.is_finite() {
-            return Err(RheologyError::NonFinite(n));
-        }
-        modulus.push(g);
-        if let Some(t1) = &p.t1 {
+        if let Some(t1) =
+            p.t1.as_ref()
+                .filter(|_| sampled || n.is_multiple_of(T1_CHECK_STEPS))
+        {
             let time = n as f64 * p.dt;
-            if let Some(next) = t1_on_current_state(
-                &reference,
-                &engine,
+            if t1_check(
+                &mut reference,
+                &mut engine,
                 mode,
                 p.strain,
                 t1,
                 time,
                 &mut t1_events,
-            ) {
-                engine = OscillatoryEngine::new(&next, mode)?.at_strain(p.strain);
-                reference = next;
+            )? {
                 control = None;
             }
         }

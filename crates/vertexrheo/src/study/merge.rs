@@ -147,8 +147,9 @@ pub fn load_protocol_points(
 /// (quasistatic), the amplitude (LAOS) or the rate (flow); `y` is `G(t)`,
 /// `J(t)`, the stress, `G'_1` or the flow stress; `linear` the exact
 /// linear prediction at the same `x` where computed (quasistatic: `G_eq x`
-/// above the unstrained stress); `t1` whether T1s changed the topology in
-/// that quasistatic step (empty otherwise).
+/// above the unstrained stress; LAOS: `G'` of the scheme; flow: `eta_0
+/// rate` of a fluid); `t1` whether T1s changed the topology in that
+/// quasistatic step (empty otherwise).
 #[derive(serde::Serialize)]
 struct ProtocolRow<'a> {
     family: &'a str,
@@ -233,13 +234,37 @@ pub fn protocol_csv(pts: &[ProtocolPoint], name: &str) -> String {
                     })
                     .collect()
             }
-            Some(ProtocolData::Laos { rows, .. }) => rows
+            Some(ProtocolData::Laos {
+                rows,
+                linear_discrete,
+                ..
+            }) => rows
                 .iter()
-                .map(|r| row(Some(r.amplitude), r.amplitude, r.storage1(), None, None))
+                .map(|r| {
+                    row(
+                        Some(r.amplitude),
+                        r.amplitude,
+                        r.storage1(),
+                        Some(linear_discrete[0]),
+                        None,
+                    )
+                })
                 .collect(),
-            Some(ProtocolData::Flow { points, .. }) => points
+            Some(ProtocolData::Flow {
+                points,
+                linear_viscosity,
+                ..
+            }) => points
                 .iter()
-                .map(|q| row(None, q.rate, q.stress, None, None))
+                .map(|q| {
+                    row(
+                        None,
+                        q.rate,
+                        q.stress,
+                        linear_viscosity.map(|eta| eta * q.rate),
+                        None,
+                    )
+                })
                 .collect(),
         };
         for r in rows {

@@ -27,8 +27,8 @@ use crate::fit::{fit_flow_curve, FlowCurveData, FlowModel};
 use crate::geometry::StrainMode;
 use crate::rheology::{
     analyse_quasistatic, creep, creep_compliance_discrete, flow, laos, onset_amplitude,
-    quasistatic, relaxation_modulus, relaxation_modulus_discrete, step_strain, zero_rate_viscosity,
-    CreepEnd, CreepParams, FlowParams, FlowPoint, LaosParams, LaosRow, Phase, QuasistaticAnalysis,
+    quasistatic, relaxation_modulus, relaxation_modulus_discrete, step_strain, CreepEnd,
+    CreepParams, FlowParams, FlowPoint, LaosParams, LaosRow, Phase, QuasistaticAnalysis,
     QuasistaticParams, QuasistaticStep, Retardation, Spectrum, SpectrumOptions, StepStrainParams,
     DENSE_MAX_DOFS,
 };
@@ -307,7 +307,8 @@ pub enum ProtocolData {
         compliance: Vec<f64>,
         /// Strain rate of the sampled steps (`K A0/gamma0`).
         strain_rate: Vec<f64>,
-        /// The exact linear `J(t)`, if computed.
+        /// The exact linear `J(t)`, if computed (none without a retardation
+        /// spectrum: negative relaxation weights, an unstable state).
         linear: Option<Vec<f64>>,
         /// The exact discrete response, if computed.
         discrete: Option<Vec<f64>>,
@@ -453,7 +454,10 @@ pub fn compute_protocol(
         }
         ProtocolParams::Creep(p) => {
             let r = creep(t, mode, &p).map_err(e)?;
-            let ret = s.map(Retardation::of).transpose().map_err(e)?;
+            // no retardation spectrum (negative relaxation weights: the
+            // non-affine rates; an unstable state): no linear prediction,
+            // the measured creep is kept
+            let ret = s.and_then(|s| Retardation::of(s).ok());
             ProtocolData::Creep {
                 stress: p.stress,
                 linear: ret
@@ -508,12 +512,14 @@ pub fn compute_protocol(
                 ),
                 Err(err) => (None, Some(err.to_string())),
             };
-            let fluid = s.filter(|s| s.phase == Phase::Fluid);
             ProtocolData::Flow {
                 points,
                 fit,
                 fit_error,
-                linear_viscosity: fluid.map(zero_rate_viscosity),
+                // the fluid test and eta_0 of the creep's linear response
+                linear_viscosity: s
+                    .and_then(|s| Retardation::of(s).ok())
+                    .and_then(|r| r.viscosity),
             }
         }
     };

@@ -69,7 +69,7 @@ fn groups<'a>(pts: &[&'a ProtocolPoint]) -> Vec<(String, Vec<&'a ProtocolPoint>)
                 Some(ProtocolData::Creep { .. }) => "S0",
                 _ => "E0",
             };
-            label.push_str(&format!(", {name} = {v:.0e}"));
+            label.push_str(&format!(", {name} = {v:e}"));
         }
         match out.iter_mut().find(|g| g.0 == label) {
             Some(g) => g.1.push(p),
@@ -238,11 +238,7 @@ fn stress_strain(pts: &[&ProtocolPoint]) -> Option<Built> {
     let mut series = Vec::new();
     let mut notes = Vec::new();
     let mut colour = 0;
-    let mut last_group = String::new();
     for (label, members) in groups(pts) {
-        if label != last_group {
-            last_group = label.clone();
-        }
         for (j, p) in members.iter().enumerate() {
             let Some(ProtocolData::Quasistatic {
                 steps,
