@@ -485,12 +485,14 @@ fn creep_flow(pts: &[&ProtocolPoint]) -> Option<Built> {
         notes.push(format!(
             "{name}: {}",
             match (held, flows) {
-                (Some(h), Some(f)) if h < f =>
-                    format!("held at S0 <= {h}, flowed to the strain limit at S0 >= {f} K A0"),
-                (Some(h), Some(f)) =>
-                    format!("not monotonic: held up to {h}, flowed from {f} K A0 (T1 history)"),
-                (Some(h), None) => format!("held at every S0 up to {h} K A0"),
-                (None, Some(f)) => format!("flowed at every S0, from {f} K A0"),
+                (Some(h), Some(f)) if h < f => format!(
+                    "below the strain limit at t_max for S0 <= {h}, reached it (flows) for S0 >= {f} K A0"
+                ),
+                (Some(h), Some(f)) => format!(
+                    "not monotonic: below the strain limit up to {h}, reached it from {f} K A0 (T1 history)"
+                ),
+                (Some(h), None) => format!("below the strain limit at every S0 up to {h} K A0"),
+                (None, Some(f)) => format!("reached the strain limit at every S0, from {f} K A0"),
                 (None, None) => "no runs".into(),
             }
         ));
