@@ -75,3 +75,27 @@ fn fit_herschel_bulkley_reads_a_flow_csv() {
     assert_eq!(v["model"], "herschel-bulkley");
     assert_eq!(v["candidates"].as_array().unwrap().len(), 3);
 }
+
+/// Rates that did not reach the steady state (`converged = 0`) are left
+/// out of the fit: a start-up transient is not a flow stress.
+#[test]
+fn fit_leaves_out_rates_without_a_steady_state() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("flow.csv");
+    let mut csv = String::from("rate,stress,stress_sem,converged\n");
+    for k in 0..10 {
+        let r = 10f64.powf(-3.0 + 0.3 * k as f64);
+        let s = 0.02 + 0.5 * r.powf(0.4);
+        csv.push_str(&format!("{r:e},{s:e},{:e},1\n", 1e-3 * s));
+    }
+    // a transient far off the curve, flagged
+    csv.push_str("5e-3,10.0,1e-3,0\n");
+    std::fs::write(&path, csv).unwrap();
+    let p = path.display().to_string();
+    let (code, out, err) = run(&["fit", &p, "--model", "herschel-bulkley"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["n_points"], 10);
+    let n = v["parameters"]["n"].as_f64().unwrap();
+    assert!((n - 0.4).abs() < 1e-6, "n {n}");
+}
