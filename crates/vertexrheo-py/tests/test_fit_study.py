@@ -75,7 +75,9 @@ def test_fit_refuses_bad_data(cli, tmp_path):
     assert cli.error("fit", m, "--model", "sls") == f"{m}: {e.value}"
     with pytest.raises(ValueError) as e:
         vr.fit(w, g, g, model="spring")
-    assert cli.error("fit", m, "--model", "spring").endswith(str(e.value))
+    # the CLI's `fit` also takes the flow-curve models and lists them after
+    # the moduli models, whose message is the library's
+    assert str(e.value) in cli.error("fit", m, "--model", "spring")
 
 
 STUDY = """
