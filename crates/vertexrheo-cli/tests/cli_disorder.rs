@@ -163,3 +163,39 @@ fn several_frames_render_to_a_pvd_series() {
     assert_one_line_error(&args, "need a .pvd output");
     assert!(!svg.exists());
 }
+
+/// A long relaxation logs its progress with `-v` (FIRE iterations, largest
+/// force, T1s) and says nothing without it when stderr is not a terminal.
+#[test]
+fn relax_logs_progress_with_verbose() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("d.json").display().to_string();
+    let args = [
+        "tissue",
+        "disordered",
+        "--cells",
+        "400",
+        "--box",
+        "20",
+        "--seed",
+        "1",
+        "--p0",
+        "3.85",
+        "--relax",
+        "-o",
+        &out,
+    ];
+    let (code, _, err) = run(&args);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.is_empty(), "{err}");
+    let mut verbose = args.to_vec();
+    verbose.push("-v");
+    let (code, _, err) = run(&verbose);
+    assert_eq!(code, 0, "{err}");
+    let first = err.lines().next().unwrap_or_default();
+    assert!(
+        first.starts_with("relaxing 400 cells: 10000 FIRE iterations, max force "),
+        "{err}"
+    );
+    assert!(first.contains(" T1s, "), "{first}");
+}

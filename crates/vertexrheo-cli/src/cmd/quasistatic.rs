@@ -50,6 +50,9 @@ pub struct QuasistaticArgs {
 
 /// Run `quasistatic`.
 pub fn run(a: &QuasistaticArgs) -> anyhow::Result<()> {
+    if a.relax.verbose {
+        anyhow::bail!("-v logs a single relaxation (relax, tissue --relax), not the relaxations of quasistatic");
+    }
     let (t, prov) = read_tissue(&a.input)?;
     let p = QuasistaticParams {
         strain_max: a.strain_max,

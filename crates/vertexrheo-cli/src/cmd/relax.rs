@@ -10,7 +10,8 @@ use anyhow::Context;
 use clap::{Args, ValueEnum};
 use std::path::PathBuf;
 use vertexrheo::io::{read_tissue, tissue_to_json};
-use vertexrheo::solvers::{relax, RelaxParams, TilingClass};
+use vertexrheo::solvers::fire::{FireObserver, FireStatus};
+use vertexrheo::solvers::{relax_observed, RelaxParams, TilingClass};
 use vertexrheo::t1::{T1Params, T1Rule};
 use vertexrheo::tissue::Tissue;
 
@@ -70,6 +71,11 @@ pub struct RelaxOptions {
     /// No trust-region Newton polishing (FIRE only).
     #[arg(long)]
     pub no_polish: bool,
+    /// Log the relaxation's progress (FIRE iterations, largest force, T1
+    /// transitions, elapsed time) to stderr every 10000 iterations; on a
+    /// terminal a status line shows it anyway.
+    #[arg(short = 'v', long)]
+    pub verbose: bool,
 }
 
 impl RelaxOptions {
@@ -99,8 +105,83 @@ impl RelaxOptions {
     /// Relax `t` in place; the record for the provenance.
     pub fn relax(&self, t: &mut Tissue, class: TilingClass) -> anyhow::Result<serde_json::Value> {
         let params = self.params(class)?;
-        let report = relax(&params, t).context("relaxation failed")?;
+        let mut progress = RelaxProgress::new(self.verbose, t.n_cells());
+        let report = relax_observed(&params, t, &mut progress);
+        progress.finish();
+        let report = report.context("relaxation failed")?;
         Ok(params.record(&report, t))
+    }
+}
+
+/// FIRE iterations between two log lines of `-v`.
+const LOG_EVERY: usize = 10_000;
+
+/// FIRE iterations between two updates of the terminal status line.
+const STATUS_EVERY: usize = 200;
+
+/// The progress of a relaxation: a status line on a terminal (stderr; not
+/// drawn when stderr is not a terminal) with the FIRE iterations of all
+/// rounds, the largest force (`K A0^{3/2}`) and the T1 transitions so far,
+/// and with `-v` a log line every [`LOG_EVERY`] iterations.
+struct RelaxProgress {
+    bar: indicatif::ProgressBar,
+    verbose: bool,
+    cells: usize,
+    iterations: usize,
+    t1: usize,
+    start: std::time::Instant,
+}
+
+impl RelaxProgress {
+    fn new(verbose: bool, cells: usize) -> Self {
+        let bar = indicatif::ProgressBar::with_draw_target(
+            None,
+            indicatif::ProgressDrawTarget::stderr_with_hz(4),
+        );
+        bar.set_style(
+            indicatif::ProgressStyle::with_template("{spinner} {msg}")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_spinner()),
+        );
+        RelaxProgress {
+            bar,
+            verbose,
+            cells,
+            iterations: 0,
+            t1: 0,
+            start: std::time::Instant::now(),
+        }
+    }
+
+    fn line(&self, max_force: f64) -> String {
+        format!(
+            "relaxing {} cells: {} FIRE iterations, max force {max_force:.3e}, {} T1s, {:.1} s",
+            self.cells,
+            self.iterations,
+            self.t1,
+            self.start.elapsed().as_secs_f64()
+        )
+    }
+
+    fn finish(&self) {
+        self.bar.finish_and_clear();
+    }
+}
+
+impl FireObserver for RelaxProgress {
+    fn observe(&mut self, _t: &Tissue, s: &FireStatus) -> std::ops::ControlFlow<()> {
+        self.iterations += 1;
+        if self.iterations.is_multiple_of(STATUS_EVERY) {
+            self.bar.set_message(self.line(s.max_force));
+            self.bar.tick();
+        }
+        if self.verbose && self.iterations.is_multiple_of(LOG_EVERY) {
+            self.bar.suspend(|| eprintln!("{}", self.line(s.max_force)));
+        }
+        std::ops::ControlFlow::Continue(())
+    }
+
+    fn t1_events(&mut self, _iteration: usize, events: &[vertexrheo::t1::T1Event]) {
+        self.t1 += events.iter().filter(|e| e.changed_topology()).count();
     }
 }
 
