@@ -36,6 +36,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(rheology::sweep, m)?)?;
     m.add_function(wrap_pyfunction!(rheology::spectrum, m)?)?;
     m.add_function(wrap_pyfunction!(rheology::step_strain, m)?)?;
+    m.add_function(wrap_pyfunction!(rheology::creep, m)?)?;
     m.add_function(wrap_pyfunction!(rheology::hessian_csc, m)?)?;
     m.add_function(wrap_pyfunction!(rheology::theory, m)?)?;
     m.add_function(wrap_pyfunction!(fit::fit, m)?)?;

@@ -13,11 +13,11 @@ use vertexrheo::geometry::{Predeformation, StrainMode};
 use vertexrheo::model::ModelParams;
 use vertexrheo::resources;
 use vertexrheo::rheology::{
-    log_frequencies, oscillate_interruptible, relaxation_modulus, relaxation_modulus_discrete,
-    require_force_free, require_stable, schedule, step_strain_stoppable,
-    sweep_linear_discrete_stoppable, sweep_linear_stoppable, LinearMethod, LinearOptions,
-    RheologyError, Spectrum, SpectrumOptions, StabilityOptions, StepStrainParams, TimeDomainParams,
-    FORCE_TOLERANCE,
+    creep_compliance_discrete, creep_stoppable, log_frequencies, oscillate_interruptible,
+    relaxation_modulus, relaxation_modulus_discrete, require_force_free, require_stable, schedule,
+    step_strain_stoppable, sweep_linear_discrete_stoppable, sweep_linear_stoppable, CreepEnd,
+    CreepParams, LinearMethod, LinearOptions, Retardation, RheologyError, Spectrum,
+    SpectrumOptions, StabilityOptions, StepStrainParams, TimeDomainParams, FORCE_TOLERANCE,
 };
 
 fn linear_method(path: &str) -> Result<LinearMethod> {
@@ -734,5 +734,123 @@ pub fn step_strain<'py>(
         _ => "time",
     };
     d.set_item("method", name)?;
+    Ok(d)
+}
+
+/// Creep under an imposed stress (``vertexrheo creep``): the box strain is
+/// chosen at every step so that the stress stays ``stress`` (``S0``, ``K
+/// A0``) above the reference state's; T1 transitions allowed unless
+/// ``t1=False``; the run ends early when ``|strain| > strain_max``.
+///
+/// Returns a dict of float64 arrays ``time`` (``gamma0/(K A0)``),
+/// ``compliance`` (``J(t) = e(t)/S0``, ``1/(K A0)``) and ``strain``, an
+/// int64 array ``t1_events`` (T1s performed up to each time), ``method``
+/// and ``end`` (``"completed"`` or ``"strain-limit"``; ``None`` for the
+/// linear method). ``method="linear"``: the exact ``J(t)`` of the
+/// retardation spectrum, with ``discrete=True`` the exact response of the
+/// time-stepping scheme. Ctrl-C stops the time method within 1000 steps
+/// (``KeyboardInterrupt``).
+#[pyfunction]
+#[pyo3(signature = (tissue, stress = CreepParams::default().stress, *, mode = "shear", t_max = CreepParams::default().t_max, points = CreepParams::default().points, dt = CreepParams::default().dt, strain_max = CreepParams::default().strain_max, method = "time", discrete = false, t1 = true))]
+#[allow(clippy::too_many_arguments)]
+pub fn creep<'py>(
+    py: Python<'py>,
+    tissue: PyRef<'_, PyTissue>,
+    stress: f64,
+    mode: &str,
+    t_max: f64,
+    points: usize,
+    dt: f64,
+    strain_max: f64,
+    method: &str,
+    discrete: bool,
+    t1: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let t = tissue.tissue.clone();
+    drop(tissue);
+    let smode = strain_mode(mode)?;
+    let p = CreepParams {
+        stress,
+        t_max,
+        points,
+        dt,
+        strain_max,
+        t1: t1.then(vertexrheo::t1::T1Params::default),
+        ..CreepParams::default()
+    };
+    p.validate().map_err(|e| Error::rheology("", &e))?;
+    if discrete && method != "linear" {
+        return Err(Error::Value("discrete=True applies to method=\"linear\" only".into()).into());
+    }
+    let (time, j, t1s, end): (Vec<f64>, Vec<f64>, Vec<i64>, Option<CreepEnd>) = match method {
+        "time" => {
+            budget::check(&resources::tissue(t.n_cells() as u64, "the creep protocol"))?;
+            let r = interruptible(py, |cancel| {
+                require_force_free(&t, FORCE_TOLERANCE).map_err(|e| Error::rheology("", &e))?;
+                let stop = || cancel.requested();
+                creep_stoppable(&t, smode, &p, &stop).map_err(|e| Error::rheology("", &e))
+            })?;
+            let t1s = r
+                .time
+                .iter()
+                .map(|&time| {
+                    r.t1_events
+                        .iter()
+                        .filter(|e| e.changed_topology() && e.time <= time)
+                        .count() as i64
+                })
+                .collect();
+            (r.time, r.compliance, t1s, Some(r.end))
+        }
+        "linear" => {
+            budget::check(&resources::dense_spectrum(2 * t.n_vertices() as u64))?;
+            detached(py, || {
+                require_force_free(&t, FORCE_TOLERANCE).map_err(|e| Error::rheology("", &e))?;
+                let s = Spectrum::compute(&t, smode, &SpectrumOptions::default())
+                    .map_err(|e| Error::rheology("", &e))?;
+                let steps = p.sample_steps();
+                let times: Vec<f64> = steps.iter().map(|&n| n as f64 * p.dt).collect();
+                let j = if discrete {
+                    creep_compliance_discrete(&s, p.dt, &steps)
+                } else {
+                    let r = Retardation::of(&s).map_err(|e| Error::rheology("", &e))?;
+                    times.iter().map(|&t| r.compliance(t)).collect()
+                };
+                let n = times.len();
+                Ok((times, j, vec![0; n], None))
+            })?
+        }
+        _ => {
+            return Err(Error::Value(format!(
+                "unknown method '{method}' (expected time or linear)"
+            ))
+            .into())
+        }
+    };
+    if let Some(i) = j.iter().position(|x| !x.is_finite()) {
+        return Err(Error::Runtime(format!(
+            "creep: compliance at t = {:e} is {}",
+            time[i], j[i]
+        ))
+        .into());
+    }
+    let d = PyDict::new(py);
+    d.set_item("strain", vec1(py, j.iter().map(|x| x * p.stress).collect()))?;
+    d.set_item("time", vec1(py, time))?;
+    d.set_item("compliance", vec1(py, j))?;
+    d.set_item("t1_events", numpy::PyArray1::from_vec(py, t1s))?;
+    let name = match (method, discrete) {
+        ("linear", true) => "linear-discrete",
+        ("linear", false) => "linear",
+        _ => "time",
+    };
+    d.set_item("method", name)?;
+    d.set_item(
+        "end",
+        end.map(|e| match e {
+            CreepEnd::Completed => "completed",
+            CreepEnd::StrainLimit => "strain-limit",
+        }),
+    )?;
     Ok(d)
 }

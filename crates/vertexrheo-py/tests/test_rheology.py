@@ -263,3 +263,21 @@ def test_step_strain_equals_the_clis_and_its_exact_response(cli, tmp_path, hex4)
     assert r["t1_events"].dtype == np.int64 and not r["t1_events"].any()
     with pytest.raises(ValueError, match="strain step 0"):
         vr.step_strain(hex4, 0.0)
+
+
+def test_creep_equals_the_clis_and_its_exact_response(cli, tmp_path, hex4):
+    p = tmp_path / "t.json"
+    hex4.save(p)
+    csv = read_csv(cli.run("creep", p, "--t-max", 5, "--points", 6))
+    r = vr.creep(hex4, t_max=5, points=6)
+    np.testing.assert_allclose(r["time"], floats(csv["time"]), rtol=1e-12)
+    np.testing.assert_allclose(r["compliance"], floats(csv["compliance"]), rtol=1e-12)
+    np.testing.assert_allclose(r["strain"], r["compliance"] * 1e-7, rtol=1e-12)
+    exact = vr.creep(hex4, t_max=5, points=6, method="linear", discrete=True)
+    np.testing.assert_allclose(r["compliance"], exact["compliance"], rtol=1e-6)
+    assert r["end"] == "completed" and exact["end"] is None
+    assert r["method"] == "time" and exact["method"] == "linear-discrete"
+    with pytest.raises(ValueError, match="imposed stress 0"):
+        vr.creep(hex4, 0.0)
+    with pytest.raises(ValueError, match="discrete=True applies"):
+        vr.creep(hex4, discrete=True)

@@ -30,6 +30,7 @@ from ._core import (
     SweepResult,
     Tissue,
     __version__,
+    creep,
     disordered,
     fit,
     hessian_csc,
@@ -66,6 +67,7 @@ __all__ = [
     "set_memory_limit",
     "spectrum",
     "step_strain",
+    "creep",
     "sweep",
     "theory",
 ]

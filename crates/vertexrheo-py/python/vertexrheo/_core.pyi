@@ -196,6 +196,19 @@ def step_strain(
     discrete: bool = False,
     t1: bool = True,
 ) -> dict[str, Any]: ...
+def creep(
+    tissue: Tissue,
+    stress: float = ...,
+    *,
+    mode: str = "shear",
+    t_max: float = ...,
+    points: int = ...,
+    dt: float = ...,
+    strain_max: float = ...,
+    method: Literal["time", "linear"] = "time",
+    discrete: bool = False,
+    t1: bool = True,
+) -> dict[str, Any]: ...
 def hessian_csc(
     tissue: Tissue, mode: str = "shear"
 ) -> Tuple[
