@@ -10,6 +10,7 @@ mod budget;
 mod errors;
 mod fit;
 mod interrupt;
+mod protocols;
 mod rheology;
 mod study;
 mod tissue;
@@ -35,8 +36,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(tissue::disordered, m)?)?;
     m.add_function(wrap_pyfunction!(rheology::sweep, m)?)?;
     m.add_function(wrap_pyfunction!(rheology::spectrum, m)?)?;
-    m.add_function(wrap_pyfunction!(rheology::step_strain, m)?)?;
-    m.add_function(wrap_pyfunction!(rheology::creep, m)?)?;
+    m.add_function(wrap_pyfunction!(protocols::step_strain, m)?)?;
+    m.add_function(wrap_pyfunction!(protocols::creep, m)?)?;
     m.add_function(wrap_pyfunction!(rheology::hessian_csc, m)?)?;
     m.add_function(wrap_pyfunction!(rheology::theory, m)?)?;
     m.add_function(wrap_pyfunction!(fit::fit, m)?)?;
