@@ -113,11 +113,14 @@ pub fn quasistatic(
         state
             .deform(&inc)
             .map_err(|err| RheologyError::BadParameter(format!("strain {e}: {err}")))?;
-        let (before, before_tissue) = (contacts(&state), state.clone());
+        let (before, before_pairs) = (contacts(&state), neighbour_pairs(&state));
         relax(&p.relax, &mut state).map_err(|err| {
             RheologyError::BadParameter(format!("relaxation at strain {e} failed: {err}"))
         })?;
-        let net = net_t1_transitions(&before_tissue, &state);
+        let net = neighbour_pairs(&state)
+            .symmetric_difference(&before_pairs)
+            .count()
+            / 2;
         // a T1 that joins the same vertex pairs through other images (tiny
         // tilings) changes neither count's sets equally: either marks it
         let r = row(&state, e, net);
@@ -139,14 +142,19 @@ pub fn quasistatic(
 /// `B` separates them and joins the two cells at its ends, `C`, `D`); a T1
 /// undone within the step is not counted.
 pub fn net_t1_transitions(before: &Tissue, after: &Tissue) -> usize {
-    let pairs = |t: &Tissue| -> std::collections::BTreeSet<(u32, u32)> {
-        t.topology
-            .junctions()
-            .iter()
-            .map(|j| (j.cells[0].min(j.cells[1]), j.cells[0].max(j.cells[1])))
-            .collect()
-    };
-    pairs(before).symmetric_difference(&pairs(after)).count() / 2
+    neighbour_pairs(before)
+        .symmetric_difference(&neighbour_pairs(after))
+        .count()
+        / 2
+}
+
+/// The pairs of neighbouring cells (those sharing a junction).
+fn neighbour_pairs(t: &Tissue) -> std::collections::BTreeSet<(u32, u32)> {
+    t.topology
+        .junctions()
+        .iter()
+        .map(|j| (j.cells[0].min(j.cells[1]), j.cells[0].max(j.cells[1])))
+        .collect()
 }
 
 /// The vertex pairs joined by a junction (independent of image shifts, so

@@ -131,14 +131,7 @@ fn sweep(pts: &[&ProtocolPoint]) -> Option<Built> {
         Scale::Log,
         third,
     );
-    Some((
-        Figure {
-            title: String::new(),
-            panels: vec![a, b],
-            columns: 2,
-        },
-        notes,
-    ))
+    super::grid(vec![a, b], 2).map(|f| (f, notes))
 }
 
 fn lissajous(pts: &[&ProtocolPoint], spec: &PlotSpec) -> Option<Built> {
@@ -240,14 +233,7 @@ fn lissajous(pts: &[&ProtocolPoint], spec: &PlotSpec) -> Option<Built> {
             )
         })
         .collect();
-    Some((
-        Figure {
-            title: String::new(),
-            panels: vec![a, b],
-            columns: 2,
-        },
-        notes,
-    ))
+    super::grid(vec![a, b], 2).map(|f| (f, notes))
 }
 
 fn onset(pts: &[&ProtocolPoint]) -> Option<Built> {

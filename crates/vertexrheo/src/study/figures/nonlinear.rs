@@ -405,14 +405,7 @@ fn yield_figure(pts: &[&ProtocolPoint]) -> Option<Built> {
         Scale::Linear,
         stress_series,
     );
-    Some((
-        Figure {
-            title: String::new(),
-            panels: vec![a, b],
-            columns: 2,
-        },
-        notes,
-    ))
+    super::grid(vec![a, b], 2).map(|f| (f, notes))
 }
 
 /// One creep run: `S0`, its late strain rate, whether it flowed.
