@@ -188,6 +188,74 @@ fn every_tissue_figure_kind_is_drawn_with_its_key_numbers() {
     }
 }
 
+/// A merge only reads stored results: the figures' computations are figure
+/// points of the run (`figure-points/`), a merge redraws the same bytes
+/// from them, refuses when one is missing instead of recomputing it, and a
+/// changed plot field that decides a computation is a changed definition
+/// (a caption is not).
+#[test]
+fn merge_reads_stored_figure_points_only() {
+    let dir = tempfile::tempdir().unwrap();
+    let s = write(dir.path(), "kinds.toml", FIGURES);
+    let res = dir.path().join("res");
+    let (study, results) = (s.to_str().unwrap(), res.to_str().unwrap());
+    run_ok(&["run", study, "--results", results, "-q"]);
+    let root = res.join("kinds");
+    let mut stored: Vec<String> = std::fs::read_dir(root.join("figure-points"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    stored.sort();
+    assert_eq!(
+        stored,
+        [
+            "blocks_solid_p3.6000_s0.json",
+            "overlay_fluid_p3.9000_s1.json",
+            "overlay_solid_p3.6000_s0.json",
+            "procedure_dis_p3.7000_s1.json",
+            "signal_fluid_p3.9000_s1.json",
+            "signal_solid_p3.6000_s0.json",
+        ]
+    );
+    // redrawn from the stored results: the same bytes
+    let before = common::files(&root.join("figures"));
+    std::fs::remove_dir_all(root.join("figures")).unwrap();
+    std::fs::remove_dir_all(root.join("data")).unwrap();
+    run_ok(&["merge", root.to_str().unwrap()]);
+    assert_eq!(before, common::files(&root.join("figures")));
+    // a missing figure point is not recomputed by a merge
+    let blocks = root.join("figure-points/blocks_solid_p3.6000_s0.json");
+    let kept = std::fs::read(&blocks).unwrap();
+    std::fs::remove_file(&blocks).unwrap();
+    let (code, _, err) = common::run(&["merge", root.to_str().unwrap()]);
+    assert_ne!(code, 0);
+    assert!(
+        err.contains("not computed yet") && err.contains("blocks_solid_p3.6000_s0"),
+        "{err}"
+    );
+    std::fs::write(&blocks, kept).unwrap();
+    // a caption is drawing only; omega decides the computation
+    let captioned = FIGURES.replace(
+        "name = \"blocks\"\ntissues",
+        "name = \"blocks\"\ncaption = \"new words\"\ntissues",
+    );
+    assert_ne!(captioned, FIGURES);
+    write(dir.path(), "kinds.toml", &captioned);
+    run_ok(&["run", study, "--results", results, "-q"]);
+    let faster = captioned.replace(
+        "omega = 1.0\n[[plots]]\nkind = \"fits\"",
+        "omega = 2.0\n[[plots]]\nkind = \"fits\"",
+    );
+    assert_ne!(faster, captioned);
+    write(dir.path(), "kinds.toml", &faster);
+    let (code, _, err) = common::run(&["run", study, "--results", results, "-q"]);
+    assert_ne!(code, 0);
+    assert!(
+        err.contains("figure point blocks_solid_p3.6000_s0") && err.contains("figure.omega"),
+        "{err}"
+    );
+}
+
 fn member(name: &str, family: &str, p0: &str) -> String {
     format!(
         r#"

@@ -14,8 +14,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::RecvTimeoutError;
 use std::time::Duration;
 use vertexrheo::solvers::{FireObserver, FireStatus};
-use vertexrheo::study::StudyObserver;
 use vertexrheo::tissue::Tissue;
+use vertexrheo_study::StudyObserver;
 
 /// The flag set when a signal arrived: observers that stop on it.
 #[derive(Clone, Copy)]

@@ -431,7 +431,7 @@ impl PySpectrum {
     /// ``"solid"``, ``"fluid"`` or ``"unstable"``.
     #[getter]
     fn phase(&self) -> &'static str {
-        vertexrheo::study::ensemble::phase_name(self.spectrum.phase)
+        vertexrheo_study::ensemble::phase_name(self.spectrum.phase)
     }
     /// Strain mode of the couplings.
     #[getter]
@@ -520,7 +520,7 @@ impl PySpectrum {
         format!(
             "<vertexrheo.Spectrum {} modes, {}, {} zero modes, affine modulus {:e}>",
             self.spectrum.eigenvalues.len(),
-            vertexrheo::study::ensemble::phase_name(self.spectrum.phase),
+            vertexrheo_study::ensemble::phase_name(self.spectrum.phase),
             self.spectrum.zero_modes,
             self.spectrum.affine_modulus
         )

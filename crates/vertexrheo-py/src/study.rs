@@ -7,7 +7,7 @@ use crate::interrupt::{interruptible, Cancel};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::path::{Path, PathBuf};
-use vertexrheo::study::{
+use vertexrheo_study::{
     clear_stale_results, collection, run_study as run, Shard, Study, StudyRunError,
 };
 
@@ -34,7 +34,7 @@ fn run_one(
     shard: Shard,
     cancel: Cancel<'_>,
 ) -> Result<Summary> {
-    budget::check(&vertexrheo::study::size::estimate(
+    budget::check(&vertexrheo_study::size::estimate(
         study,
         rayon::current_num_threads(),
     ))?;
@@ -90,7 +90,7 @@ pub fn run_study<'py>(
     // the study: a path (os.PathLike, or a string naming a file), or TOML text
     let (text, origin, base) = match study {
         None => (
-            vertexrheo::study::QUICKSTART.to_string(),
+            vertexrheo_study::QUICKSTART.to_string(),
             "built-in quickstart".to_string(),
             PathBuf::new(),
         ),
@@ -142,7 +142,7 @@ pub fn run_study<'py>(
             }
         }
         for m in &members {
-            vertexrheo::study::check_results(&m.study, &results).map_err(study_error)?;
+            vertexrheo_study::check_results(&m.study, &results).map_err(study_error)?;
         }
         let mut runs = Vec::new();
         for m in &members {

@@ -9,7 +9,9 @@
 //! Stress is tension-positive: `sigma = (1/V) dE/d(strain)`.
 //!
 //! Modules follow the data flow: box and topology → tilings → model →
-//! solvers → rheology → analysis and fits → I/O → CLI.
+//! solvers → rheology → analysis and fits → I/O. Studies, figures and
+//! rendering live in the `vertexrheo-study` crate, the command line in
+//! `vertexrheo-cli`, the Python module in `vertexrheo-py`.
 
 pub mod fit;
 pub mod fourfold;
@@ -17,12 +19,9 @@ pub mod geometry;
 pub mod io;
 pub mod measure;
 pub mod model;
-pub mod plot;
-pub mod render;
 pub mod resources;
 pub mod rheology;
 pub mod solvers;
-pub mod study;
 pub mod t1;
 pub mod theory;
 pub mod tiling;

@@ -6,9 +6,9 @@ use clap::{Args, ValueEnum};
 use std::path::PathBuf;
 use vertexrheo::io::read_tissue;
 use vertexrheo::resources;
-use vertexrheo::study::compute::build_tissue;
-use vertexrheo::study::{TilingKind, TissueFamily, TissueKey};
 use vertexrheo::tissue::Tissue;
+use vertexrheo_study::compute::build_tissue;
+use vertexrheo_study::{TilingKind, TissueFamily, TissueKey};
 
 /// Tiling of a generated ensemble.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]

@@ -6,7 +6,7 @@ use anyhow::Context;
 use clap::Args;
 use std::path::PathBuf;
 use vertexrheo::io::read_tissue;
-use vertexrheo::render::{write_pvd, write_snapshot, write_vtp, RenderOptions};
+use vertexrheo_study::render::{write_pvd, write_snapshot, write_vtp, RenderOptions};
 
 /// Options of `render`.
 #[derive(Debug, Args)]

@@ -7,7 +7,9 @@ use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::PathBuf;
-use vertexrheo::study::{
+use vertexrheo_study::figure_points::FigureKey;
+use vertexrheo_study::protocols::ProtocolKey;
+use vertexrheo_study::{
     check_results, clear_stale_results, collection, merge_study, run_study, PointKey, RunSummary,
     Shard, Store, Study, StudyObserver, TissueKey,
 };
@@ -51,16 +53,29 @@ struct Progress {
     verbose: bool,
 }
 
+impl Progress {
+    /// One more point of the run's total (moduli, protocol or figure).
+    fn done(&self, what: &str, id: &str, computed: bool) {
+        self.bar.inc(1);
+        if self.verbose {
+            let how = if computed { "computed" } else { "already done" };
+            self.bar.println(format!("{what} {id}: {how}"));
+        }
+    }
+}
+
 impl StudyObserver for Progress {
     fn start(&self, total: usize) {
         self.bar.set_length(total as u64);
     }
     fn point_done(&self, key: &PointKey, computed: bool) {
-        self.bar.inc(1);
-        if self.verbose {
-            let what = if computed { "computed" } else { "already done" };
-            self.bar.println(format!("point {}: {what}", key.id()));
-        }
+        self.done("point", &key.id(), computed);
+    }
+    fn protocol_done(&self, key: &ProtocolKey, computed: bool) {
+        self.done("protocol point", &key.id(), computed);
+    }
+    fn figure_done(&self, key: &FigureKey, computed: bool) {
+        self.done("figure point", &key.id(), computed);
     }
     fn tissue_built(&self, key: &TissueKey) {
         if self.verbose {
@@ -77,7 +92,7 @@ pub fn run(a: &RunArgs) -> anyhow::Result<()> {
             p.display().to_string(),
         ),
         None => (
-            vertexrheo::study::QUICKSTART.to_string(),
+            vertexrheo_study::QUICKSTART.to_string(),
             "built-in quickstart".to_string(),
         ),
     };
@@ -155,7 +170,7 @@ fn fresh(a: &RunArgs, study: &Study) -> anyhow::Result<()> {
 fn run_one(a: &RunArgs, study: &Study, text: &str) -> anyhow::Result<(RunSummary, f64)> {
     let shard = a.shard.unwrap_or(Shard::ALL);
     // refuse what cannot fit before the results folder is made
-    crate::budget().check(&vertexrheo::study::size::estimate(
+    crate::budget().check(&vertexrheo_study::size::estimate(
         study,
         rayon::current_num_threads(),
     ))?;

@@ -37,7 +37,7 @@ use vertexrheo::rheology::{
     sweep_linear_discrete, LinearMethod, LinearOptions, RheologyError, SampleOrder, Spectrum,
     SpectrumOptions, StabilityOptions, TimeDomainParams, FORCE_TOLERANCE,
 };
-use vertexrheo::study::ensemble::mean_sem;
+use vertexrheo_study::ensemble::mean_sem;
 
 /// Strain mode on the command line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -299,7 +299,7 @@ pub fn phase_of(t: &vertexrheo::tissue::Tissue, mode: StrainMode) -> anyhow::Res
         return Ok("unknown");
     }
     let s = Spectrum::compute(t, mode, &SpectrumOptions::default())?;
-    Ok(vertexrheo::study::ensemble::phase_name(s.phase))
+    Ok(vertexrheo_study::ensemble::phase_name(s.phase))
 }
 
 type Moduli = (Vec<f64>, Vec<f64>, Vec<f64>);

@@ -50,7 +50,7 @@ pub use flow_curve::{
     ParseFlowModelError,
 };
 pub use models::{
-    burgers_pq_modulus, maxwell_element, sls_modulus, Model, ModelSpec, ParseModelError,
+    burgers_pq_modulus, maxwell_element, sls_modulus, Layout, Model, ModelSpec, ParseModelError,
 };
 pub use quality::{Quality, QUALITY_THRESHOLD};
 pub use result::{Candidate, FitResult, Named};

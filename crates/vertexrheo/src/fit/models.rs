@@ -65,7 +65,7 @@ pub enum Model {
 
 /// Index layout of a spring–dashpot model in its parameter vector.
 #[derive(Debug, Clone)]
-pub(crate) struct Layout {
+pub struct Layout {
     /// Index of the parallel spring, if any.
     pub spring: Option<usize>,
     /// `(index of E_k, index of eta_k)` for each Maxwell element, in label order.
@@ -107,7 +107,7 @@ impl Model {
     }
 
     /// Layout of the spring–dashpot models; `None` for `Fractional`.
-    pub(crate) fn layout(&self) -> Option<Layout> {
+    pub fn layout(&self) -> Option<Layout> {
         let dashpot = self.base().is_some().then(|| self.n_params() - 1);
         match *self {
             Model::Sls | Model::Jeffreys => Some(Layout {

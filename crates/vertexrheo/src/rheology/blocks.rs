@@ -15,10 +15,10 @@
 //! residual force) drops out of the transform exactly.
 
 use super::C64;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// The estimate of one block.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct BlockEstimate {
     /// Block number (1-based, as in the paper).
     pub block: usize,

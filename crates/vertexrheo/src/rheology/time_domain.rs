@@ -286,7 +286,7 @@ impl TimeDomainResult {
 }
 
 /// One stress sample of the protocol.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Sample {
     /// Time since the start (`gamma/(K A0)`).
     pub time: f64,

@@ -1,0 +1,345 @@
+//! Figure points: the computations a few figures need beyond the moduli
+//! and protocol points, done by a run (cached in `figure-points/`, checked,
+//! resumed and sharded like every other point), so that a merge only reads
+//! stored results and a figure can be redrawn without recomputing.
+//!
+//! | plot kind       | computed on the plot's picked tissue of each family          |
+//! |-----------------|---------------------------------------------------------------|
+//! | `stress-signal` | the time-domain protocol for `cycles` cycles, every sample    |
+//! | `blocks`        | the protocol to steady state (at most [`BLOCKS_MAX_CYCLES`]), the block estimates, the first [`BLOCKS_SHOWN`] blocks' samples and the exact steady state of the discrete scheme |
+//! | `overlay`       | the tissue strained by [`PROBE_STRAIN`] and relaxed at fixed box (no T1s) |
+//! | `procedure`     | the RSA seed points and the periodic Voronoi tessellation of the first disordered family |
+//!
+//! A plot picks, per family, the study tissue nearest its `p0` (then its
+//! `seed`; the first in study order on ties). A figure point's definition
+//! is the tissue's (with the family's dissipation), the plot's kind and the
+//! fields of the plot that decide the computation (mode, `omega`, `cycles`,
+//! the time-domain parameters with every default filled in); drawing-only
+//! fields (captions, the strain an overlay shows) are not part of it.
+
+use super::definition::{tissue_value, Definition, Stamp};
+use super::figures::stem;
+use super::points::{tissues, TissueKey};
+use super::schema::{PlotKind, PlotSpec, Study, TilingKind, TissueFamily};
+use crate::compute::{disordered_options, tissue_record};
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+use vertexrheo::geometry::{Predeformation, StrainMode};
+use vertexrheo::io::Provenance;
+use vertexrheo::rheology::{
+    oscillate_observed, sweep_linear, BlockEstimate, LinearOptions, Sample, TimeDomainParams,
+};
+use vertexrheo::solvers::{relax, RelaxParams};
+use vertexrheo::tissue::Tissue;
+
+/// Strain actually applied for an overlay (the figure scales the
+/// displacement up to the strain it shows: linear response).
+pub const PROBE_STRAIN: f64 = 1e-4;
+
+/// Largest number of cycles a blocks figure simulates.
+pub const BLOCKS_MAX_CYCLES: usize = 600;
+
+/// Blocks of the signal a blocks figure shows (and stores).
+pub const BLOCKS_SHOWN: usize = 4;
+
+/// Cycles a stress-signal figure simulates by default.
+pub const SIGNAL_CYCLES: usize = 6;
+
+/// One figure point: a plot (by its file stem) and one of its tissues.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FigureKey {
+    /// The tissue.
+    pub tissue: TissueKey,
+    /// The plot's file stem (`figures/<plot>.svg`).
+    pub plot: String,
+}
+
+impl FigureKey {
+    /// File-name id, e.g. `S2-signal_hex_p3.6000_s1`.
+    pub fn id(&self) -> String {
+        format!("{}_{}", self.plot, self.tissue.id())
+    }
+}
+
+/// What a figure point computed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum FigureData {
+    /// The time-domain protocol (stress-signal and blocks figures).
+    Oscillation {
+        /// Strain mode.
+        mode: StrainMode,
+        /// Frequency (`K A0/gamma`).
+        omega: f64,
+        /// Strain amplitude.
+        amplitude: f64,
+        /// Time step used (`gamma/(K A0)`).
+        dt: f64,
+        /// Cycles simulated.
+        cycles: usize,
+        /// Samples per block.
+        samples_per_block: usize,
+        /// Cycles per block.
+        cycles_per_block: usize,
+        /// Whether the block estimates reached steady state.
+        converged: bool,
+        /// The final `G'` and `G''` (`K A0`).
+        modulus: [f64; 2],
+        /// Every block's estimate.
+        blocks: Vec<BlockEstimate>,
+        /// The stored samples (all, or the first [`BLOCKS_SHOWN`] blocks).
+        samples: Vec<Sample>,
+        /// The exact steady state of the discrete scheme (same `dt` and
+        /// sampling order), if asked for (blocks figures).
+        exact: Option<[f64; 2]>,
+    },
+    /// The tissue strained by `strain` and relaxed at fixed box.
+    Probe {
+        /// Strain mode.
+        mode: StrainMode,
+        /// Strain applied.
+        strain: f64,
+        /// The deformed, relaxed tissue (tissue-file record).
+        deformed: Value,
+    },
+    /// The making of a disordered tiling.
+    Procedure {
+        /// RSA seed points (fractions of the box side).
+        seeds: Vec<[f64; 2]>,
+        /// Exclusion distance used (`sqrt(A0)`).
+        exclusion_distance: f64,
+        /// Box side (`sqrt(A0)`).
+        side: f64,
+        /// The periodic Voronoi tessellation before relaxation, pre-deformed
+        /// as the study builds it (tissue-file record).
+        voronoi: Value,
+    },
+}
+
+/// A stored figure point.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FigurePoint {
+    /// Which point.
+    pub key: FigureKey,
+    /// The data (`None` when the point failed).
+    pub data: Option<FigureData>,
+    /// Why the point could not be computed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub failure: Option<String>,
+    /// What the point was computed from.
+    #[serde(flatten)]
+    pub stamp: Stamp,
+}
+
+impl FigurePoint {
+    /// The record of a point that failed.
+    pub fn failed(key: &FigureKey, message: String) -> Self {
+        FigurePoint {
+            key: key.clone(),
+            data: None,
+            failure: Some(message),
+            stamp: Stamp::default(),
+        }
+    }
+}
+
+/// Whether plots of this kind need figure points.
+pub fn computes(kind: PlotKind) -> bool {
+    matches!(
+        kind,
+        PlotKind::StressSignal | PlotKind::Blocks | PlotKind::Overlay | PlotKind::Procedure
+    )
+}
+
+/// The study tissue of `family` nearest the spec's `p0` and `seed` (the
+/// first in study order on ties).
+fn pick<'a>(
+    spec: &PlotSpec,
+    all: &'a [(TissueKey, &TissueFamily)],
+    family: &str,
+) -> Option<&'a TissueKey> {
+    let mut best: Option<(&TissueKey, (f64, u64))> = None;
+    for (k, _) in all.iter().filter(|(k, _)| k.family == family) {
+        let d = spec.p0.map_or(0.0, |x| (k.p0 - x).abs());
+        let s = spec.seed.map_or(0, |s| u64::from(s != k.seed));
+        if best.is_none_or(|(_, b)| (d, s) < b) {
+            best = Some((k, (d, s)));
+        }
+    }
+    best.map(|(k, _)| k)
+}
+
+/// Every figure point of the study, in plot order, with the plot spec.
+pub fn figure_keys(study: &Study) -> Vec<(FigureKey, &PlotSpec)> {
+    let all = tissues(study);
+    let mut out = Vec::new();
+    for (i, spec) in study.plots.iter().enumerate() {
+        if !computes(spec.kind) {
+            continue;
+        }
+        let plot = stem(spec, i + 1);
+        let fams = study
+            .tissues
+            .iter()
+            .filter(|f| super::figures::selected(spec, &f.name))
+            .filter(|f| spec.kind != PlotKind::Procedure || f.kind == TilingKind::Disordered);
+        for fam in fams {
+            if let Some(k) = pick(spec, &all, &fam.name) {
+                out.push((
+                    FigureKey {
+                        tissue: k.clone(),
+                        plot: plot.clone(),
+                    },
+                    spec,
+                ));
+            }
+            if spec.kind == PlotKind::Procedure {
+                // the first disordered family only
+                break;
+            }
+        }
+    }
+    out
+}
+
+/// The time-domain parameters of an oscillation plot (`None` for the
+/// other kinds).
+fn oscillation_params(study: &Study, spec: &PlotSpec) -> Option<TimeDomainParams> {
+    let base = TimeDomainParams {
+        sample: study.analysis.sample,
+        ..TimeDomainParams::default()
+    };
+    match spec.kind {
+        PlotKind::StressSignal => Some(TimeDomainParams {
+            max_cycles: spec.cycles.unwrap_or(SIGNAL_CYCLES),
+            // never "converged": exactly `cycles` cycles are simulated
+            rel_tol: f64::MIN_POSITIVE,
+            ..base
+        }),
+        PlotKind::Blocks => Some(TimeDomainParams {
+            max_cycles: BLOCKS_MAX_CYCLES,
+            ..base
+        }),
+        _ => None,
+    }
+}
+
+/// The definition of a figure point (module docs).
+pub fn figure_definition(study: &Study, key: &FigureKey, spec: &PlotSpec) -> Definition {
+    let fam = study
+        .tissues
+        .iter()
+        .find(|f| f.name == key.tissue.family)
+        .expect("keys are made from the study's families");
+    let mut m = tissue_value(&key.tissue, fam);
+    let mut figure = serde_json::json!({ "kind": spec.kind });
+    match spec.kind {
+        PlotKind::StressSignal | PlotKind::Blocks => {
+            figure["mode"] = serde_json::json!(mode_of(spec));
+            figure["omega"] = serde_json::json!(spec.omega.unwrap_or(1.0));
+            figure["time_domain"] = serde_json::to_value(oscillation_params(study, spec))
+                .expect("parameters serialise");
+        }
+        PlotKind::Overlay => {
+            figure["mode"] = serde_json::json!(mode_of(spec));
+            figure["strain"] = serde_json::json!(PROBE_STRAIN);
+            figure["relax"] = serde_json::to_value(RelaxParams::default()).expect("serialises");
+        }
+        _ => {}
+    }
+    m.insert("figure".into(), figure);
+    Definition::new(Value::Object(m))
+}
+
+fn mode_of(spec: &PlotSpec) -> StrainMode {
+    spec.mode.unwrap_or(StrainMode::Shear)
+}
+
+/// Compute a figure point on its tissue `t` (relaxed, with the family's
+/// dissipation).
+pub fn compute_figure_point(
+    study: &Study,
+    key: &FigureKey,
+    spec: &PlotSpec,
+    t: &Tissue,
+) -> Result<FigureData, String> {
+    let fam = study
+        .tissues
+        .iter()
+        .find(|f| f.name == key.tissue.family)
+        .expect("keys are made from the study's families");
+    let mode = mode_of(spec);
+    match spec.kind {
+        PlotKind::StressSignal | PlotKind::Blocks => {
+            let params = oscillation_params(study, spec).expect("an oscillation plot");
+            let omega = spec.omega.unwrap_or(1.0);
+            let per_block = params.samples_per_cycle * params.cycles_per_block;
+            let keep = match spec.kind {
+                PlotKind::Blocks => BLOCKS_SHOWN * per_block,
+                _ => usize::MAX,
+            };
+            let mut samples = Vec::new();
+            let r = oscillate_observed(t, mode, omega, &params, &mut |s| {
+                if samples.len() < keep {
+                    samples.push(s)
+                }
+            })
+            .map_err(|e| e.to_string())?;
+            let exact = if spec.kind == PlotKind::Blocks {
+                let opts = LinearOptions {
+                    dt: Some(r.schedule.dt),
+                    sample: params.sample,
+                    ..LinearOptions::default()
+                };
+                let s = sweep_linear(t, mode, &[omega], &opts).map_err(|e| e.to_string())?;
+                s.points.first().map(|p| [p.storage, p.loss])
+            } else {
+                None
+            };
+            let g = r.modulus();
+            Ok(FigureData::Oscillation {
+                mode,
+                omega,
+                amplitude: params.amplitude,
+                dt: r.schedule.dt,
+                cycles: r.cycles,
+                samples_per_block: per_block,
+                cycles_per_block: params.cycles_per_block,
+                converged: r.converged,
+                modulus: [g.re, g.im],
+                blocks: r.blocks,
+                samples,
+                exact,
+            })
+        }
+        PlotKind::Overlay => {
+            let mut d = t.clone();
+            d.deform(&mode.gradient(PROBE_STRAIN))
+                .map_err(|e| e.to_string())?;
+            relax(&RelaxParams::default(), &mut d)
+                .map_err(|e| format!("overlay relaxation: {e}"))?;
+            Ok(FigureData::Probe {
+                mode,
+                strain: PROBE_STRAIN,
+                deformed: tissue_record(&d, &Provenance::default()),
+            })
+        }
+        PlotKind::Procedure => {
+            let opts = disordered_options(&key.tissue, fam);
+            let seeds = vertexrheo::tiling::rsa_points(&opts).map_err(|e| e.to_string())?;
+            let mut voronoi = vertexrheo::tiling::disordered(&opts).map_err(|e| e.to_string())?;
+            // as the study builds it: pre-deformed before relaxation
+            if let Some(pd) = key.tissue.predeform.as_deref() {
+                let pd = Predeformation::parse(pd)?;
+                voronoi.deform(&pd.gradient()).map_err(|e| e.to_string())?;
+            }
+            Ok(FigureData::Procedure {
+                seeds,
+                exclusion_distance: opts.exclusion_distance(),
+                side: opts.side,
+                voronoi: tissue_record(&voronoi, &Provenance::default()),
+            })
+        }
+        other => Err(format!("plot kind {other:?} computes no figure point")),
+    }
+}
