@@ -109,10 +109,16 @@ pub fn check_outputs<'a>(
 /// Serialise `rows` as CSV (header from the row type's field names, one
 /// serde row type per file) and [`emit`] it.
 pub fn emit_csv<R: serde::Serialize>(path: Option<&Path>, rows: &[R]) -> anyhow::Result<()> {
+    emit(path, &csv_string(rows)?)
+}
+
+/// `rows` as CSV text (header from the row type's field names, `None`
+/// fields empty).
+pub fn csv_string<R: serde::Serialize>(rows: &[R]) -> anyhow::Result<String> {
     let mut w = csv::Writer::from_writer(Vec::new());
     for r in rows {
         w.serialize(r)?;
     }
     let bytes = w.into_inner().map_err(|e| anyhow::anyhow!("{e}"))?;
-    emit(path, std::str::from_utf8(&bytes)?)
+    Ok(String::from_utf8(bytes)?)
 }

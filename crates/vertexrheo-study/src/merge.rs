@@ -12,11 +12,10 @@ use super::points::{tissues, PointKey};
 use super::protocols::{protocol_definition, protocol_keys, ProtocolData, ProtocolPoint};
 use super::run::FIGURE_POINTS;
 use super::schema::Study;
-use super::store::Store;
+use super::store::{csv_text, Store};
 use super::StudyRunError;
 use super::{CheckedBy, DefinitionError, Item};
 use std::collections::BTreeSet;
-use std::fmt::Write;
 use vertexrheo::rheology::Phase;
 
 /// A fitted ensemble mean.
@@ -336,32 +335,58 @@ fn phase_str(p: Option<Phase>) -> &'static str {
     p.map(phase_name).unwrap_or("unknown")
 }
 
+/// One row of `data/<family>-<mode>.csv`: a member's moduli at one
+/// frequency (`omega` in `K A0/gamma`, moduli in `K A0`).
+#[derive(serde::Serialize)]
+struct RawRow<'a> {
+    omega: f64,
+    storage: f64,
+    loss: f64,
+    p0: f64,
+    predeform: &'a str,
+    seed: u64,
+    phase: &'a str,
+}
+
 /// Raw per-member moduli of one family and mode.
 pub fn raw_csv(
     pts: &[PointResult],
     family: &str,
     mode: vertexrheo::geometry::StrainMode,
 ) -> String {
-    let mut s = String::from("omega,storage,loss,p0,predeform,seed,phase\n");
-    for p in pts
+    let rows = pts
         .iter()
         .filter(|p| p.key.tissue.family == family && p.key.mode == mode && p.failure.is_none())
-    {
-        for i in 0..p.omega.len() {
-            let _ = writeln!(
-                s,
-                "{},{},{},{},{},{},{}",
-                p.omega[i],
-                p.storage[i],
-                p.loss[i],
-                p.key.tissue.p0,
-                pd(&p.key.tissue.predeform),
-                p.key.tissue.seed,
-                phase_str(p.phase)
-            );
-        }
-    }
-    s
+        .flat_map(|p| {
+            (0..p.omega.len()).map(move |i| RawRow {
+                omega: p.omega[i],
+                storage: p.storage[i],
+                loss: p.loss[i],
+                p0: p.key.tissue.p0,
+                predeform: pd(&p.key.tissue.predeform),
+                seed: p.key.tissue.seed,
+                phase: phase_str(p.phase),
+            })
+        });
+    csv_text(rows)
+}
+
+/// One row of `data/<family>-<mode>-mean.csv`: an ensemble's mean moduli
+/// at one frequency with the standard error (`_sem`) and standard
+/// deviation (`_sd`) across its members.
+#[derive(serde::Serialize)]
+struct MeanRow<'a> {
+    omega: f64,
+    storage: f64,
+    loss: f64,
+    storage_sem: f64,
+    loss_sem: f64,
+    p0: f64,
+    predeform: &'a str,
+    phase: &'a str,
+    members: usize,
+    storage_sd: f64,
+    loss_sd: f64,
 }
 
 /// Ensemble means with standard errors and standard deviations across the
@@ -371,36 +396,32 @@ pub fn mean_csv(
     family: &str,
     mode: vertexrheo::geometry::StrainMode,
 ) -> String {
-    let mut s = String::from(
-        "omega,storage,loss,storage_sem,loss_sem,p0,predeform,phase,members,storage_sd,loss_sd\n",
-    );
-    for f in fits
+    let rows = fits
         .iter()
         .filter(|f| f.ensemble.family == family && f.ensemble.mode == mode)
-    {
-        let e = &f.ensemble;
-        for i in 0..e.omega().len() {
-            let _ = writeln!(
-                s,
-                "{},{},{},{},{},{},{},{},{},{},{}",
-                e.omega()[i],
-                f.storage[i],
-                f.loss[i],
-                f.storage_sem[i],
-                f.loss_sem[i],
-                e.p0,
-                pd(&e.predeform),
-                phase_str(e.phase),
-                e.members.len(),
-                f.storage_sd[i],
-                f.loss_sd[i]
-            );
-        }
-    }
-    s
+        .flat_map(|f| {
+            let e = &f.ensemble;
+            (0..e.omega().len()).map(move |i| MeanRow {
+                omega: e.omega()[i],
+                storage: f.storage[i],
+                loss: f.loss[i],
+                storage_sem: f.storage_sem[i],
+                loss_sem: f.loss_sem[i],
+                p0: e.p0,
+                predeform: pd(&e.predeform),
+                phase: phase_str(e.phase),
+                members: e.members.len(),
+                storage_sd: f.storage_sd[i],
+                loss_sd: f.loss_sd[i],
+            })
+        });
+    csv_text(rows)
 }
 
-/// Fitted constants of every ensemble of one family and mode.
+/// Fitted constants of every ensemble of one family and mode: one row per
+/// ensemble, a fixed part and then a value and standard-error column for
+/// every constant any of the fits has (so the columns depend on the
+/// models: written record by record rather than from a row type).
 pub fn fits_csv(
     fits: &[EnsembleFit],
     family: &str,
@@ -415,39 +436,51 @@ pub fn fits_csv(
         .filter_map(|f| f.fit.as_ref())
         .flat_map(|f| f.parameters.keys().chain(f.timescales.keys()).cloned())
         .collect();
-    let mut s = String::from(
-        "p0,predeform,phase,members,model,rms_log_residual,rms_rel_storage,rms_rel_loss,peak_error,good_fit",
-    );
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut header: Vec<String> = [
+        "p0",
+        "predeform",
+        "phase",
+        "members",
+        "model",
+        "rms_log_residual",
+        "rms_rel_storage",
+        "rms_rel_loss",
+        "peak_error",
+        "good_fit",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
     for n in &names {
-        let _ = write!(s, ",{n},{n}_stderr");
+        header.push(n.clone());
+        header.push(format!("{n}_stderr"));
     }
-    s.push('\n');
+    w.write_record(&header).expect("writing to memory");
+    let num = |x: Option<f64>| x.map(|x| x.to_string()).unwrap_or_default();
     for f in sel {
         let e = &f.ensemble;
-        let (model, rms) = match &f.fit {
-            Some(ft) => (
+        let mut rec = vec![
+            e.p0.to_string(),
+            pd(&e.predeform).to_string(),
+            phase_str(e.phase).to_string(),
+            e.members.len().to_string(),
+        ];
+        match &f.fit {
+            Some(ft) => rec.extend([
                 ft.model.clone(),
-                format!(
-                    "{},{},{},{},{}",
-                    ft.rms_log_residual,
-                    ft.quality.storage,
-                    ft.quality.loss,
-                    ft.quality.peak,
-                    ft.quality.good
-                ),
+                ft.rms_log_residual.to_string(),
+                ft.quality.storage.to_string(),
+                ft.quality.loss.to_string(),
+                ft.quality.peak.to_string(),
+                ft.quality.good.to_string(),
+            ]),
+            None => rec.extend(
+                ["none".to_string()]
+                    .into_iter()
+                    .chain(vec![String::new(); 5]),
             ),
-            None => ("none".into(), ",,,,".into()),
-        };
-        let _ = write!(
-            s,
-            "{},{},{},{},{},{}",
-            e.p0,
-            pd(&e.predeform),
-            phase_str(e.phase),
-            e.members.len(),
-            model,
-            rms
-        );
+        }
         for n in &names {
             let v = f
                 .fit
@@ -457,12 +490,12 @@ pub fn fits_csv(
                 .fit
                 .as_ref()
                 .and_then(|ft| ft.stderr.get(n).copied().flatten());
-            let fmt = |x: Option<f64>| x.map(|x| x.to_string()).unwrap_or_default();
-            let _ = write!(s, ",{},{}", fmt(v), fmt(se));
+            rec.push(num(v));
+            rec.push(num(se));
         }
-        s.push('\n');
+        w.write_record(&rec).expect("writing to memory");
     }
-    s
+    String::from_utf8(w.into_inner().expect("writing to memory")).expect("UTF-8 fields")
 }
 
 /// One row of the phase table.
@@ -527,21 +560,27 @@ pub fn phase_table(study: &Study, pts: &[PointResult]) -> Vec<PhaseRow> {
     rows
 }
 
+/// One row of `data/phases.csv`.
+#[derive(serde::Serialize)]
+struct PhaseCsvRow<'a> {
+    family: &'a str,
+    p0: f64,
+    predeform: &'a str,
+    members: usize,
+    fluid: usize,
+    unstable: usize,
+    fluid_fraction: f64,
+}
+
 /// CSV of [`phase_table`].
 pub fn phases_csv(rows: &[PhaseRow]) -> String {
-    let mut s = String::from("family,p0,predeform,members,fluid,unstable,fluid_fraction\n");
-    for r in rows {
-        let _ = writeln!(
-            s,
-            "{},{},{},{},{},{},{}",
-            r.family,
-            r.p0,
-            pd(&r.predeform),
-            r.members,
-            r.fluid,
-            r.unstable,
-            r.fluid_fraction()
-        );
-    }
-    s
+    csv_text(rows.iter().map(|r| PhaseCsvRow {
+        family: &r.family,
+        p0: r.p0,
+        predeform: pd(&r.predeform),
+        members: r.members,
+        fluid: r.fluid,
+        unstable: r.unstable,
+        fluid_fraction: r.fluid_fraction(),
+    }))
 }

@@ -23,6 +23,16 @@ use serde::{de::DeserializeOwned, Serialize};
 use std::path::{Path, PathBuf};
 use vertexrheo::io::{remove_stale_temporaries, write_atomic, IoError, STALE_TEMPORARY_AGE};
 
+/// `rows` as CSV text: the header from the row type's field names (one
+/// serde row type per file), `None` fields empty. No rows, no header.
+pub fn csv_text<R: Serialize>(rows: impl IntoIterator<Item = R>) -> String {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for r in rows {
+        w.serialize(r).expect("flat rows serialise");
+    }
+    String::from_utf8(w.into_inner().expect("writing to memory")).expect("UTF-8 fields")
+}
+
 /// The folders a store opens (the root first); `snapshots/` is made by
 /// the figures that write VTK files.
 const FOLDERS: [&str; 7] = [

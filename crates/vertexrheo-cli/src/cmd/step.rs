@@ -12,9 +12,8 @@
 
 use crate::cmd::check_all_finite;
 use crate::cmd::sweep::ModeArg;
-use crate::output::emit;
+use crate::output::emit_csv;
 use clap::{Args, ValueEnum};
-use std::fmt::Write as _;
 use std::path::PathBuf;
 use vertexrheo::io::read_tissue;
 use vertexrheo::rheology::{
@@ -86,7 +85,7 @@ pub fn run(a: &StepArgs) -> anyhow::Result<()> {
         anyhow::bail!("--discrete applies to --method linear only");
     }
     let mode = a.mode.into();
-    let mut csv = String::from("time,relaxation_modulus,method,t1_events\n");
+    let mut rows = Vec::new();
     match a.method {
         StepMethod::Time => {
             crate::budget().check(&vertexrheo::resources::tissue(
@@ -103,7 +102,12 @@ pub fn run(a: &StepArgs) -> anyhow::Result<()> {
                     .iter()
                     .filter(|e| e.changed_topology() && e.time <= r.steps[k] as f64 * r.dt)
                     .count();
-                writeln!(csv, "{time:e},{g:e},time,{t1}")?;
+                rows.push(StepRow {
+                    time,
+                    relaxation_modulus: g,
+                    method: "time",
+                    t1_events: Some(t1),
+                });
             }
         }
         StepMethod::Linear => {
@@ -125,9 +129,24 @@ pub fn run(a: &StepArgs) -> anyhow::Result<()> {
                 format!("relaxation modulus at t = {:e}", times[i])
             })?;
             for (time, g) in times.iter().zip(&g) {
-                writeln!(csv, "{time:e},{g:e},{name},")?;
+                rows.push(StepRow {
+                    time: *time,
+                    relaxation_modulus: *g,
+                    method: name,
+                    t1_events: None,
+                });
             }
         }
     }
-    emit(a.output.as_deref(), &csv)
+    emit_csv(a.output.as_deref(), &rows)
+}
+
+/// One row of the step-strain CSV: time (`gamma/(K A0)`), `G(t)` (`K A0`),
+/// how it was computed, and the T1 transitions so far (time method only).
+#[derive(serde::Serialize)]
+struct StepRow {
+    time: f64,
+    relaxation_modulus: f64,
+    method: &'static str,
+    t1_events: Option<usize>,
 }

@@ -22,12 +22,11 @@
 
 use crate::cmd::check_all_finite;
 use crate::cmd::ensemble::{members, GenerateArgs};
-use crate::output::emit;
+use crate::output::{csv_string, emit, emit_csv};
 use anyhow::Context;
 use clap::{Args, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
-use std::fmt::Write as _;
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use vertexrheo::geometry::StrainMode;
@@ -202,10 +201,6 @@ pub struct SweepArgs {
     pub output: Option<PathBuf>,
 }
 
-fn opt(x: Option<f64>) -> String {
-    x.map(|v| format!("{v:e}")).unwrap_or_default()
-}
-
 /// Run a sweep: one tissue, or an ensemble.
 pub fn run(a: &SweepArgs) -> anyhow::Result<()> {
     let method = match a.method {
@@ -235,16 +230,18 @@ pub fn run(a: &SweepArgs) -> anyhow::Result<()> {
         anyhow::bail!("--blocks applies to a single tissue");
     }
     let mut per_member = Vec::new();
-    let mut member_csv = String::from("member,phase,omega,storage,loss\n");
+    let mut member_rows = Vec::new();
     for (label, t) in &members {
         let (_, _, (omega, storage, loss)) = sweep_one(t, a).with_context(|| label.clone())?;
         let phase = phase_of(t, a.mode.into())?;
         for i in 0..omega.len() {
-            writeln!(
-                member_csv,
-                "{label},{phase},{:e},{:e},{:e}",
-                omega[i], storage[i], loss[i]
-            )?;
+            member_rows.push(MemberRow {
+                member: label.clone(),
+                phase,
+                omega: omega[i],
+                storage: storage[i],
+                loss: loss[i],
+            });
         }
         per_member.push((phase, omega, storage, loss));
     }
@@ -256,7 +253,7 @@ pub fn run(a: &SweepArgs) -> anyhow::Result<()> {
     } else {
         vec!["all"]
     };
-    let mut csv = String::from("omega,storage,loss,storage_sem,loss_sem,members,phase\n");
+    let mut rows = Vec::new();
     for g in groups {
         let sel: Vec<_> = per_member
             .iter()
@@ -274,22 +271,72 @@ pub fn run(a: &SweepArgs) -> anyhow::Result<()> {
             check_all_finite("sweep", v, |i| format!("{name} at omega = {:e}", w[i]))?;
         }
         for i in 0..sel[0].1.len() {
-            writeln!(
-                csv,
-                "{:e},{:e},{:e},{:e},{:e},{},{g}",
-                sel[0].1[i],
-                st.mean[i],
-                lo.mean[i],
-                st.sem[i],
-                lo.sem[i],
-                sel.len()
-            )?;
+            rows.push(EnsembleRow {
+                omega: sel[0].1[i],
+                storage: st.mean[i],
+                loss: lo.mean[i],
+                storage_sem: st.sem[i],
+                loss_sem: lo.sem[i],
+                members: sel.len(),
+                phase: g,
+            });
         }
     }
     if let Some(p) = &a.members {
-        emit(Some(p), &member_csv)?;
+        emit_csv(Some(p), &member_rows)?;
     }
-    emit(a.output.as_deref(), &csv)
+    emit_csv(a.output.as_deref(), &rows)
+}
+
+/// One row of `--members`: a member's moduli at one frequency.
+#[derive(serde::Serialize)]
+struct MemberRow {
+    member: String,
+    phase: &'static str,
+    omega: f64,
+    storage: f64,
+    loss: f64,
+}
+
+/// One row of an ensemble sweep: the mean moduli and their standard errors
+/// across the members of a phase group (`all` without `--split-phase`).
+#[derive(serde::Serialize)]
+struct EnsembleRow<'a> {
+    omega: f64,
+    storage: f64,
+    loss: f64,
+    storage_sem: f64,
+    loss_sem: f64,
+    members: usize,
+    phase: &'a str,
+}
+
+/// One row of a single-tissue sweep (`dt`, `cycles`, `last_change` and the
+/// dissipative parts empty where the method has none; the dissipative
+/// parts are the share of `G*` from the dissipative stress of the internal
+/// terms, 0 with substrate friction alone).
+#[derive(serde::Serialize)]
+struct SweepRow {
+    omega: f64,
+    storage: f64,
+    loss: f64,
+    method: &'static str,
+    dt: Option<f64>,
+    cycles: Option<usize>,
+    converged: bool,
+    last_change: Option<f64>,
+    dissipative_storage: Option<f64>,
+    dissipative_loss: Option<f64>,
+}
+
+/// One row of `--blocks`: a block's estimate at one frequency.
+#[derive(serde::Serialize)]
+struct BlockRow {
+    omega: f64,
+    block: usize,
+    storage: f64,
+    loss: f64,
+    rel_change: Option<f64>,
 }
 
 /// `solid`, `fluid` or `unstable` from the Hessian spectrum (`unknown`
@@ -333,9 +380,7 @@ fn sweep_one(
     // dissipative stress of the internal terms (time method; 0 with
     // substrate friction alone, which does not enter the tissue stress;
     // empty for the linear method)
-    let mut csv = String::from(
-        "omega,storage,loss,method,dt,cycles,converged,last_change,dissipative_storage,dissipative_loss\n",
-    );
+    let mut rows = Vec::new();
     match a.method {
         MethodArg::Linear => {
             if a.blocks.is_some() {
@@ -370,14 +415,18 @@ fn sweep_one(
                 } else {
                     None
                 };
-                writeln!(
-                    csv,
-                    "{:e},{:e},{:e},{name},{},,true,,,",
-                    p.omega,
-                    p.storage,
-                    p.loss,
-                    opt(dt)
-                )?;
+                rows.push(SweepRow {
+                    omega: p.omega,
+                    storage: p.storage,
+                    loss: p.loss,
+                    method: name,
+                    dt,
+                    cycles: None,
+                    converged: true,
+                    last_change: None,
+                    dissipative_storage: None,
+                    dissipative_loss: None,
+                });
             }
         }
         MethodArg::Time => {
@@ -408,7 +457,7 @@ fn sweep_one(
                 })
                 .collect::<Result<Vec<_>, _>>()?;
             pb.finish_and_clear();
-            let mut blocks = String::from("omega,block,storage,loss,rel_change\n");
+            let mut blocks = Vec::new();
             for r in &results {
                 let at = |q: &str| format!("{q} at omega = {:e}", r.omega);
                 crate::cmd::check_finite("sweep", r.storage, || at("storage modulus"))?;
@@ -433,29 +482,26 @@ fn sweep_one(
                 moduli.0.push(r.omega);
                 moduli.1.push(r.storage);
                 moduli.2.push(r.loss);
-                writeln!(
-                    csv,
-                    "{:e},{:e},{:e},time,{:e},{},{},{},{:e},{:e}",
-                    r.omega,
-                    r.storage,
-                    r.loss,
-                    r.schedule.dt,
-                    r.cycles,
-                    r.converged,
-                    opt(r.last_change),
-                    r.dissipative_storage,
-                    r.dissipative_loss
-                )?;
+                rows.push(SweepRow {
+                    omega: r.omega,
+                    storage: r.storage,
+                    loss: r.loss,
+                    method: "time",
+                    dt: Some(r.schedule.dt),
+                    cycles: Some(r.cycles),
+                    converged: r.converged,
+                    last_change: r.last_change,
+                    dissipative_storage: Some(r.dissipative_storage),
+                    dissipative_loss: Some(r.dissipative_loss),
+                });
                 for b in &r.blocks {
-                    writeln!(
-                        blocks,
-                        "{:e},{},{:e},{:e},{}",
-                        r.omega,
-                        b.block,
-                        b.storage,
-                        b.loss,
-                        opt(b.rel_change)
-                    )?;
+                    blocks.push(BlockRow {
+                        omega: r.omega,
+                        block: b.block,
+                        storage: b.storage,
+                        loss: b.loss,
+                        rel_change: b.rel_change,
+                    });
                 }
             }
             let unconverged = results.iter().filter(|r| !r.converged).count();
@@ -466,7 +512,7 @@ fn sweep_one(
                     a.max_cycles
                 );
             }
-            blocks_out = Some(blocks);
+            blocks_out = Some(csv_string(&blocks)?);
         }
     }
     check_all_finite("sweep", &moduli.1, |i| {
@@ -475,5 +521,5 @@ fn sweep_one(
     check_all_finite("sweep", &moduli.2, |i| {
         format!("loss modulus at omega = {:e}", moduli.0[i])
     })?;
-    Ok((csv, blocks_out, moduli))
+    Ok((csv_string(&rows)?, blocks_out, moduli))
 }

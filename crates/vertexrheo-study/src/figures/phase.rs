@@ -6,8 +6,8 @@
 use super::{selected, Built, FigureInput};
 use crate::plot::{xy_panel, Colour, Marker, Scale, Series, SeriesStyle};
 use crate::schema::PlotSpec;
+use crate::store::csv_text;
 use std::collections::BTreeMap;
-use std::fmt::Write;
 use vertexrheo::geometry::{Predeformation, StrainMode};
 use vertexrheo::rheology::Phase;
 use vertexrheo::theory::{p_c, p_c_predeformed};
@@ -33,6 +33,19 @@ fn with_factor(kind: &str, a: f64) -> Option<Predeformation> {
 
 /// One tissue's stability: `(kind, a, p0, stable, lambda_min)`.
 type Row = (&'static str, f64, f64, bool, f64);
+
+/// One row of `data/<figure>.csv`: a tissue's kind of pre-deformation,
+/// factor `a`, `p0`, Hessian stability, lowest non-trivial eigenvalue
+/// (`K A0`) and the closed-form `p_c(a)` (empty where it has none).
+#[derive(serde::Serialize)]
+struct PhaseDiagramRow<'a> {
+    kind: &'a str,
+    a: f64,
+    p0: f64,
+    stable: bool,
+    lambda_min_nontrivial: f64,
+    p_c_closed_form: Option<f64>,
+}
 
 /// Mean cell shape index `P / sqrt(A0)` of a stored tissue.
 fn mean_shape_index(t: &vertexrheo::tissue::Tissue) -> f64 {
@@ -87,7 +100,7 @@ pub(super) fn phase_diagram(
     if kinds.is_empty() {
         kinds.push("none");
     }
-    let mut csv = String::from("kind,a,p0,stable,lambda_min_nontrivial,p_c_closed_form\n");
+    let mut csv = Vec::new();
     let mut notes = Vec::new();
     let mut panels = Vec::new();
     for kind in kinds {
@@ -108,15 +121,15 @@ pub(super) fn phase_diagram(
             None => p_c() + shift,
         };
         for r in &mine {
-            let _ = writeln!(
-                csv,
-                "{kind},{},{},{},{:e},{}",
-                r.1,
-                r.2,
-                r.3,
-                r.4,
-                closed(r.1)
-            );
+            let pc = closed(r.1);
+            csv.push(PhaseDiagramRow {
+                kind,
+                a: r.1,
+                p0: r.2,
+                stable: r.3,
+                lambda_min_nontrivial: r.4,
+                p_c_closed_form: pc.is_finite().then_some(pc),
+            });
         }
         let pick = |stable: bool| -> (Vec<f64>, Vec<f64>) {
             mine.iter()
@@ -236,7 +249,7 @@ pub(super) fn phase_diagram(
     }
     input
         .store
-        .write_text(&format!("data/{stem}.csv"), &csv)
+        .write_text(&format!("data/{stem}.csv"), &csv_text(csv))
         .map_err(|e| e.to_string())?;
     Ok(super::grid(panels, 2).map(|f| (f, notes)))
 }

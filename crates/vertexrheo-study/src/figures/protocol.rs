@@ -7,6 +7,7 @@ use super::{figure_points_of, grid, Built, FigureInput};
 use crate::figure_points::FigureData;
 use crate::plot::{xy_panel, Colour, Marker, Panel, Scale, Series, SeriesStyle};
 use crate::schema::PlotSpec;
+use crate::store::csv_text;
 use serde::Serialize;
 use vertexrheo::geometry::StrainMode;
 use vertexrheo::rheology::Sample;
@@ -24,21 +25,15 @@ struct SampleRow<'a> {
     stress: f64,
 }
 
-fn csv(rows: &[(String, &[Sample])]) -> Result<String, String> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    for (id, samples) in rows {
-        for p in samples.iter() {
-            w.serialize(SampleRow {
-                tissue: id,
-                time: p.time,
-                strain: p.strain,
-                stress: p.stress,
-            })
-            .map_err(|e| e.to_string())?;
-        }
-    }
-    let bytes = w.into_inner().map_err(|e| e.to_string())?;
-    String::from_utf8(bytes).map_err(|e| e.to_string())
+fn csv(rows: &[(String, &[Sample])]) -> String {
+    csv_text(rows.iter().flat_map(|(id, samples)| {
+        samples.iter().map(move |p| SampleRow {
+            tissue: id,
+            time: p.time,
+            strain: p.strain,
+            stress: p.stress,
+        })
+    }))
 }
 
 /// Strain (scaled to 1) and stress (scaled to its largest value) against
@@ -170,7 +165,7 @@ fn finish(
     }
     input
         .store
-        .write_text(&format!("data/{stem}.csv"), &csv(rows)?)
+        .write_text(&format!("data/{stem}.csv"), &csv(rows))
         .map_err(|e| e.to_string())?;
     Ok(grid(panels, 2).map(|f| (f, notes)))
 }

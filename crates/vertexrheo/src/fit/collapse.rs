@@ -41,7 +41,7 @@ pub struct CollapseOptions {
 }
 
 /// One rescaled data point.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct CollapsePoint {
     pub omega: f64,
     pub x: f64,
@@ -104,15 +104,12 @@ pub fn collapse(
         .collect())
 }
 
-/// Write a collapse as CSV with header `omega,x,storage_scaled,loss_scaled`.
-pub fn write_collapse_csv(points: &[CollapsePoint], mut out: impl Write) -> std::io::Result<()> {
-    writeln!(out, "omega,x,storage_scaled,loss_scaled")?;
+/// Write a collapse as CSV with header `omega,x,storage_scaled,loss_scaled`
+/// (the fields of [`CollapsePoint`], one row each).
+pub fn write_collapse_csv(points: &[CollapsePoint], out: impl Write) -> std::io::Result<()> {
+    let mut w = csv::Writer::from_writer(out);
     for p in points {
-        writeln!(
-            out,
-            "{:e},{:e},{:e},{:e}",
-            p.omega, p.x, p.storage_scaled, p.loss_scaled
-        )?;
+        w.serialize(p)?;
     }
-    Ok(())
+    w.flush()
 }

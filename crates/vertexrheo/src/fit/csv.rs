@@ -83,25 +83,51 @@ pub fn read_moduli_csv(path: impl AsRef<Path>) -> Result<ModuliData, CsvError> {
     parse_moduli_csv(&text, &file)
 }
 
+/// One data row of a moduli CSV file: the three columns by name, as text
+/// (checked and parsed by [`parse_moduli_csv`], so an error names the
+/// column); other columns are ignored.
+#[derive(serde::Deserialize)]
+struct Row<'a> {
+    omega: &'a str,
+    storage: &'a str,
+    loss: &'a str,
+}
+
 /// Parse the text of a moduli CSV file; `file` is used in error messages.
 pub fn parse_moduli_csv(text: &str, file: &str) -> Result<ModuliData, CsvError> {
-    let bad = |line: usize, problem| CsvError::Bad {
+    let bad = |line: u64, problem| CsvError::Bad {
         file: file.to_string(),
-        line,
+        line: line as usize,
         problem,
     };
-    let mut lines = text
+    let mut reader = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .trim(csv::Trim::All)
+        .flexible(true)
+        .from_reader(text.as_bytes());
+    let not_text = |line: u64| {
+        bad(
+            line,
+            CsvProblem::NotANumber {
+                column: "?".into(),
+                text: "(not UTF-8 text)".into(),
+            },
+        )
+    };
+    let header = reader.headers().map_err(|_| not_text(1))?.clone();
+    // the header's line: the first that is neither blank nor a comment
+    let hline = text
         .lines()
-        .enumerate()
-        .map(|(i, l)| (i + 1, l.trim()))
-        .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
-    let (hline, header) = lines.next().ok_or_else(|| bad(1, CsvProblem::Empty))?;
-    let names: Vec<&str> = header.split(',').map(str::trim).collect();
+        .position(|l| !l.trim().is_empty() && !l.starts_with('#'))
+        .map_or(1, |i| i as u64 + 1);
+    if header.is_empty() || header.iter().all(str::is_empty) {
+        return Err(bad(1, CsvProblem::Empty));
+    }
     let mut cols = [0usize; 3];
     for (slot, want) in cols.iter_mut().zip(["omega", "storage", "loss"]) {
-        *slot = names
+        *slot = header
             .iter()
-            .position(|n| *n == want)
+            .position(|n| n == want)
             .ok_or_else(|| bad(hline, CsvProblem::MissingColumn(want.to_string())))?;
     }
     let need = cols.iter().max().copied().unwrap_or(0) + 1;
@@ -111,21 +137,34 @@ pub fn parse_moduli_csv(text: &str, file: &str) -> Result<ModuliData, CsvError> 
         loss: Vec::new(),
     };
     let mut last_line = hline;
-    for (ln, row) in lines {
+    let mut record = csv::StringRecord::new();
+    loop {
+        let ln = reader.position().line();
+        match reader.read_record(&mut record) {
+            Ok(true) => {}
+            Ok(false) => break,
+            Err(_) => return Err(not_text(ln)),
+        }
+        let ln = record.position().map_or(ln, |p| p.line());
         last_line = ln;
-        let fields: Vec<&str> = row.split(',').map(str::trim).collect();
-        if fields.len() < need {
+        if record.len() < need {
             return Err(bad(
                 ln,
                 CsvProblem::TooFewFields {
                     expected: need,
-                    found: fields.len(),
+                    found: record.len(),
                 },
             ));
         }
+        let row: Row = record
+            .deserialize(Some(&header))
+            .map_err(|_| not_text(ln))?;
         let mut v = [0.0; 3];
-        for ((out, &c), name) in v.iter_mut().zip(&cols).zip(["omega", "storage", "loss"]) {
-            let text = fields[c];
+        for ((out, text), name) in v
+            .iter_mut()
+            .zip([row.omega, row.storage, row.loss])
+            .zip(["omega", "storage", "loss"])
+        {
             let x: f64 = text.parse().map_err(|_| {
                 bad(
                     ln,

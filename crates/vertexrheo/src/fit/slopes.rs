@@ -69,13 +69,25 @@ pub fn local_slopes(data: &ModuliData) -> Result<Slopes, FitError> {
     })
 }
 
+/// One row of a slopes CSV (header `omega,slope_storage,slope_loss`).
+#[derive(serde::Serialize)]
+struct SlopeRow {
+    omega: f64,
+    slope_storage: f64,
+    slope_loss: f64,
+}
+
 /// Write slopes as CSV with header `omega,slope_storage,slope_loss`.
-pub fn write_slopes_csv(s: &Slopes, mut out: impl Write) -> std::io::Result<()> {
-    writeln!(out, "omega,slope_storage,slope_loss")?;
+pub fn write_slopes_csv(s: &Slopes, out: impl Write) -> std::io::Result<()> {
+    let mut w = csv::Writer::from_writer(out);
     for i in 0..s.omega.len() {
-        writeln!(out, "{:e},{:e},{:e}", s.omega[i], s.storage[i], s.loss[i])?;
+        w.serialize(SlopeRow {
+            omega: s.omega[i],
+            slope_storage: s.storage[i],
+            slope_loss: s.loss[i],
+        })?;
     }
-    Ok(())
+    w.flush()
 }
 
 #[cfg(test)]
