@@ -5,7 +5,7 @@ use super::{figure_points_of, grid, load_tissue, picked_tissues, Built, FigureIn
 use crate::compute::tissue_from_record;
 use crate::figure_points::FigureData;
 use crate::plot::{Colour, Figure, Marker, Panel, Polygon, Series, SeriesStyle};
-use crate::render::{box_corners, clipped_polygons, colours::neighbour_colour};
+use crate::render::{box_corners, clip_to_convex, clipped_polygons, colours::neighbour_colour};
 use crate::schema::PlotSpec;
 use vertexrheo::tissue::Tissue;
 
@@ -203,11 +203,12 @@ pub(super) fn overlay(
             key.p0,
             mode.name()
         ));
-        for q in &p_ref {
+        let (refs, shown_cells) = overlay_pieces(&t, &d, k);
+        for q in &refs {
             panel = panel.with_polygon(Polygon::filled(pts(q), grey));
         }
-        for (a, b) in p_ref.iter().zip(&p_def) {
-            let mut p = Polygon::filled(scale(a, b), yellow).with_opacity(0.55);
+        for q in &shown_cells {
+            let mut p = Polygon::filled(pts(q), yellow).with_opacity(0.55);
             p.stroke = Some(Colour::rgb(150, 110, 0));
             panel = panel.with_polygon(p);
         }
@@ -219,6 +220,39 @@ pub(super) fn overlay(
         panels.push(panel);
     }
     Ok(grid(panels, 3).map(|f| (f, notes)))
+}
+
+/// The cells of an overlay: every periodic image of each cell of the
+/// reference `t` clipped to its box, and of the copy exaggerated `k` times
+/// towards the deformed `d` (same topology) clipped to the exaggerated box;
+/// so no cell hangs outside the frame and each tiles its box exactly.
+fn overlay_pieces(t: &Tissue, d: &Tissue, k: f64) -> (Vec<Outline>, Vec<Outline>) {
+    let (p_ref, p_def) = matched_polygons(t, d);
+    let towards = |r: [f64; 2], s: [f64; 2]| [r[0] + k * (s[0] - r[0]), r[1] + k * (s[1] - r[1])];
+    let bx = box_corners(t);
+    let by = box_corners(d);
+    let shown_box: Vec<[f64; 2]> = bx.iter().zip(&by).map(|(r, s)| towards(*r, *s)).collect();
+    let (mut refs, mut shown) = (Vec::new(), Vec::new());
+    for (a, b) in p_ref.iter().zip(&p_def) {
+        for (i, j) in (-1..=1).flat_map(|i| (-1..=1).map(move |j| (i, j))) {
+            let (o, od) = (t.pbox.image([i, j]), d.pbox.image([i, j]));
+            let ra: Outline = a.iter().map(|r| [r[0] + o[0], r[1] + o[1]]).collect();
+            let big: Outline = a
+                .iter()
+                .zip(b)
+                .map(|(r, s)| towards([r[0] + o[0], r[1] + o[1]], [s[0] + od[0], s[1] + od[1]]))
+                .collect();
+            let piece = clip_to_convex(&ra, &bx);
+            if piece.len() >= 3 {
+                refs.push(piece);
+            }
+            let piece = clip_to_convex(&big, &shown_box);
+            if piece.len() >= 3 {
+                shown.push(piece);
+            }
+        }
+    }
+    (refs, shown)
 }
 
 /// RSA seeds, their periodic Voronoi tessellation (the plot's figure
@@ -280,4 +314,64 @@ pub(super) fn procedure(
         },
         notes,
     )))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use vertexrheo::geometry::StrainMode;
+    use vertexrheo::tiling::{hexagonal, HexOptions};
+
+    fn area(q: &[[f64; 2]]) -> f64 {
+        let n = q.len();
+        (0..n)
+            .map(|i| {
+                let (a, b) = (q[i], q[(i + 1) % n]);
+                a[0] * b[1] - a[1] * b[0]
+            })
+            .sum::<f64>()
+            / 2.0
+    }
+
+    /// Regression (overlays drew boundary cells hanging outside the box):
+    /// the pieces lie inside their boxes and tile them exactly, for the
+    /// reference and for an exaggerated sheared copy.
+    #[test]
+    fn overlay_cells_are_clipped_to_the_box_and_tile_it() {
+        let t = hexagonal(&HexOptions {
+            nx: 4,
+            ..HexOptions::default()
+        })
+        .unwrap();
+        let mut d = t.clone();
+        d.deform(&StrainMode::Shear.gradient(1e-4)).unwrap();
+        let k = 0.2 / 1e-4;
+        let (refs, shown) = overlay_pieces(&t, &d, k);
+        let box_area = |c: [[f64; 2]; 4]| area(&c);
+        let sheared = {
+            let (b0, b1) = (box_corners(&t), box_corners(&d));
+            let mut c = [[0.0; 2]; 4];
+            for i in 0..4 {
+                for x in 0..2 {
+                    c[i][x] = b0[i][x] + k * (b1[i][x] - b0[i][x]);
+                }
+            }
+            c
+        };
+        for (pieces, frame) in [(&refs, box_corners(&t)), (&shown, sheared)] {
+            let total: f64 = pieces.iter().map(|q| area(q)).sum();
+            let want = box_area(frame);
+            assert!((total - want).abs() < 1e-9 * want, "{total} vs {want}");
+            // every corner inside the frame (to round-off)
+            for q in pieces.iter() {
+                for p in q {
+                    for e in 0..4 {
+                        let (a, b) = (frame[e], frame[(e + 1) % 4]);
+                        let side = (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]);
+                        assert!(side >= -1e-9, "corner {p:?} outside the frame");
+                    }
+                }
+            }
+        }
+    }
 }
