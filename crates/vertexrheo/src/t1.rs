@@ -45,10 +45,16 @@
 //!
 //! [`t1_sweep`] scans all junction lengths in one pass over the corner array
 //! (no allocation when nothing is short), so it is cheap to call often.
+//! When something is short, it builds the cells of every vertex
+//! ([`VertexCells`], one more pass) and each T1 after that is local: the
+//! junction, its four cells and the validation of the new loops are found
+//! from the cells around its two vertices
+//! ([`crate::topology::Topology::replace_cells_indexed`]), so the cost of a
+//! T1 does not grow with the tissue.
 
 use crate::geometry::{cross, sub, Vec2};
 use crate::tissue::Tissue;
-use crate::topology::{Corner, Junction, Topology};
+use crate::topology::{Corner, Junction, Topology, VertexCells};
 use serde::{Deserialize, Serialize};
 
 /// Parameters of the T1 rule (TOML table `[fire.t1]` when used in FIRE).
@@ -219,6 +225,19 @@ pub(crate) fn is_simple_ccw(q: &[Vec2]) -> bool {
 /// giving the new junction length `new_length` (in `sqrt(A0)`). On any skip
 /// the tissue is unchanged.
 pub fn t1_transition(t: &mut Tissue, j: &Junction, new_length: f64) -> T1Event {
+    let mut index = VertexCells::new(&t.topology);
+    t1_transition_indexed(t, j, new_length, &mut index)
+}
+
+/// [`t1_transition`] with the tissue's [`VertexCells`], which it keeps up to
+/// date: the work is local (the cells around the junction), however large
+/// the tissue.
+pub fn t1_transition_indexed(
+    t: &mut Tissue,
+    j: &Junction,
+    new_length: f64,
+    index: &mut VertexCells,
+) -> T1Event {
     let (a, b) = (j.a, j.b);
     let [c1, c2] = j.cells;
     let mut ev = T1Event {
@@ -253,27 +272,14 @@ pub fn t1_transition(t: &mut Tissue, j: &Junction, new_length: f64) -> T1Event {
     }
     // the third cells at a and at b: C3 holds the edge a -> p (p = next of a
     // in C3 equals prev of a in C1), C4 holds the edge q -> b.
-    let mut c3 = None;
-    let mut c4 = None;
-    let mut count_a = 0;
-    let mut count_b = 0;
-    for (ci, cell) in topo.cells().enumerate() {
-        for (k, c) in cell.iter().enumerate() {
-            if c.vertex == a {
-                count_a += 1;
-                if ci as u32 != c1 && ci as u32 != c2 {
-                    c3 = Some((ci, k));
-                }
-            }
-            if c.vertex == b {
-                count_b += 1;
-                if ci as u32 != c1 && ci as u32 != c2 {
-                    c4 = Some((ci, k));
-                }
-            }
-        }
-    }
-    let (Some((c3, ia3)), Some((c4, ib4))) = (c3, c4) else {
+    // (the last corner of each in the order of the cells and their corners)
+    let third = |v: u32| {
+        let c = *index.of(v).iter().rev().find(|&&c| c != c1 && c != c2)?;
+        let k = topo.cell(c as usize).iter().rposition(|k| k.vertex == v)?;
+        Some((c as usize, k))
+    };
+    let (count_a, count_b) = (index.of(a).len(), index.of(b).len());
+    let (Some((c3, ia3)), Some((c4, ib4))) = (third(a), third(b)) else {
         return ev;
     };
     if count_a != 3 || count_b != 3 || c3 == c4 {
@@ -354,9 +360,9 @@ pub fn t1_transition(t: &mut Tissue, j: &Junction, new_length: f64) -> T1Event {
     }
     let replaced = ok
         && t.topology
-            .replace_cells(
+            .replace_cells_indexed(
                 &[(c1 as usize, n1), (c2 as usize, n2), (c3, n3), (c4, n4)],
-                t.topology.n_vertices(),
+                index,
             )
             .is_ok();
     if !replaced {
@@ -429,9 +435,11 @@ pub fn t1_sweep(t: &mut Tissue, params: &T1Params) -> Vec<T1Event> {
         return Vec::new();
     }
     let mut events = Vec::new();
+    // the cells of every vertex, built once and updated by each T1
+    let mut index = VertexCells::new(&t.topology);
     for (a, b) in cands {
         // find the junction a-b in the current topology, if still short
-        let js = t.topology.junctions();
+        let js = t.topology.junctions_between(&index, a, b);
         let Some(j) = js.into_iter().find(|j| {
             ((j.a, j.b) == (a, b) || (j.a, j.b) == (b, a)) && {
                 let cell = t.topology.cell(j.cells[0] as usize);
@@ -444,7 +452,12 @@ pub fn t1_sweep(t: &mut Tissue, params: &T1Params) -> Vec<T1Event> {
         }) else {
             continue;
         };
-        events.push(t1_transition(t, &j, params.new_length()));
+        events.push(t1_transition_indexed(
+            t,
+            &j,
+            params.new_length(),
+            &mut index,
+        ));
     }
     events
 }
