@@ -4,7 +4,7 @@
 //! shared per-cell kernel (`model/kernel.rs`), which evaluates the terms of
 //! the model ([`super::terms::MODEL`]).
 
-use super::kernel::cell_pass;
+use super::kernel::{cell_pass, edge_measures, CellEdges};
 use super::terms::{EnergyTerm, Model, MODEL};
 use crate::geometry::{Mat2, Vec2};
 use crate::tissue::Tissue;
@@ -15,6 +15,26 @@ use crate::tissue::Tissue;
 pub struct Workspace {
     q: Vec<Vec2>,
     u: Vec<Vec2>,
+    edges: Vec<EdgeMeasures>,
+}
+
+/// [`edge_measures`] of one edge.
+type EdgeMeasures = (f64, Vec2, [f64; 3]);
+
+/// The edge measures of one cell, evaluated from its corners.
+struct CornerEdges<'a>(&'a [EdgeMeasures]);
+
+impl CellEdges for CornerEdges<'_> {
+    #[inline(always)]
+    fn edge(&self, k: usize) -> (f64, Vec2) {
+        let (l, u, _) = self.0[k];
+        (l, u)
+    }
+
+    #[inline(always)]
+    fn tensor(&self, k: usize) -> [f64; 3] {
+        self.0[k].2
+    }
 }
 
 impl Workspace {
@@ -86,6 +106,7 @@ fn kernel<const STRESS: bool, T: EnergyTerm>(
         if ws.q.len() < m {
             ws.q.resize(m, [0.0; 2]);
             ws.u.resize(m, [0.0; 2]);
+            ws.edges.resize(m, (0.0, [0.0; 2], [0.0; 3]));
         }
         let q = &mut ws.q[..m];
         let c0 = cs[0];
@@ -99,14 +120,23 @@ fn kernel<const STRESS: bool, T: EnergyTerm>(
                 r[1] - r0[1] + b[1][0] * dx + b[1][1] * dy,
             ];
         }
-        energy += cell_pass::<STRESS, T>(
+        let edges = &mut ws.edges[..m];
+        for k in 0..m {
+            let (a, b) = (q[k], q[if k + 1 == m { 0 } else { k + 1 }]);
+            edges[k] = edge_measures::<STRESS>([b[0] - a[0], b[1] - a[1]]);
+        }
+        energy += cell_pass::<STRESS, T, _>(
             terms,
             &t.params,
             c,
             q,
+            &CornerEdges(edges),
             &mut ws.u[..m],
-            |k| cs[k].vertex as usize,
-            forces,
+            |k, g| {
+                let f = &mut forces[cs[k].vertex as usize];
+                f[0] -= g[0];
+                f[1] -= g[1];
+            },
             &mut virial,
         );
     }

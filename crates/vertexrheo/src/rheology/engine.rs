@@ -35,14 +35,30 @@
 //! adds the dissipative stress of that step's velocity to the elastic one,
 //! in both sampling orders ([`OscillatoryEngine::dissipative_stress`]).
 //! With substrate friction alone the step is the one above, unchanged.
+//!
+//! # Force assembly
+//!
+//! The forces of a step are three passes over arrays built once at
+//! construction: every junction's length and unit vector from its reference
+//! vector `D_j` (`F (D_j + w_b - w_a)`, once for both of its cells), the
+//! per-cell kernel ([`crate::model::kernel`], the one of the tissue's force
+//! loop) reading them and writing the force of each corner, and a gather of
+//! every vertex's corner forces in a fixed order. Large tilings run the
+//! passes on the current rayon pool; every quantity is computed by the same
+//! arithmetic in the same order whatever the number of threads (the cells'
+//! virial is summed over a fixed binary split of the cells), so the results
+//! are bitwise identical across thread counts.
 
 use super::viscous::ViscousSolver;
 use super::RheologyError;
 use crate::geometry::{det, inverse, mat_mul, mat_vec, Mat2, StrainMode, Vec2};
-use crate::model::kernel::cell_pass;
+use crate::model::kernel::{cell_pass, edge_measures, CellEdges};
 use crate::model::terms::{Model, MODEL};
-use crate::model::CellParams;
+use crate::model::{CellParams, MAX_SIDES};
 use crate::tissue::Tissue;
+use rayon::prelude::*;
+use std::collections::HashMap;
+use std::time::{Duration, Instant};
 
 /// Largest number of stress evaluations of one stress-controlled step
 /// ([`OscillatoryEngine::step_at_stress`]).
@@ -57,6 +73,48 @@ pub const CONTROL_NOISE: f64 = 1e-12;
 /// stress control updates its slope by a secant.
 const SECANT_MIN_STEP: f64 = 1e-9;
 
+/// Smallest number of cells from which the force passes run on the
+/// current rayon pool (below it the fork-join costs more than it saves).
+pub const PARALLEL_MIN_CELLS: usize = 1024;
+
+/// Cells of one leaf of the fixed binary split of the cell pass.
+const CELL_LEAF: usize = 64;
+
+/// Junctions (and vertices) of one parallel chunk.
+const CHUNK: usize = 512;
+
+/// Wall time of the phases of the steps made by
+/// [`OscillatoryEngine::step_profiled`], accumulated.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct StepProfile {
+    /// Steps without a stress sample.
+    pub force_steps: usize,
+    /// Time of their force evaluation (junction, cell and gather passes).
+    pub force: Duration,
+    /// Steps with a stress sample (the `before` order).
+    pub stress_steps: usize,
+    /// Time of their force and stress evaluation.
+    pub force_and_stress: Duration,
+    /// Time of the displacement updates of all steps.
+    pub update: Duration,
+}
+
+/// The junctions of the cells, each once (structure of arrays): edge `a ->
+/// b` with reference vector `d` (from the corner of `a` to the corner of
+/// `b`), and per step its length and unit vector `[l, ux, uy]` and, for a
+/// stress evaluation, `e (x) e / l`.
+#[derive(Debug, Clone)]
+struct Junctions {
+    a: Vec<u32>,
+    b: Vec<u32>,
+    d: Vec<Vec2>,
+    measures: Vec<[f64; 3]>,
+    tensor: Vec<[f64; 3]>,
+}
+
+/// One chunk of the junction pass's outputs (measures, tensors).
+type JunctionChunk<'a> = (&'a mut [[f64; 3]], &'a mut [[f64; 3]]);
+
 /// Oscillatory-strain integrator state (see the module docs).
 #[derive(Debug, Clone)]
 pub struct OscillatoryEngine {
@@ -69,11 +127,196 @@ pub struct OscillatoryEngine {
     w: Vec<Vec2>,
     strain: f64,
     forces: Vec<Vec2>,
-    q: Vec<Vec2>,
-    u: Vec<Vec2>,
     friction: f64,
     viscous: Option<Box<ViscousSolver>>,
     corners: Vec<Vec2>,
+    junctions: Junctions,
+    /// Junction of the edge from corner `k` to `k + 1` of every cell, and
+    /// `+1` if the cell traverses it `a -> b`, `-1` if `b -> a`.
+    corner_junction: Vec<u32>,
+    corner_sign: Vec<f64>,
+    /// The negated force of every corner (written by the cell pass).
+    corner_force: Vec<Vec2>,
+    /// The corners of every vertex, ascending (`vertex_corners[
+    /// vertex_offsets[i]..vertex_offsets[i + 1]]`).
+    vertex_offsets: Vec<u32>,
+    vertex_corners: Vec<u32>,
+}
+
+/// The edge measures of one cell read from the junction pass.
+struct JunctionEdges<'a> {
+    junction: &'a [u32],
+    sign: &'a [f64],
+    measures: &'a [[f64; 3]],
+    tensor: &'a [[f64; 3]],
+}
+
+impl CellEdges for JunctionEdges<'_> {
+    #[inline(always)]
+    fn edge(&self, k: usize) -> (f64, Vec2) {
+        let [l, ux, uy] = self.measures[self.junction[k] as usize];
+        let s = self.sign[k];
+        (l, [s * ux, s * uy])
+    }
+
+    #[inline(always)]
+    fn tensor(&self, k: usize) -> [f64; 3] {
+        self.tensor[self.junction[k] as usize]
+    }
+}
+
+/// The read-only inputs of the cell pass at one deformation gradient.
+struct CellPass<'a> {
+    f: Mat2,
+    offsets: &'a [usize],
+    vertex: &'a [u32],
+    q_ref: &'a [Vec2],
+    w: &'a [Vec2],
+    params: &'a CellParams,
+    corner_junction: &'a [u32],
+    corner_sign: &'a [f64],
+    measures: &'a [[f64; 3]],
+    tensor: &'a [[f64; 3]],
+}
+
+impl CellPass<'_> {
+    /// Cells `lo..hi`, with internal dissipation keeping their corners in
+    /// `corners` (else empty; starting at the first corner of cell `lo`);
+    /// returns their virial with `STRESS`. Without `SCATTER` (parallel)
+    /// the corners' negated forces go to `out` (starting at the first
+    /// corner of cell `lo`) for the gather per vertex; with `SCATTER`
+    /// (serial) they are subtracted from the zeroed forces `out` of all
+    /// vertices at once, in cell order, which is the order of the gather:
+    /// the same arithmetic. Split in halves down to [`CELL_LEAF`] cells
+    /// whether or not the halves run in parallel, so the virial is the same
+    /// for every thread count.
+    fn run<const STRESS: bool, const SCATTER: bool>(
+        &self,
+        lo: usize,
+        hi: usize,
+        out: &mut [Vec2],
+        corners: &mut [Vec2],
+    ) -> [f64; 3] {
+        if hi - lo > CELL_LEAF {
+            let mid = lo + (hi - lo) / 2;
+            let n = self.offsets[mid] - self.offsets[lo];
+            let (cl, cr) = if corners.is_empty() {
+                (&mut [][..], &mut [][..])
+            } else {
+                corners.split_at_mut(n)
+            };
+            let (a, b) = if SCATTER {
+                (
+                    self.run::<STRESS, SCATTER>(lo, mid, out, cl),
+                    self.run::<STRESS, SCATTER>(mid, hi, out, cr),
+                )
+            } else {
+                let (fl, fr) = out.split_at_mut(n);
+                rayon::join(
+                    || self.run::<STRESS, SCATTER>(lo, mid, fl, cl),
+                    || self.run::<STRESS, SCATTER>(mid, hi, fr, cr),
+                )
+            };
+            return [a[0] + b[0], a[1] + b[1], a[2] + b[2]];
+        }
+        let base = self.offsets[lo];
+        let mut virial = [0.0; 3];
+        let mut q_buf = [[0.0; 2]; MAX_SIDES];
+        let mut u = [[0.0; 2]; MAX_SIDES];
+        let f = &self.f;
+        for c in lo..hi {
+            let (clo, chi) = (self.offsets[c], self.offsets[c + 1]);
+            let m = chi - clo;
+            let vs = &self.vertex[clo..chi];
+            let qr = &self.q_ref[clo..chi];
+            let w0 = self.w[vs[0] as usize];
+            // with internal dissipation the corners are kept for the
+            // velocity solve of the same step (`viscous_solve`)
+            let q = if corners.is_empty() {
+                &mut q_buf[..m]
+            } else {
+                &mut corners[clo - base..chi - base]
+            };
+            for ((qk, &v), r) in q.iter_mut().zip(vs).zip(qr) {
+                let wk = self.w[v as usize];
+                *qk = mat_vec(f, [r[0] + (wk[0] - w0[0]), r[1] + (wk[1] - w0[1])]);
+            }
+            let edges = JunctionEdges {
+                junction: &self.corner_junction[clo..chi],
+                sign: &self.corner_sign[clo..chi],
+                measures: self.measures,
+                tensor: self.tensor,
+            };
+            if SCATTER {
+                cell_pass::<STRESS, Model, _>(
+                    &MODEL,
+                    self.params,
+                    c,
+                    q,
+                    &edges,
+                    &mut u[..m],
+                    |k, g| {
+                        let fv = &mut out[vs[k] as usize];
+                        fv[0] -= g[0];
+                        fv[1] -= g[1];
+                    },
+                    &mut virial,
+                );
+            } else {
+                let cf = &mut out[clo - base..chi - base];
+                cell_pass::<STRESS, Model, _>(
+                    &MODEL,
+                    self.params,
+                    c,
+                    q,
+                    &edges,
+                    &mut u[..m],
+                    |k, g| cf[k] = g,
+                    &mut virial,
+                );
+            }
+        }
+        virial
+    }
+}
+
+/// The junction pass over one chunk: lengths and unit vectors (and with
+/// `STRESS` the tensors) of junctions `lo..` at deformation gradient `f`.
+/// The edge vectors are gathered first, so that the square roots and
+/// divisions run in a loop the compiler vectorises.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn junction_chunk<const STRESS: bool>(
+    f: &Mat2,
+    lo: usize,
+    a: &[u32],
+    b: &[u32],
+    d: &[Vec2],
+    w: &[Vec2],
+    measures: &mut [[f64; 3]],
+    tensor: &mut [[f64; 3]],
+) {
+    let n = measures.len();
+    let mut e = [[0.0; 2]; CHUNK];
+    let e = &mut e[..n];
+    for (((ei, &a), &b), d) in e
+        .iter_mut()
+        .zip(&a[lo..lo + n])
+        .zip(&b[lo..lo + n])
+        .zip(&d[lo..lo + n])
+    {
+        let (wa, wb) = (w[a as usize], w[b as usize]);
+        *ei = mat_vec(f, [d[0] + (wb[0] - wa[0]), d[1] + (wb[1] - wa[1])]);
+    }
+    for (m, ei) in measures.iter_mut().zip(e.iter()) {
+        let (l, u, _) = edge_measures::<false>(*ei);
+        *m = [l, u[0], u[1]];
+    }
+    if STRESS {
+        for (t, ei) in tensor.iter_mut().zip(e.iter()) {
+            *t = edge_measures::<true>(*ei).2;
+        }
+    }
 }
 
 impl OscillatoryEngine {
@@ -85,16 +328,63 @@ impl OscillatoryEngine {
         let mut offsets = vec![0usize];
         let mut vertex = Vec::new();
         let mut q_ref = Vec::new();
-        let mut max_m = 0;
+        let mut junctions = Junctions {
+            a: Vec::new(),
+            b: Vec::new(),
+            d: Vec::new(),
+            measures: Vec::new(),
+            tensor: Vec::new(),
+        };
+        let mut corner_junction = Vec::new();
+        let mut corner_sign = Vec::new();
+        // directed edge (from vertex, to vertex, image of `to` relative to
+        // `from`) -> junction
+        let mut directed: HashMap<(u32, u32, [i32; 2]), u32> = HashMap::new();
         for cs in t.topology.cells() {
             let r0 = t.corner_position(cs[0]);
-            for &c in cs {
+            for (k, &c) in cs.iter().enumerate() {
                 let r = t.corner_position(c);
                 vertex.push(c.vertex);
                 q_ref.push([r[0] - r0[0], r[1] - r0[1]]);
+                let n = cs[(k + 1) % cs.len()];
+                let s = [n.shift[0] - c.shift[0], n.shift[1] - c.shift[1]];
+                if let Some(&j) = directed.get(&(n.vertex, c.vertex, [-s[0], -s[1]])) {
+                    corner_junction.push(j);
+                    corner_sign.push(-1.0);
+                } else {
+                    let j = junctions.a.len() as u32;
+                    directed.insert((c.vertex, n.vertex, s), j);
+                    let (ra, rb) = (
+                        t.positions[c.vertex as usize],
+                        t.positions[n.vertex as usize],
+                    );
+                    let o = t.pbox.image(s);
+                    junctions.a.push(c.vertex);
+                    junctions.b.push(n.vertex);
+                    junctions
+                        .d
+                        .push([rb[0] - ra[0] + o[0], rb[1] - ra[1] + o[1]]);
+                    corner_junction.push(j);
+                    corner_sign.push(1.0);
+                }
             }
-            max_m = max_m.max(cs.len());
             offsets.push(vertex.len());
+        }
+        let nj = junctions.a.len();
+        junctions.measures = vec![[0.0; 3]; nj];
+        junctions.tensor = vec![[0.0; 3]; nj];
+        let mut vertex_offsets = vec![0u32; t.n_vertices() + 1];
+        for &v in &vertex {
+            vertex_offsets[v as usize + 1] += 1;
+        }
+        for i in 0..t.n_vertices() {
+            vertex_offsets[i + 1] += vertex_offsets[i];
+        }
+        let mut fill = vertex_offsets.clone();
+        let mut vertex_corners = vec![0u32; vertex.len()];
+        for (k, &v) in vertex.iter().enumerate() {
+            vertex_corners[fill[v as usize] as usize] = k as u32;
+            fill[v as usize] += 1;
         }
         t.dissipation
             .validate()
@@ -117,19 +407,23 @@ impl OscillatoryEngine {
         };
         Ok(OscillatoryEngine {
             mode,
-            offsets,
-            vertex,
             q_ref,
             params: t.params.clone(),
             volume0: t.pbox.area(),
             w: vec![[0.0; 2]; t.n_vertices()],
             strain: 0.0,
             forces: vec![[0.0; 2]; t.n_vertices()],
-            q: vec![[0.0; 2]; max_m],
-            u: vec![[0.0; 2]; max_m],
             friction: t.dissipation.friction,
             viscous,
             corners,
+            corner_force: vec![[0.0; 2]; vertex.len()],
+            junctions,
+            corner_junction,
+            corner_sign,
+            vertex_offsets,
+            vertex_corners,
+            offsets,
+            vertex,
         })
     }
 
@@ -163,30 +457,22 @@ impl OscillatoryEngine {
         &self.w
     }
 
-    /// Number of vertices.
     /// Length of the shortest junction of the current state at strain `e`
     /// (`sqrt(A0)`), without building the tissue: the T1 check of the
     /// protocol.
     pub fn shortest_junction(&self, e: f64) -> f64 {
         let f = self.mode.gradient(e);
+        let j = &self.junctions;
         let mut min2 = f64::INFINITY;
-        for c in 0..self.offsets.len() - 1 {
-            let (lo, hi) = (self.offsets[c], self.offsets[c + 1]);
-            let corner = |k: usize| {
-                let qr = self.q_ref[lo + k];
-                let wk = self.w[self.vertex[lo + k] as usize];
-                [qr[0] + wk[0], qr[1] + wk[1]]
-            };
-            let m = hi - lo;
-            for k in 0..m {
-                let (a, b) = (corner(k), corner((k + 1) % m));
-                let d = mat_vec(&f, [b[0] - a[0], b[1] - a[1]]);
-                min2 = min2.min(d[0] * d[0] + d[1] * d[1]);
-            }
+        for ((&a, &b), d) in j.a.iter().zip(&j.b).zip(&j.d) {
+            let (wa, wb) = (self.w[a as usize], self.w[b as usize]);
+            let e = mat_vec(&f, [d[0] + (wb[0] - wa[0]), d[1] + (wb[1] - wa[1])]);
+            min2 = min2.min(e[0] * e[0] + e[1] * e[1]);
         }
         min2.sqrt()
     }
 
+    /// Number of vertices.
     pub fn n_vertices(&self) -> usize {
         self.w.len()
     }
@@ -205,6 +491,37 @@ impl OscillatoryEngine {
     pub fn step_sampling_before(&mut self, e_new: f64, dt: f64) -> f64 {
         let s = self.advance::<true>(e_new, dt);
         self.mode.conjugate_stress(&s) + self.dissipative_stress()
+    }
+
+    /// [`OscillatoryEngine::step`] (`sample` false) or
+    /// [`OscillatoryEngine::step_sampling_before`] (`sample` true, returns
+    /// its stress sample; else NaN), the same arithmetic, with the wall time
+    /// of the force (and stress) evaluation and of the update added to
+    /// `profile`.
+    pub fn step_profiled(
+        &mut self,
+        e_new: f64,
+        dt: f64,
+        sample: bool,
+        profile: &mut StepProfile,
+    ) -> f64 {
+        let e_old = self.strain;
+        let start = Instant::now();
+        let stress = if sample {
+            let s = self.prepare::<true>(e_old, e_new, dt);
+            profile.force_and_stress += start.elapsed();
+            profile.stress_steps += 1;
+            self.mode.conjugate_stress(&s) + self.dissipative_stress()
+        } else {
+            self.prepare::<false>(e_old, e_new, dt);
+            profile.force += start.elapsed();
+            profile.force_steps += 1;
+            f64::NAN
+        };
+        let start = Instant::now();
+        self.update(dt);
+        profile.update += start.elapsed();
+        stress
     }
 
     /// The affine increment and Euler step of both steps; with `STRESS`, the
@@ -385,42 +702,80 @@ impl OscillatoryEngine {
         &self.forces
     }
 
+    /// Whether the force passes run on the current rayon pool.
+    fn parallel(&self) -> bool {
+        self.offsets.len() > PARALLEL_MIN_CELLS && rayon::current_num_threads() > 1
+    }
+
     /// Forces (into `self.forces`) and stress tensor at deformation
     /// gradient `f` of the state `F (R + w)`, from the same per-cell kernel
-    /// as the tissue's force loop ([`crate::model::energy`]).
+    /// as the tissue's force loop ([`crate::model::energy`]); see the
+    /// module docs (force assembly).
     fn kernel<const STRESS: bool>(&mut self, f: &Mat2) -> Mat2 {
-        for fv in self.forces.iter_mut() {
-            *fv = [0.0; 2];
+        let par = self.parallel();
+        // junction pass
+        let j = &mut self.junctions;
+        let (a, b, d, w) = (&j.a[..], &j.b[..], &j.d[..], &self.w[..]);
+        let pass = |(i, (m, t)): (usize, JunctionChunk<'_>)| {
+            junction_chunk::<STRESS>(f, i * CHUNK, a, b, d, w, m, t)
+        };
+        // (the tensors are written for a stress evaluation only)
+        if par {
+            j.measures
+                .par_chunks_mut(CHUNK)
+                .zip(j.tensor.par_chunks_mut(CHUNK))
+                .enumerate()
+                .for_each(pass);
+        } else {
+            j.measures
+                .chunks_mut(CHUNK)
+                .zip(j.tensor.chunks_mut(CHUNK))
+                .enumerate()
+                .for_each(pass);
         }
-        let mut virial = [0.0; 3];
-        for c in 0..self.offsets.len() - 1 {
-            let (lo, hi) = (self.offsets[c], self.offsets[c + 1]);
-            let m = hi - lo;
-            let vs = &self.vertex[lo..hi];
-            let w0 = self.w[vs[0] as usize];
-            // with internal dissipation the corners are kept for the
-            // velocity solve of the same step (`viscous_solve`)
-            let q = if self.corners.is_empty() {
-                &mut self.q[..m]
-            } else {
-                &mut self.corners[lo..hi]
-            };
-            for k in 0..m {
-                let wk = self.w[vs[k] as usize];
-                let qr = self.q_ref[lo + k];
-                q[k] = mat_vec(f, [qr[0] + (wk[0] - w0[0]), qr[1] + (wk[1] - w0[1])]);
-            }
-            cell_pass::<STRESS, Model>(
-                &MODEL,
-                &self.params,
-                c,
-                q,
-                &mut self.u[..m],
-                |k| vs[k] as usize,
-                &mut self.forces,
-                &mut virial,
+        // cell pass
+        let cells = CellPass {
+            f: *f,
+            offsets: &self.offsets,
+            vertex: &self.vertex,
+            q_ref: &self.q_ref,
+            w: &self.w,
+            params: &self.params,
+            corner_junction: &self.corner_junction,
+            corner_sign: &self.corner_sign,
+            measures: &self.junctions.measures,
+            tensor: &self.junctions.tensor,
+        };
+        let n_cells = self.offsets.len() - 1;
+        let virial = if par {
+            let virial =
+                cells.run::<STRESS, false>(0, n_cells, &mut self.corner_force, &mut self.corners);
+            // gather per vertex, in ascending corner order
+            let (vo, vc, cf) = (
+                &self.vertex_offsets,
+                &self.vertex_corners,
+                &self.corner_force,
             );
-        }
+            self.forces
+                .par_chunks_mut(CHUNK)
+                .enumerate()
+                .for_each(|(i, out)| {
+                    for (n, fv) in out.iter_mut().enumerate() {
+                        let v = i * CHUNK + n;
+                        let mut s = [0.0; 2];
+                        for &k in &vc[vo[v] as usize..vo[v + 1] as usize] {
+                            let g = cf[k as usize];
+                            s[0] -= g[0];
+                            s[1] -= g[1];
+                        }
+                        *fv = s;
+                    }
+                });
+            virial
+        } else {
+            self.forces.fill([0.0; 2]);
+            cells.run::<STRESS, true>(0, n_cells, &mut self.forces, &mut self.corners)
+        };
         if STRESS {
             let v = self.volume0 * det(f);
             let [sxx, sxy, syy] = virial;

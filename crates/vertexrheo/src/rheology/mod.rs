@@ -74,7 +74,7 @@ pub use blocks::{BlockEstimate, BlockFourier};
 pub use creep::{
     creep, creep_compliance_discrete, creep_stoppable, CreepEnd, CreepParams, CreepResult,
 };
-pub use engine::OscillatoryEngine;
+pub use engine::{OscillatoryEngine, StepProfile, PARALLEL_MIN_CELLS};
 pub use flow::{
     flow, reduce_shear_box, startup_stress, steady_shear, zero_rate_viscosity, FlowParams,
     FlowPoint, FlowSample,
