@@ -149,6 +149,16 @@ fn bench_reports_its_figures() {
     assert_eq!(v["cells"], 12);
     assert!(v["vertex_steps_per_second"].as_f64().unwrap() > 0.0);
     assert!(v["linear_sweep_seconds"].as_f64().unwrap() >= 0.0);
+    let single = &v["time_domain_single_thread"];
+    assert_eq!(single["threads"], 1);
+    for key in ["ns_per_vertex_step", "force_ns", "update_ns"] {
+        assert!(single[key].as_f64().unwrap() > 0.0, "{key}");
+    }
+    assert!(single["stress_ns"].as_f64().unwrap().is_finite());
+    let (code, out, err) = run(&["bench", "--nx", "3", "--no-linear", "--no-time"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(v["linear_sweep_seconds"].is_null() && v["vertex_steps_per_second"].is_null());
 }
 
 /// `creep`: the time domain equals the exact discrete response
