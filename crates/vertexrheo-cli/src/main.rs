@@ -41,6 +41,9 @@ enum Commands {
     Run(cmd::run::RunArgs),
     /// Merge the shards of a study into data, figures and report.md.
     Merge(cmd::run::MergeArgs),
+    /// The expected work of each shard of a study and the assignment of
+    /// its tissues that `run --shard K/N` uses (shards that finish together).
+    Plan(cmd::plan::PlanArgs),
     /// Build a tiling and write it as a tissue file.
     #[command(subcommand)]
     Tissue(cmd::tissue::TissueCommand),
@@ -218,6 +221,7 @@ impl Commands {
             Commands::Laos(a) => vec![a.input.as_path()],
             Commands::Flow(a) => vec![a.input.as_path()],
             Commands::Spectrum(a) => paths(&a.inputs),
+            Commands::Plan(a) => vec![a.study.as_path()],
             Commands::Run(_)
             | Commands::Merge(_)
             | Commands::Tissue(_)
@@ -256,7 +260,7 @@ impl Commands {
             Commands::Tissue(cmd::tissue::TissueCommand::Disordered(a)) => {
                 vec![a.output.as_deref()]
             }
-            Commands::Run(_) | Commands::Merge(_) => Vec::new(),
+            Commands::Run(_) | Commands::Merge(_) | Commands::Plan(_) => Vec::new(),
         }
     }
 }
@@ -269,6 +273,7 @@ fn dispatch(command: &Commands) -> anyhow::Result<()> {
     match command {
         Commands::Run(a) => cmd::run::run(a),
         Commands::Merge(a) => cmd::run::merge(a),
+        Commands::Plan(a) => cmd::plan::run(a),
         Commands::Tissue(c) => cmd::tissue::run(c),
         Commands::Relax(a) => cmd::relax::run(a),
         Commands::Measure(a) => cmd::measure::run(a),

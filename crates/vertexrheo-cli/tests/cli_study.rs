@@ -315,6 +315,66 @@ fn three_shards_merged_equal_one_run_and_threads_do_not_matter() {
     assert_same(&one.join("sharded"), &single_thread.join("sharded"));
 }
 
+/// `plan` prints one line per shard and the tissue assignment; each shard
+/// of a run stores exactly the tissues the plan gives it, and the shards
+/// together hold every tissue once.
+#[test]
+fn plan_lists_the_assignment_that_shards_use() {
+    let dir = tempfile::tempdir().unwrap();
+    let s = write(dir.path(), "s.toml", &small_study("planned", "[1, 2, 3]"));
+    let (code, out, err) =
+        common::run(&["plan", s.to_str().unwrap(), "--shards", "2", "--tissues"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("over 2 shard(s) the slowest takes"), "{out}");
+    let assigned: Vec<(String, String)> = out
+        .lines()
+        .skip_while(|l| !l.starts_with("tissue\t"))
+        .skip(1)
+        .map(|l| {
+            let f: Vec<&str> = l.split('\t').collect();
+            (f[0].to_string(), f[1].to_string())
+        })
+        .collect();
+    assert!(!assigned.is_empty(), "{out}");
+    for k in 1..=2 {
+        let res = dir.path().join(format!("r{k}"));
+        let shard = format!("{k}/2");
+        run_ok(
+            &[
+                "run",
+                s.to_str().unwrap(),
+                "--results",
+                res.to_str().unwrap(),
+                "--shard",
+                &shard,
+                "-q",
+            ],
+            None,
+        );
+        let mut stored: Vec<String> = std::fs::read_dir(res.join("planned/tissues"))
+            .unwrap()
+            .map(|e| {
+                e.unwrap()
+                    .file_name()
+                    .to_string_lossy()
+                    .replace(".json", "")
+            })
+            .filter(|n| !n.starts_with('.'))
+            .collect();
+        stored.sort();
+        let mut want: Vec<String> = assigned
+            .iter()
+            .filter(|(_, sh)| *sh == shard)
+            .map(|(t, _)| t.clone())
+            .collect();
+        want.sort();
+        assert_eq!(stored, want, "shard {shard}");
+    }
+    let (code, _, err) = common::run(&["plan", s.to_str().unwrap(), "--shards", "0"]);
+    assert_ne!(code, 0);
+    assert!(err.contains("--shards must be at least 1"), "{err}");
+}
+
 #[test]
 fn sigkill_halfway_then_resume_equals_uninterrupted_run() {
     let dir = tempfile::tempdir().unwrap();

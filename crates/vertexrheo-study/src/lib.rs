@@ -22,6 +22,7 @@ pub mod ensemble;
 pub mod figure_points;
 pub mod figures;
 pub mod merge;
+pub mod plan;
 pub mod plot;
 pub mod points;
 pub mod protocols;

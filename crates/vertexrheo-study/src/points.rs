@@ -2,8 +2,8 @@
 //!
 //! The order is deterministic: families as listed, then `p0`, then
 //! pre-deformations, then seeds; each tissue gives one point per mode.
-//! Shards split by tissue (so a tissue is relaxed by one shard only):
-//! shard `K/N` takes the tissues whose index `i` has `i % N == K - 1`.
+//! Shards split by tissue (so a tissue is relaxed by one shard only), by
+//! expected cost so that they finish together ([`super::plan`]).
 
 use super::schema::{Study, TissueFamily};
 use serde::{Deserialize, Serialize};
@@ -81,11 +81,6 @@ impl Shard {
         }
         Ok(Shard { index: k, count: n })
     }
-
-    /// Whether tissue number `i` belongs to this shard.
-    pub fn owns(&self, i: usize) -> bool {
-        i % self.count == self.index - 1
-    }
 }
 
 /// Every tissue of the study, in order.
@@ -134,15 +129,8 @@ mod tests {
     use super::*;
 
     #[test]
-    fn shards_partition_the_tissues() {
-        for n in 1..5 {
-            let shards: Vec<Shard> = (1..=n)
-                .map(|k| Shard::parse(&format!("{k}/{n}")).unwrap())
-                .collect();
-            for i in 0..20 {
-                assert_eq!(shards.iter().filter(|s| s.owns(i)).count(), 1);
-            }
-        }
+    fn shards_parse() {
+        assert_eq!(Shard::parse("2/3").unwrap(), Shard { index: 2, count: 3 });
         assert!(Shard::parse("0/3").is_err());
         assert!(Shard::parse("4/3").is_err());
         assert!(Shard::parse("1-3").is_err());

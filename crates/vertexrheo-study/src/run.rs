@@ -244,10 +244,13 @@ pub fn run_study(
     let _ = cache.store().remove_stale_temporaries();
     store.write_text("study.toml", study_text)?;
     let all = tissues(study);
+    // the shards of a job split the tissues by expected cost (the same
+    // assignment in every shard: it depends on the study file alone)
+    let plan = super::plan::plan(study, shard.count);
     let mine: Vec<&(TissueKey, &super::schema::TissueFamily)> = all
         .iter()
         .enumerate()
-        .filter(|(i, _)| shard.owns(*i))
+        .filter(|(i, _)| plan.shard_of[*i] == shard.index - 1)
         .map(|(_, t)| t)
         .collect();
     let n_modes = study.analysis.modes.len();

@@ -12,7 +12,7 @@ use vertexrheo::rheology::LinearMethod;
 
 /// Default cells of a family when the study file does not say (hexagonal
 /// `nx = 15`, disordered `cells = 200`, as in [`super::compute`]).
-fn cells_of(fam: &super::TissueFamily) -> u64 {
+pub(crate) fn cells_of(fam: &super::TissueFamily) -> u64 {
     match fam.kind {
         TilingKind::Hex => resources::hex_cells(fam.nx.unwrap_or(15)),
         TilingKind::Disordered => fam.cells.unwrap_or(200) as u64,

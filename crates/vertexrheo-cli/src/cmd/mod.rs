@@ -8,6 +8,7 @@ pub mod fit;
 pub mod flow;
 pub mod laos;
 pub mod measure;
+pub mod plan;
 pub mod quasistatic;
 pub mod relax;
 pub mod render;
