@@ -40,7 +40,7 @@ fn linear_and_time_sweeps_agree() {
     assert_eq!((l.len(), t.len()), (2, 2));
     for (a, b) in l.iter().zip(&t) {
         assert_eq!(a[0], b[0]);
-        assert_eq!(a[3], "linear-dense");
+        assert_eq!(a[3], "linear-krylov");
         assert_eq!(b[3], "time");
         assert_eq!(a[4], b[4], "same time step");
         assert_eq!(b[6], "true");
@@ -159,6 +159,21 @@ fn bench_reports_its_figures() {
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert!(v["linear_sweep_seconds"].is_null() && v["vertex_steps_per_second"].is_null());
+    // every back end on the same sweep; auto takes Krylov (substrate
+    // friction), which agrees with the dense modal sum
+    let (code, out, err) = run(&["bench", "--nx", "4", "--no-time", "--backends"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["linear_method"], "krylov");
+    let b = &v["linear_backends"];
+    for m in ["dense", "sparse", "krylov"] {
+        assert!(b[m]["seconds"].as_f64().unwrap() >= 0.0, "{m}");
+    }
+    assert!(b["dense"]["max_relative_difference"].is_null());
+    for m in ["sparse", "krylov"] {
+        let d = b[m]["max_relative_difference"].as_f64().unwrap();
+        assert!(d < 1e-9, "{m}: {d}");
+    }
 }
 
 /// `creep`: the time domain equals the exact discrete response

@@ -22,7 +22,7 @@ def test_linear_sweep_equals_the_clis(cli, tmp_path, hex4, mode):
         cli.run("sweep", p, "--mode", mode, "--omega-min", 1e-3, "--omega-max", 1e2, "--points", 12)
     )
     r = vr.sweep(hex4, omega_min=1e-3, omega_max=1e2, points=12, mode=mode)
-    assert r.method == csv["method"][0] == "linear-dense"
+    assert r.method == csv["method"][0] == "linear-krylov"
     for name in ("omega", "storage", "loss"):
         a = getattr(r, name)
         assert a.dtype == np.float64 and a.shape == (12,)

@@ -9,9 +9,8 @@ use vertexrheo::geometry::{Predeformation, StrainMode};
 use vertexrheo::io::{tissue_from_json, tissue_to_json, Provenance};
 use vertexrheo::model::ModelParams;
 use vertexrheo::rheology::{
-    hessian_phase, log_frequencies, oscillate, require_force_free, resolve, settling_time,
-    sweep_linear, HessianPhase, LinearMethod, LinearOptions, Phase, Spectrum, SpectrumOptions,
-    TimeDomainParams,
+    hessian_phase, log_frequencies, oscillate, require_force_free, settling_time, sweep_linear,
+    HessianPhase, LinearOptions, Phase, Spectrum, SpectrumOptions, TimeDomainParams,
 };
 use vertexrheo::solvers::{relax, RelaxParams, TilingClass};
 use vertexrheo::t1::T1Params;
@@ -352,8 +351,9 @@ pub fn compute_point(study: &Study, key: &PointKey, t: &Tissue) -> Result<PointR
     let omegas = log_frequencies(f.min, f.max, f.points).map_err(|e| e.to_string())?;
     require_force_free(t, FORCE_FREE_TOLERANCE).map_err(|e| e.to_string())?;
     let dofs = 2 * t.n_vertices();
-    let dense = resolve(LinearMethod::Auto, dofs, !t.dissipation.is_substrate_only())
-        == LinearMethod::Dense;
+    // the full spectrum where it is affordable: phase, density of states
+    // and mode elements (the fits' constants), the moduli as a modal sum
+    let dense = dofs <= vertexrheo::rheology::DENSE_MAX_DOFS;
     // the phase (and density of states) from the Hessian spectrum up to
     // PHASE_MAX_DOFS; the moduli of a system above DENSE_MAX_DOFS still
     // come from the sparse back end

@@ -140,19 +140,23 @@ fn krylov_iteration_limit_is_an_error() {
     assert!(matches!(sweep, Err(RheologyError::NotConverged { .. })));
 }
 
+/// `auto` by measured cost: Krylov with substrate friction at every size;
+/// with internal dissipation dense up to its crossover, sparse above.
 #[test]
-fn auto_uses_krylov_above_dense_limit() {
+fn auto_uses_krylov_with_substrate_friction_and_dense_or_sparse_with_internal_dissipation() {
+    for dofs in [10, DENSE_MAX_DOFS, DENSE_MAX_DOFS + 2] {
+        assert_eq!(
+            resolve(LinearMethod::Auto, dofs, false),
+            LinearMethod::Krylov
+        );
+    }
+    // the Krylov path needs D = gamma I
     assert_eq!(
-        resolve(LinearMethod::Auto, DENSE_MAX_DOFS, false),
+        resolve(LinearMethod::Auto, AUTO_DENSE_MAX_DOFS_INTERNAL, true),
         LinearMethod::Dense
     );
     assert_eq!(
-        resolve(LinearMethod::Auto, DENSE_MAX_DOFS + 2, false),
-        LinearMethod::Krylov
-    );
-    // the Krylov path needs D = gamma I: internal dissipation takes the sparse one
-    assert_eq!(
-        resolve(LinearMethod::Auto, DENSE_MAX_DOFS + 2, true),
+        resolve(LinearMethod::Auto, AUTO_DENSE_MAX_DOFS_INTERNAL + 2, true),
         LinearMethod::Sparse
     );
     assert_eq!(

@@ -1,7 +1,8 @@
 //! `vertexrheo bench [--nx NX]`: throughput of the time-domain engine
 //! (single thread and on all threads of the pool, with the per-step
 //! breakdown into force, stress and update) and wall time of a 60-point
-//! linear sweep (`1e-5..1e3`) on a regular hexagonal solid (`p0 = 3.6`).
+//! linear sweep (`1e-5..1e3`) on a regular hexagonal solid (`p0 = 3.6`);
+//! with `--backends` the same sweep on every linear back end.
 
 use crate::cmd::sweep::PathArg;
 use crate::output::{emit, json};
@@ -11,8 +12,8 @@ use std::time::Instant;
 use vertexrheo::geometry::StrainMode;
 use vertexrheo::model::ModelParams;
 use vertexrheo::rheology::{
-    log_frequencies, sweep_linear, LinearOptions, OscillatoryEngine, StepProfile,
-    PARALLEL_MIN_CELLS,
+    log_frequencies, sweep_linear, LinearMethod, LinearOptions, OscillatoryEngine, StepProfile,
+    DENSE_MAX_DOFS, PARALLEL_MIN_CELLS,
 };
 use vertexrheo::tiling::{hexagonal, HexOptions};
 use vertexrheo::tissue::Tissue;
@@ -32,6 +33,10 @@ pub struct BenchArgs {
     /// Skip the linear sweep.
     #[arg(long)]
     pub no_linear: bool,
+    /// Also time the 60-point sweep on every back end (dense up to the
+    /// dense size, sparse, Krylov), to check the choice of `auto`.
+    #[arg(long)]
+    pub backends: bool,
     /// Output JSON (stdout if absent).
     #[arg(short, long)]
     pub output: Option<PathBuf>,
@@ -108,6 +113,48 @@ pub fn run(a: &BenchArgs) -> anyhow::Result<()> {
         let sweep = sweep_linear(&t, StrainMode::Shear, &omegas, &opts)?;
         (Some(start.elapsed().as_secs_f64()), Some(sweep.method))
     };
+    // each back end on the same sweep, and the largest relative difference
+    // of its moduli from the first one timed
+    let backends = if a.backends {
+        let omegas = log_frequencies(1e-5, 1e3, 60)?;
+        let mut out = serde_json::Map::new();
+        let mut reference: Option<Vec<(f64, f64)>> = None;
+        for m in [
+            LinearMethod::Dense,
+            LinearMethod::Sparse,
+            LinearMethod::Krylov,
+        ] {
+            if m == LinearMethod::Dense && 2 * t.n_vertices() > DENSE_MAX_DOFS {
+                out.insert("dense".into(), serde_json::Value::Null);
+                continue;
+            }
+            let opts = LinearOptions {
+                method: m,
+                ..LinearOptions::default()
+            };
+            let start = Instant::now();
+            let sweep = sweep_linear(&t, StrainMode::Shear, &omegas, &opts)?;
+            let seconds = start.elapsed().as_secs_f64();
+            let g: Vec<(f64, f64)> = sweep.points.iter().map(|p| (p.storage, p.loss)).collect();
+            let diff = reference.as_ref().map(|r| {
+                r.iter()
+                    .zip(&g)
+                    .map(|(a, b)| {
+                        (a.0 - b.0).hypot(a.1 - b.1) / a.0.hypot(a.1).max(f64::MIN_POSITIVE)
+                    })
+                    .fold(0.0, f64::max)
+            });
+            reference.get_or_insert(g);
+            let name = serde_json::to_value(m)?.as_str().unwrap_or("?").to_string();
+            out.insert(
+                name,
+                serde_json::json!({ "seconds": seconds, "max_relative_difference": diff }),
+            );
+        }
+        Some(serde_json::Value::Object(out))
+    } else {
+        None
+    };
     let v = serde_json::json!({
         "cells": t.n_cells(),
         "vertices": nv,
@@ -117,6 +164,7 @@ pub fn run(a: &BenchArgs) -> anyhow::Result<()> {
         "parallel_min_cells": PARALLEL_MIN_CELLS,
         "linear_sweep_seconds": linear_sweep_seconds,
         "linear_method": linear_method,
+        "linear_backends": backends,
         "threads": threads,
     });
     emit(a.output.as_deref(), &json(&v)?)

@@ -68,8 +68,9 @@ pub enum MethodArg {
 /// Linear-response path.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum PathArg {
-    /// Dense for small systems, Krylov for large ones (sparse if Krylov
-    /// does not converge).
+    /// The fastest by measured cost: Krylov with friction alone (sparse if
+    /// it does not converge); with internal dissipation dense for small
+    /// systems, sparse for large ones.
     Auto,
     /// Eigendecomposition and modal sums.
     Dense,

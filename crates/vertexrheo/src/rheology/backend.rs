@@ -14,22 +14,41 @@ use crate::model::SecondDerivatives;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-/// Largest number of degrees of freedom (`2 Nv`) for which
-/// [`LinearMethod::Auto`] uses the dense modal path (measured crossover of
-/// a 60-point sweep on 2 cores: 1848 dofs, dense 3.3 s, sparse 5.0 s).
+/// Largest number of degrees of freedom (`2 Nv`) for which the full dense
+/// spectrum is computed where it is asked for (a study's phase, density of
+/// states and mode elements; the exact linear predictions of protocols; the
+/// dense stability check of [`LinearMethod::Auto`]); the dense
+/// eigendecomposition takes about 3 s here and grows as the cube.
 pub const DENSE_MAX_DOFS: usize = 2500;
+
+/// Largest number of degrees of freedom for which [`LinearMethod::Auto`]
+/// takes the dense path with internal dissipation (where the Krylov path,
+/// which needs `D = gamma I`, is not available). Measured, 60-point sweeps
+/// `1e-5..1e3` of relaxed disordered tilings at p0 = 3.7 with junction
+/// viscosity 1, release build, 2 cores: 240 cells (960 dofs) dense 0.37 s,
+/// sparse 0.68 s; 600 cells (2400 dofs) dense 3.26 s, sparse 2.38 s; 1200
+/// cells dense 24.2 s, sparse 4.9 s.
+pub const AUTO_DENSE_MAX_DOFS_INTERNAL: usize = 1800;
 
 /// How to evaluate the linear response.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum LinearMethod {
-    /// Dense up to [`DENSE_MAX_DOFS`] degrees of freedom, Krylov above
-    /// (measured 60-point sweeps, `1e-5..1e3`, release, 2 cores: Nx = 51,
-    /// 10608 dofs, Krylov 0.06-0.08 s vs sparse 26-31 s at a relative
-    /// difference <= 4e-11). Should the Krylov recurrence not converge
-    /// within its iteration limit (e.g. an unstable state with eigenvalues
-    /// `< 0` at low frequency), `Auto` falls back to the sparse path and
-    /// reports [`LinearMethod::Sparse`] in [`super::LinearSweep::method`].
+    /// The fastest path by measured cost: Krylov with substrate friction
+    /// alone, at every size (60-point sweeps `1e-5..1e3` of relaxed
+    /// disordered tilings, release build, 2 cores, dense / Krylov / sparse:
+    /// 100 cells 0.048 / 0.020 / 0.13 s; 240 cells 0.28 / 0.044 / 0.80 s, a
+    /// fluid at p0 = 3.95 0.22 / 0.066 / 0.70 s; 600 cells 2.8 / 0.10 /
+    /// 3.2 s; 1200 cells 16.9 / 0.19 / 5.5 s; Krylov within 2e-11 of dense
+    /// everywhere; hexagonal Nx = 51, 10608 dofs, Krylov 0.06-0.08 s vs
+    /// sparse 26-31 s). With internal dissipation: dense up to
+    /// [`AUTO_DENSE_MAX_DOFS_INTERNAL`], sparse above. Should the Krylov
+    /// recurrence not converge within its iteration limit (e.g. an unstable
+    /// state with eigenvalues `< 0` at low frequency), `Auto` falls back to
+    /// the sparse path and reports [`LinearMethod::Sparse`] in
+    /// [`super::LinearSweep::method`]. Where the full spectrum is wanted
+    /// (phase, density of states, modes) ask for it: [`Spectrum`], or
+    /// [`LinearMethod::Dense`].
     Auto,
     /// Eigendecomposition once, modal sum per frequency.
     Dense,
@@ -45,9 +64,9 @@ pub enum LinearMethod {
 /// the sparse path).
 pub fn resolve(method: LinearMethod, dofs: usize, internal: bool) -> LinearMethod {
     match method {
-        LinearMethod::Auto if dofs <= DENSE_MAX_DOFS => LinearMethod::Dense,
-        LinearMethod::Auto if internal => LinearMethod::Sparse,
-        LinearMethod::Auto => LinearMethod::Krylov,
+        LinearMethod::Auto if !internal => LinearMethod::Krylov,
+        LinearMethod::Auto if dofs <= AUTO_DENSE_MAX_DOFS_INTERNAL => LinearMethod::Dense,
+        LinearMethod::Auto => LinearMethod::Sparse,
         m => m,
     }
 }

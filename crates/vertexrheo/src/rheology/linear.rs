@@ -39,7 +39,9 @@
 //! gives the formulas above with `z = gamma zeta`.
 
 use super::backend::{backend, ResponseBackend};
-pub use super::backend::{resolve, LinearMethod, Stop, DENSE_MAX_DOFS};
+pub use super::backend::{
+    resolve, LinearMethod, Stop, AUTO_DENSE_MAX_DOFS_INTERNAL, DENSE_MAX_DOFS,
+};
 use super::krylov::KrylovOptions;
 pub use super::shift::{SampleOrder, Shift};
 use super::spectrum::{Phase, Spectrum, SpectrumOptions};

@@ -84,7 +84,7 @@ pub use laos::{laos, onset_amplitude, LaosParams, LaosResult, LaosRow, SignalPoi
 pub use linear::{
     resolve, sweep_linear, sweep_linear_discrete, sweep_linear_discrete_stoppable,
     sweep_linear_stoppable, LinearMethod, LinearOptions, LinearPoint, LinearSweep, Shift, Stop,
-    DENSE_MAX_DOFS,
+    AUTO_DENSE_MAX_DOFS_INTERNAL, DENSE_MAX_DOFS,
 };
 pub use quasistatic::{
     analyse_quasistatic, net_t1_transitions, quasistatic, QuasistaticAnalysis, QuasistaticParams,

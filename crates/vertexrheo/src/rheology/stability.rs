@@ -21,7 +21,7 @@
 //!
 //! Default relative tolerance `1e-8`, as [`SpectrumOptions`].
 
-use super::backend::{resolve, LinearMethod};
+use super::backend::LinearMethod;
 use super::spectrum::{Phase, Spectrum, SpectrumOptions};
 use super::{remove_translations, RheologyError};
 use crate::model::{Hessian, SecondDerivatives};
@@ -87,7 +87,12 @@ pub fn stability(
             "stability tolerance {tol} must be finite and > 0"
         )));
     }
-    if resolve(method, sd.hessian.n, !sd.dissipation.is_substrate_only()) == LinearMethod::Dense {
+    // the dense check where the dense spectrum is affordable (Auto), or asked
+    let dense = match method {
+        LinearMethod::Auto => sd.hessian.n <= super::DENSE_MAX_DOFS,
+        m => m == LinearMethod::Dense,
+    };
+    if dense {
         let s = Spectrum::from_second_derivatives(
             sd,
             &SpectrumOptions {
