@@ -338,8 +338,8 @@ pub fn tissue_from_record(v: &serde_json::Value, id: &str) -> Result<Tissue, Str
 
 /// Largest system (degrees of freedom, two per vertex) whose phase a point
 /// decides from the dense Hessian spectrum (non-trivial zero modes: fluid;
-/// a negative eigenvalue: unstable) when its moduli come from the sparse
-/// back end (above [`vertexrheo::rheology::DENSE_MAX_DOFS`]): 6400, a disordered
+/// a negative eigenvalue: unstable) when its moduli come from the Krylov
+/// or sparse back end (above [`vertexrheo::rheology::DENSE_MAX_DOFS`]): 6400, a disordered
 /// tiling of 1600 cells (its eigendecomposition takes about 40 s and 1.5 GB
 /// on one core); larger systems have no phase (`None`).
 pub const PHASE_MAX_DOFS: usize = 6400;
@@ -356,7 +356,7 @@ pub fn compute_point(study: &Study, key: &PointKey, t: &Tissue) -> Result<PointR
     let dense = dofs <= vertexrheo::rheology::DENSE_MAX_DOFS;
     // the phase (and density of states) from the Hessian spectrum up to
     // PHASE_MAX_DOFS; the moduli of a system above DENSE_MAX_DOFS still
-    // come from the sparse back end
+    // come from the Krylov (or, with internal dissipation, sparse) back end
     let spectrum = if dense {
         Some(
             Spectrum::compute(t, key.mode, &SpectrumOptions::default())

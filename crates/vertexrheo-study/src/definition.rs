@@ -54,8 +54,12 @@ use vertexrheo::io::IoError;
 /// tension every tissue and point is bitwise the same as before (the term
 /// adds exact zeros; checked on relaxed hexagonal and disordered tissues,
 /// linear and time-domain sweeps and spectra), and a line tension is part
-/// of the tissue definition when set.
-pub const NUMERICS_VERSION: u32 = 6;
+/// of the tissue definition when set; 7 = the time-domain engine's
+/// junction lengths computed once per step and its stress summed in a fixed
+/// split (time-method and protocol points change at round-off), and the
+/// `auto` linear back end by measured cost (the protocols' linear
+/// references of small systems now from Krylov, within 2e-11).
+pub const NUMERICS_VERSION: u32 = 7;
 
 /// A definition with its canonical text and digest.
 #[derive(Debug, Clone, PartialEq)]

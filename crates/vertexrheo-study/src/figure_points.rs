@@ -291,12 +291,21 @@ pub fn compute_figure_point(
                     sample: params.sample,
                     ..LinearOptions::default()
                 };
-                let s = sweep_linear(t, mode, &[omega], &opts).map_err(|e| e.to_string())?;
-                s.points.first().map(|p| [p.storage, p.loss])
+                // a failed or non-finite exact response is no exact line
+                // (the figure says so), not a failed point
+                sweep_linear(t, mode, &[omega], &opts)
+                    .ok()
+                    .and_then(|s| s.points.first().map(|p| [p.storage, p.loss]))
+                    .filter(|e| e.iter().all(|x| x.is_finite()))
             } else {
                 None
             };
             let g = r.modulus();
+            if !(g.re.is_finite() && g.im.is_finite()) {
+                return Err(format!(
+                    "the time-domain protocol gave a non-finite modulus at omega = {omega}"
+                ));
+            }
             Ok(FigureData::Oscillation {
                 mode,
                 omega,

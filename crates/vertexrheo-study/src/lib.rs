@@ -6,10 +6,12 @@
 //! and tissue pictures ([`render`]) drawn from the stored results. The
 //! physics crate does not depend on this one (nor on plotting, PNG or TOML).
 //!
-//! Data flow: [`schema`] (the file) → [`points`] (expansion, shards) →
+//! Data flow: [`schema`] (the file) → [`points`] (expansion) and [`plan`]
+//! (which shard takes which tissue, by expected cost) →
 //! [`compute`] (tissues and points, stored by [`store`] with the
 //! [`definition`] each was computed from, shared through the [`cache`]) →
-//! [`compute`] and [`protocols`] for the nonlinear protocols →
+//! [`compute`] and [`protocols`] for the nonlinear protocols, and
+//! [`figure_points`] for what a few figures compute →
 //! [`merge`] ([`ensemble`] statistics, fits, tables) → [`figures`] and
 //! [`report`]. A stored result is reused, or merged, only if its
 //! definition is the one the study asks.

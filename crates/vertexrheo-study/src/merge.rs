@@ -166,7 +166,7 @@ pub fn load_figure_points(study: &Study, store: &Store) -> Result<Vec<FigurePoin
 /// above the unstrained stress; LAOS: `G'` of the scheme; flow: `eta_0
 /// rate` of a fluid); `t1` whether T1s changed the topology in that
 /// quasistatic step (empty otherwise).
-#[derive(serde::Serialize)]
+#[derive(serde::Serialize, Default)]
 struct ProtocolRow<'a> {
     family: &'a str,
     p0: f64,
@@ -181,7 +181,7 @@ struct ProtocolRow<'a> {
 
 /// The CSV of one protocol entry (module docs of [`ProtocolRow`]).
 pub fn protocol_csv(pts: &[ProtocolPoint], name: &str) -> String {
-    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut all = Vec::new();
     for p in pts.iter().filter(|p| p.key.protocol == name) {
         let k = &p.key.tissue;
         let row = |value, x, y, linear, t1| ProtocolRow {
@@ -283,17 +283,9 @@ pub fn protocol_csv(pts: &[ProtocolPoint], name: &str) -> String {
                 })
                 .collect(),
         };
-        for r in rows {
-            w.serialize(r).expect("rows serialise");
-        }
+        all.extend(rows);
     }
-    let bytes = w.into_inner().expect("writing to memory");
-    let text = String::from_utf8(bytes).expect("CSV is UTF-8");
-    if text.is_empty() {
-        "family,p0,seed,predeform,value,x,y,linear,t1\n".into()
-    } else {
-        text
-    }
+    csv_text(all)
 }
 
 /// Fit every ensemble mean with the model of its phase.
@@ -337,7 +329,7 @@ fn phase_str(p: Option<Phase>) -> &'static str {
 
 /// One row of `data/<family>-<mode>.csv`: a member's moduli at one
 /// frequency (`omega` in `K A0/gamma`, moduli in `K A0`).
-#[derive(serde::Serialize)]
+#[derive(serde::Serialize, Default)]
 struct RawRow<'a> {
     omega: f64,
     storage: f64,
@@ -374,7 +366,7 @@ pub fn raw_csv(
 /// One row of `data/<family>-<mode>-mean.csv`: an ensemble's mean moduli
 /// at one frequency with the standard error (`_sem`) and standard
 /// deviation (`_sd`) across its members.
-#[derive(serde::Serialize)]
+#[derive(serde::Serialize, Default)]
 struct MeanRow<'a> {
     omega: f64,
     storage: f64,
@@ -561,7 +553,7 @@ pub fn phase_table(study: &Study, pts: &[PointResult]) -> Vec<PhaseRow> {
 }
 
 /// One row of `data/phases.csv`.
-#[derive(serde::Serialize)]
+#[derive(serde::Serialize, Default)]
 struct PhaseCsvRow<'a> {
     family: &'a str,
     p0: f64,

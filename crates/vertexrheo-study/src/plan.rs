@@ -118,8 +118,13 @@ fn protocol_steps(p: &ProtocolParams) -> f64 {
 }
 
 /// Expected seconds of every point of one tissue (moduli, protocol and
-/// figure points) plus building and relaxing it.
-pub fn tissue_seconds(study: &Study, key: &TissueKey, fam: &TissueFamily) -> f64 {
+/// `figure_points` figure points) plus building and relaxing it.
+pub fn tissue_seconds(
+    study: &Study,
+    key: &TissueKey,
+    fam: &TissueFamily,
+    figure_points: usize,
+) -> f64 {
     let vertices = resources::dofs_of_cells(cells_of(fam) as u64) as f64 / 2.0;
     let moduli = study.analysis.modes.len() as f64 * point_seconds(study, fam);
     let protocols: f64 = protocol_keys(study, key)
@@ -127,13 +132,8 @@ pub fn tissue_seconds(study: &Study, key: &TissueKey, fam: &TissueFamily) -> f64
         .filter_map(|k| spec_of(study, k).params_of(k.index).ok())
         .map(|p| vertices * protocol_steps(&p) * TIME_SECONDS_PER_VERTEX_STEP)
         .sum();
-    let figures = figure_keys(study)
-        .iter()
-        .filter(|(k, _)| k.tissue == *key)
-        .count() as f64
-        * vertices
-        * TIME_STEPS_PER_FREQUENCY
-        * TIME_SECONDS_PER_VERTEX_STEP;
+    let figures =
+        figure_points as f64 * vertices * TIME_STEPS_PER_FREQUENCY * TIME_SECONDS_PER_VERTEX_STEP;
     relax_seconds(key, fam) + moduli + protocols + figures
 }
 
@@ -189,13 +189,16 @@ pub fn assign(costs: &[f64], count: usize) -> Vec<usize> {
     shard_of
 }
 
-/// The plan of `study` over `count` shards.
+/// The plan of `study` over `count` shards (at most one per tissue: the
+/// shards beyond take nothing).
 pub fn plan(study: &Study, count: usize) -> Plan {
     let all = tissues(study);
+    let count = count.clamp(1, all.len().max(1));
     let figures = figure_keys(study);
+    let figures_of = |k: &TissueKey| figures.iter().filter(|(f, _)| f.tissue == *k).count();
     let costs: Vec<f64> = all
         .iter()
-        .map(|(k, fam)| tissue_seconds(study, k, fam))
+        .map(|(k, fam)| tissue_seconds(study, k, fam, figures_of(k)))
         .collect();
     let shard_of = assign(&costs, count);
     let mut shards = vec![
@@ -210,9 +213,7 @@ pub fn plan(study: &Study, count: usize) -> Plan {
         let s = &mut shards[shard_of[i]];
         s.tissues.push(i);
         s.seconds += costs[i];
-        s.points += study.analysis.modes.len()
-            + protocol_keys(study, k).len()
-            + figures.iter().filter(|(f, _)| f.tissue == *k).count();
+        s.points += study.analysis.modes.len() + protocol_keys(study, k).len() + figures_of(k);
     }
     Plan {
         shard_of,

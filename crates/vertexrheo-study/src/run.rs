@@ -125,7 +125,8 @@ pub fn check_results(study: &Study, results_root: &Path) -> Result<(), StudyRunE
 pub const FIGURE_POINTS: &str = "figure-points";
 
 /// What `run --fresh` removes before a run: from `results_root/<name>/`,
-/// every file of `tissues/` and `points/` that is not a tissue or point of
+/// every file of `tissues/`, `points/`, `protocols/` and `figure-points/`
+/// that is not a tissue or point of
 /// the study stored with the definition the study asks (computed from
 /// another definition, without one, unreadable, or no longer part of the
 /// study), and the merged outputs (`data/`, `figures/`, `snapshots/`,

@@ -885,6 +885,26 @@ impl Study {
                 return Err(format!("protocol name '{}' used twice", p.name));
             }
         }
+        // plot names are file stems (figures, data, figure points): safe
+        // characters, and no two plots with one stem
+        let mut stems = std::collections::HashSet::new();
+        for (i, p) in self.plots.iter().enumerate() {
+            if let Some(n) = &p.name {
+                let ok = !n.is_empty()
+                    && n.chars()
+                        .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'))
+                    && !n.starts_with('.');
+                if !ok {
+                    return Err(format!(
+                        "plot name '{n}' must be letters, digits, '-', '_' or '.' (not first)"
+                    ));
+                }
+            }
+            let stem = super::figures::stem(p, i + 1);
+            if !stems.insert(stem.clone()) {
+                return Err(format!("plot name '{stem}' used twice"));
+            }
+        }
         for p in &self.plots {
             if let Some(bad) = p.tissues.iter().find(|n| !names.contains(n)) {
                 return Err(format!("plots: unknown tissue family '{bad}'"));

@@ -24,13 +24,27 @@ use std::path::{Path, PathBuf};
 use vertexrheo::io::{remove_stale_temporaries, write_atomic, IoError, STALE_TEMPORARY_AGE};
 
 /// `rows` as CSV text: the header from the row type's field names (one
-/// serde row type per file), `None` fields empty. No rows, no header.
-pub fn csv_text<R: Serialize>(rows: impl IntoIterator<Item = R>) -> String {
+/// serde row type per file), `None` fields empty; without rows, the header
+/// alone (that of a default row).
+pub fn csv_text<R: Serialize + Default>(rows: impl IntoIterator<Item = R>) -> String {
     let mut w = csv::Writer::from_writer(Vec::new());
+    let mut any = false;
     for r in rows {
         w.serialize(r).expect("flat rows serialise");
+        any = true;
     }
-    String::from_utf8(w.into_inner().expect("writing to memory")).expect("UTF-8 fields")
+    if !any {
+        w.serialize(R::default()).expect("flat rows serialise");
+    }
+    let text = String::from_utf8(w.into_inner().expect("writing to memory")).expect("UTF-8 fields");
+    if any {
+        text
+    } else {
+        text.lines()
+            .next()
+            .map(|h| format!("{h}\n"))
+            .unwrap_or_default()
+    }
 }
 
 /// The folders a store opens (the root first); `snapshots/` is made by
@@ -40,7 +54,7 @@ const FOLDERS: [&str; 7] = [
     "tissues",
     "points",
     "protocols",
-    "figure-points",
+    super::run::FIGURE_POINTS,
     "data",
     "figures",
 ];
@@ -134,5 +148,29 @@ impl Store {
             })?;
         }
         write_atomic(&p, text.as_bytes())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::csv_text;
+
+    #[derive(serde::Serialize, Default)]
+    struct Row {
+        omega: f64,
+        label: Option<f64>,
+    }
+
+    /// Regression (csv-crate writers): a table without rows keeps its header.
+    #[test]
+    fn an_empty_table_is_its_header() {
+        assert_eq!(csv_text(Vec::<Row>::new()), "omega,label\n");
+        assert_eq!(
+            csv_text([Row {
+                omega: 0.5,
+                label: None
+            }]),
+            "omega,label\n0.5,\n"
+        );
     }
 }

@@ -38,9 +38,11 @@ pub fn run(a: &PlanArgs) -> anyhow::Result<()> {
     let plan = vertexrheo_study::plan::plan(&study, a.shards);
     let total: f64 = plan.costs.iter().sum();
     // what the shards would take with tissues dealt round-robin
-    let mut round_robin = vec![0.0; a.shards];
+    // (at most one shard per tissue: shards beyond take nothing)
+    let used = plan.shards.len();
+    let mut round_robin = vec![0.0; used];
     for (i, c) in plan.costs.iter().enumerate() {
-        round_robin[i % a.shards] += c;
+        round_robin[i % used] += c;
     }
     let rr = round_robin.iter().copied().fold(0.0, f64::max);
     println!(
@@ -53,6 +55,14 @@ pub fn run(a: &PlanArgs) -> anyhow::Result<()> {
         seconds(rr)
     );
     println!("shard\ttissues\tpoints\texpected");
+    if used < a.shards {
+        println!(
+            "(shards {}..{} take no tissue: the study has {} tissues)",
+            used + 1,
+            a.shards,
+            plan.costs.len()
+        );
+    }
     for (k, s) in plan.shards.iter().enumerate() {
         println!(
             "{}/{}\t{}\t{}\t{}",

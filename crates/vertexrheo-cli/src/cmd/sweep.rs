@@ -8,7 +8,7 @@
 //! The input must be force-free (max force <= 1e-9 K A0^{3/2}).
 //!
 //! CSV columns: `omega,storage,loss` then diagnostics: `method`
-//! (`linear-dense`, `linear-sparse` or `time`), `dt` (time step used; empty
+//! (`linear-dense`, `linear-sparse`, `linear-krylov` or `time`), `dt` (time step used; empty
 //! for continuous-time linear response), `cycles` (time domain only),
 //! `converged` (time domain: two successive 3-cycle blocks agreed within
 //! `--tol` and the last one started after the settling time, see

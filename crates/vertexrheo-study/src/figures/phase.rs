@@ -37,7 +37,7 @@ type Row = (&'static str, f64, f64, bool, f64);
 /// One row of `data/<figure>.csv`: a tissue's kind of pre-deformation,
 /// factor `a`, `p0`, Hessian stability, lowest non-trivial eigenvalue
 /// (`K A0`) and the closed-form `p_c(a)` (empty where it has none).
-#[derive(serde::Serialize)]
+#[derive(serde::Serialize, Default)]
 struct PhaseDiagramRow<'a> {
     kind: &'a str,
     a: f64,

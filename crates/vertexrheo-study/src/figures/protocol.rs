@@ -5,7 +5,7 @@
 
 use super::{figure_points_of, grid, Built, FigureInput};
 use crate::figure_points::FigureData;
-use crate::plot::{xy_panel, Colour, Marker, Panel, Scale, Series, SeriesStyle};
+use crate::plot::{xy_panel, Colour, Figure, Marker, Panel, Scale, Series, SeriesStyle};
 use crate::schema::PlotSpec;
 use crate::store::csv_text;
 use serde::Serialize;
@@ -17,7 +17,7 @@ const STRESS_COLOUR: Colour = Colour::rgb(0xD5, 0x1E, 0x1E);
 
 /// One row of `data/<figure>.csv`: a sample of a tissue's signal (time in
 /// `gamma/(K A0)`, stress in `K A0`).
-#[derive(Serialize)]
+#[derive(Serialize, Default)]
 struct SampleRow<'a> {
     tissue: &'a str,
     time: f64,
@@ -161,7 +161,8 @@ fn finish(
     notes: Vec<String>,
 ) -> Result<Option<Built>, String> {
     if panels.is_empty() {
-        return Ok(None);
+        // failed figure points: an empty frame with their notes
+        return Ok((!notes.is_empty()).then(|| (Figure::single(Panel::new("", "", "")), notes)));
     }
     input
         .store

@@ -265,7 +265,8 @@ pub(super) fn procedure(
 ) -> Result<Option<Built>, String> {
     let (found, mut notes) = figure_points_of(input, stem);
     let Some((fam, p, data)) = found.into_iter().next() else {
-        return Ok(None);
+        // failed figure points: an empty frame with their notes
+        return Ok((!notes.is_empty()).then(|| (Figure::single(Panel::new("", "", "")), notes)));
     };
     let FigureData::Procedure {
         seeds,

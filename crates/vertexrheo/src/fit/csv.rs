@@ -146,6 +146,10 @@ pub fn parse_moduli_csv(text: &str, file: &str) -> Result<ModuliData, CsvError> 
             Err(_) => return Err(not_text(ln)),
         }
         let ln = record.position().map_or(ln, |p| p.line());
+        // blank lines and comments (`#` after leading blanks too)
+        if record.iter().all(str::is_empty) || record.get(0).is_some_and(|f| f.starts_with('#')) {
+            continue;
+        }
         last_line = ln;
         if record.len() < need {
             return Err(bad(
@@ -221,6 +225,14 @@ mod tests {
         assert_eq!(d.omega, [0.1, 1.0]);
         assert_eq!(d.storage, [1.0, 4.0]);
         assert_eq!(d.loss, [2.0, 5.0]);
+    }
+
+    /// Regression (the csv-crate reader): blank-looking lines and comments
+    /// after leading blanks are skipped as by the hand-written reader.
+    #[test]
+    fn whitespace_lines_and_indented_comments_are_skipped() {
+        let d = parse_moduli_csv("omega,storage,loss\n  \n  # note\n1,2,3\n", "m.csv").unwrap();
+        assert_eq!(d.omega, [1.0]);
     }
 
     #[test]

@@ -199,7 +199,12 @@ fn sweep_impl(
             zero_tolerance: opts.spectrum.zero_tolerance,
             ..StabilityOptions::default()
         };
-        require_stable(&sd, method, &so)?;
+        // auto keeps the dense check where the dense spectrum is affordable
+        let check_by = match opts.method {
+            LinearMethod::Auto => LinearMethod::Auto,
+            _ => method,
+        };
+        require_stable(&sd, check_by, &so)?;
         check()?;
     }
     let shifts: Vec<Shift> = omegas
