@@ -152,21 +152,20 @@ pub fn computes(kind: PlotKind) -> bool {
 }
 
 /// The study tissue of `family` nearest the spec's `p0` and `seed` (the
-/// first in study order on ties).
+/// first in study order on ties). Chosen before the run, so a tissue whose
+/// building fails gives a failed figure point (a note), where a figure of
+/// finished points would take the next nearest.
 fn pick<'a>(
     spec: &PlotSpec,
     all: &'a [(TissueKey, &TissueFamily)],
     family: &str,
 ) -> Option<&'a TissueKey> {
-    let mut best: Option<(&TissueKey, (f64, u64))> = None;
-    for (k, _) in all.iter().filter(|(k, _)| k.family == family) {
-        let d = spec.p0.map_or(0.0, |x| (k.p0 - x).abs());
-        let s = spec.seed.map_or(0, |s| u64::from(s != k.seed));
-        if best.is_none_or(|(_, b)| (d, s) < b) {
-            best = Some((k, (d, s)));
-        }
-    }
-    best.map(|(k, _)| k)
+    super::figures::nearest(
+        spec,
+        all.iter()
+            .filter(|(k, _)| k.family == family)
+            .map(|(k, _)| k),
+    )
 }
 
 /// Every figure point of the study, in plot order, with the plot spec.

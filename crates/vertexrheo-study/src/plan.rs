@@ -11,7 +11,8 @@
 //!   transition, rising to [`TRANSITION_ITERATIONS`] at it (a Lorentzian in
 //!   `p0 - p_c` of width [`TRANSITION_WIDTH`]; `p_c` of the hexagonal
 //!   tiling, [`vertexrheo::theory::p_c`], or [`DISORDERED_P_C`]); a
-//!   hexagonal tiling without perturbation is built at its minimum;
+//!   hexagonal tiling without perturbation is built at its minimum, and a
+//!   family with `relax = false` is not relaxed;
 //! - a linear point: the dense eigendecomposition ([`DENSE_SECONDS`] at
 //!   [`vertexrheo::rheology::DENSE_MAX_DOFS`] degrees of freedom, growing
 //!   as their cube) where the point takes it, else the sparse or Krylov
@@ -19,7 +20,9 @@
 //! - a time-domain point or a protocol point:
 //!   [`TIME_SECONDS_PER_VERTEX_STEP`] per vertex and step, with the steps
 //!   the protocol asks (a time sweep: [`TIME_STEPS_PER_FREQUENCY`] per
-//!   frequency).
+//!   frequency); a figure point: the cycles of its signal, a tenth of
+//!   [`BLOCKS_MAX_CYCLES`] and a linear point for blocks, a relaxation in
+//!   the solid for an overlay.
 //!
 //! The model orders the work; it does not promise wall times on another
 //! machine. Shards are filled longest first, each tissue to the shard with
@@ -27,10 +30,10 @@
 //! order), which is deterministic, so every shard of a job computes the
 //! same assignment from the study file alone.
 
-use super::figure_points::figure_keys;
+use super::figure_points::{figure_keys, BLOCKS_MAX_CYCLES, SIGNAL_CYCLES};
 use super::points::{tissues, TissueKey};
 use super::protocols::{protocol_keys, spec_of, ProtocolParams};
-use super::schema::{Method, Study, TilingKind, TissueFamily};
+use super::schema::{Method, PlotKind, PlotSpec, Study, TilingKind, TissueFamily};
 use vertexrheo::resources;
 use vertexrheo::rheology::DENSE_MAX_DOFS;
 
@@ -65,6 +68,9 @@ fn cells_of(fam: &TissueFamily) -> f64 {
 /// Expected seconds to build and relax one tissue.
 pub fn relax_seconds(key: &TissueKey, fam: &TissueFamily) -> f64 {
     let cells = cells_of(fam);
+    if fam.relax == Some(false) {
+        return cells * FIRE_SECONDS_PER_CELL_ITERATION;
+    }
     let p_c = match fam.kind {
         TilingKind::Hex => {
             if fam.perturb.unwrap_or(0.0) == 0.0 && key.predeform.is_none() {
@@ -117,13 +123,28 @@ fn protocol_steps(p: &ProtocolParams) -> f64 {
     }
 }
 
-/// Expected seconds of every point of one tissue (moduli, protocol and
-/// `figure_points` figure points) plus building and relaxing it.
+/// Expected seconds of one figure point of plot `spec`.
+fn figure_seconds(study: &Study, spec: &PlotSpec, fam: &TissueFamily) -> f64 {
+    let cells = cells_of(fam);
+    let vertices = resources::dofs_of_cells(cells as u64) as f64 / 2.0;
+    let steps = |cycles: f64| vertices * cycles * 25.0 * TIME_SECONDS_PER_VERTEX_STEP;
+    match spec.kind {
+        PlotKind::StressSignal => steps(spec.cycles.unwrap_or(SIGNAL_CYCLES) as f64),
+        // to steady state (a few tens of cycles, at most BLOCKS_MAX_CYCLES)
+        // and one exact linear point
+        PlotKind::Blocks => steps(BLOCKS_MAX_CYCLES as f64 / 10.0) + point_seconds(study, fam),
+        PlotKind::Overlay => cells * SOLID_ITERATIONS * FIRE_SECONDS_PER_CELL_ITERATION,
+        _ => cells * FIRE_SECONDS_PER_CELL_ITERATION,
+    }
+}
+
+/// Expected seconds of every point of one tissue (moduli, protocol and the
+/// figure points of `figure_plots`) plus building and relaxing it.
 pub fn tissue_seconds(
     study: &Study,
     key: &TissueKey,
     fam: &TissueFamily,
-    figure_points: usize,
+    figure_plots: &[&PlotSpec],
 ) -> f64 {
     let vertices = resources::dofs_of_cells(cells_of(fam) as u64) as f64 / 2.0;
     let moduli = study.analysis.modes.len() as f64 * point_seconds(study, fam);
@@ -132,8 +153,10 @@ pub fn tissue_seconds(
         .filter_map(|k| spec_of(study, k).params_of(k.index).ok())
         .map(|p| vertices * protocol_steps(&p) * TIME_SECONDS_PER_VERTEX_STEP)
         .sum();
-    let figures =
-        figure_points as f64 * vertices * TIME_STEPS_PER_FREQUENCY * TIME_SECONDS_PER_VERTEX_STEP;
+    let figures: f64 = figure_plots
+        .iter()
+        .map(|p| figure_seconds(study, p, fam))
+        .sum();
     relax_seconds(key, fam) + moduli + protocols + figures
 }
 
@@ -195,10 +218,16 @@ pub fn plan(study: &Study, count: usize) -> Plan {
     let all = tissues(study);
     let count = count.clamp(1, all.len().max(1));
     let figures = figure_keys(study);
-    let figures_of = |k: &TissueKey| figures.iter().filter(|(f, _)| f.tissue == *k).count();
+    let plots_of = |k: &TissueKey| -> Vec<&PlotSpec> {
+        figures
+            .iter()
+            .filter(|(f, _)| f.tissue == *k)
+            .map(|(_, p)| *p)
+            .collect()
+    };
     let costs: Vec<f64> = all
         .iter()
-        .map(|(k, fam)| tissue_seconds(study, k, fam, figures_of(k)))
+        .map(|(k, fam)| tissue_seconds(study, k, fam, &plots_of(k)))
         .collect();
     let shard_of = assign(&costs, count);
     let mut shards = vec![
@@ -213,7 +242,7 @@ pub fn plan(study: &Study, count: usize) -> Plan {
         let s = &mut shards[shard_of[i]];
         s.tissues.push(i);
         s.seconds += costs[i];
-        s.points += study.analysis.modes.len() + protocol_keys(study, k).len() + figures_of(k);
+        s.points += study.analysis.modes.len() + protocol_keys(study, k).len() + plots_of(k).len();
     }
     Plan {
         shard_of,

@@ -211,14 +211,23 @@ pub fn run(a: &SweepArgs) -> anyhow::Result<()> {
     };
     let threads = rayon::current_num_threads() as u64;
     let members = members(&a.inputs, &a.generate, |dofs, n| {
-        resources::linear_sweep(
+        let mut e = resources::linear_sweep(
             method,
             dofs,
             a.dissipation.internal(),
             a.points as u64,
             n,
             threads,
-        )
+        );
+        // the phase of each member from the dense spectrum (`phase_of`), one
+        // per thread at a time, up to the dense size
+        if dofs <= vertexrheo::rheology::DENSE_MAX_DOFS as u64 {
+            let dense = resources::dense_spectrum(dofs).bytes;
+            e.bytes = e
+                .bytes
+                .saturating_add(dense.saturating_mul(n.min(threads).max(1)));
+        }
+        e
     })?;
     if members.len() == 1 && a.generate.seeds.is_none() {
         let (csv, blocks, _) = sweep_one(&members[0].1, a)?;

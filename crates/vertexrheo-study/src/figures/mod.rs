@@ -151,12 +151,25 @@ pub(super) fn pick_tissue<'a>(
     points: &'a [PointResult],
     family: &str,
 ) -> Option<&'a TissueKey> {
+    nearest(
+        spec,
+        points
+            .iter()
+            .filter(|p| p.failure.is_none() && p.key.tissue.family == family)
+            .map(|p| &p.key.tissue),
+    )
+}
+
+/// The tissue nearest the spec's `p0`, then its `seed` (the first on ties):
+/// the one rule by which plots pick tissues, over finished points
+/// ([`pick_tissue`]) or, before a run, over the study's tissues (figure
+/// points, [`crate::figure_points`]).
+pub(crate) fn nearest<'a>(
+    spec: &PlotSpec,
+    keys: impl Iterator<Item = &'a TissueKey>,
+) -> Option<&'a TissueKey> {
     let mut best: Option<(&TissueKey, (f64, u64))> = None;
-    for p in points
-        .iter()
-        .filter(|p| p.failure.is_none() && p.key.tissue.family == family)
-    {
-        let k = &p.key.tissue;
+    for k in keys {
         let d = spec.p0.map_or(0.0, |x| (k.p0 - x).abs());
         let s = spec.seed.map_or(0, |s| u64::from(s != k.seed));
         if best.is_none_or(|(_, b)| (d, s) < b) {
