@@ -199,12 +199,10 @@ fn sweep_impl(
             zero_tolerance: opts.spectrum.zero_tolerance,
             ..StabilityOptions::default()
         };
-        // auto keeps the dense check where the dense spectrum is affordable
-        let check_by = match opts.method {
-            LinearMethod::Auto => LinearMethod::Auto,
-            _ => method,
-        };
-        require_stable(&sd, check_by, &so)?;
+        // the check of the path taken (sparse Cholesky for Krylov and
+        // sparse: a dense spectrum here would cost more than a small
+        // system's whole Krylov sweep)
+        require_stable(&sd, method, &so)?;
         check()?;
     }
     let shifts: Vec<Shift> = omegas
