@@ -61,38 +61,42 @@ impl FigureKey {
     }
 }
 
+/// The time-domain protocol of a stress-signal or blocks figure point.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Oscillation {
+    /// Strain mode.
+    pub mode: StrainMode,
+    /// Frequency (`K A0/gamma`).
+    pub omega: f64,
+    /// Strain amplitude.
+    pub amplitude: f64,
+    /// Time step used (`gamma/(K A0)`).
+    pub dt: f64,
+    /// Cycles simulated.
+    pub cycles: usize,
+    /// Samples per block.
+    pub samples_per_block: usize,
+    /// Cycles per block.
+    pub cycles_per_block: usize,
+    /// Whether the block estimates reached steady state.
+    pub converged: bool,
+    /// The final `G'` and `G''` (`K A0`).
+    pub modulus: [f64; 2],
+    /// Every block's estimate.
+    pub blocks: Vec<BlockEstimate>,
+    /// The stored samples (all, or the first [`BLOCKS_SHOWN`] blocks).
+    pub samples: Vec<Sample>,
+    /// The exact steady state of the discrete scheme (same `dt` and
+    /// sampling order), if asked for (blocks figures).
+    pub exact: Option<[f64; 2]>,
+}
+
 /// What a figure point computed.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "kebab-case")]
 pub enum FigureData {
     /// The time-domain protocol (stress-signal and blocks figures).
-    Oscillation {
-        /// Strain mode.
-        mode: StrainMode,
-        /// Frequency (`K A0/gamma`).
-        omega: f64,
-        /// Strain amplitude.
-        amplitude: f64,
-        /// Time step used (`gamma/(K A0)`).
-        dt: f64,
-        /// Cycles simulated.
-        cycles: usize,
-        /// Samples per block.
-        samples_per_block: usize,
-        /// Cycles per block.
-        cycles_per_block: usize,
-        /// Whether the block estimates reached steady state.
-        converged: bool,
-        /// The final `G'` and `G''` (`K A0`).
-        modulus: [f64; 2],
-        /// Every block's estimate.
-        blocks: Vec<BlockEstimate>,
-        /// The stored samples (all, or the first [`BLOCKS_SHOWN`] blocks).
-        samples: Vec<Sample>,
-        /// The exact steady state of the discrete scheme (same `dt` and
-        /// sampling order), if asked for (blocks figures).
-        exact: Option<[f64; 2]>,
-    },
+    Oscillation(Oscillation),
     /// The tissue strained by `strain` and relaxed at fixed box.
     Probe {
         /// Strain mode.
@@ -305,7 +309,7 @@ pub fn compute_figure_point(
                     "the time-domain protocol gave a non-finite modulus at omega = {omega}"
                 ));
             }
-            Ok(FigureData::Oscillation {
+            Ok(FigureData::Oscillation(Oscillation {
                 mode,
                 omega,
                 amplitude: params.amplitude,
@@ -318,7 +322,7 @@ pub fn compute_figure_point(
                 blocks: r.blocks,
                 samples,
                 exact,
-            })
+            }))
         }
         PlotKind::Overlay => {
             let mut d = t.clone();

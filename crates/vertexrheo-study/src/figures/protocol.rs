@@ -4,7 +4,7 @@
 //! plot's figure points ([`crate::figure_points`]).
 
 use super::{figure_points_of, grid, Built, FigureInput};
-use crate::figure_points::FigureData;
+use crate::figure_points::{FigureData, Oscillation};
 use crate::plot::{xy_panel, Colour, Figure, Marker, Panel, Scale, Series, SeriesStyle};
 use crate::schema::PlotSpec;
 use crate::store::csv_text;
@@ -69,49 +69,9 @@ fn signal_panel(title: String, samples: &[Sample], omega: f64, amplitude: f64) -
     )
 }
 
-/// The fields of an oscillation figure point.
-struct Run<'a> {
-    omega: f64,
-    amplitude: f64,
-    dt: f64,
-    cycles: usize,
-    cycles_per_block: usize,
-    samples_per_block: usize,
-    converged: bool,
-    modulus: [f64; 2],
-    blocks: &'a [vertexrheo::rheology::BlockEstimate],
-    samples: &'a [Sample],
-    exact: Option<[f64; 2]>,
-}
-
-fn oscillation(d: &FigureData) -> Option<Run<'_>> {
+fn oscillation(d: &FigureData) -> Option<&Oscillation> {
     match d {
-        FigureData::Oscillation {
-            omega,
-            amplitude,
-            dt,
-            cycles,
-            samples_per_block,
-            cycles_per_block,
-            converged,
-            modulus,
-            blocks,
-            samples,
-            exact,
-            ..
-        } => Some(Run {
-            omega: *omega,
-            amplitude: *amplitude,
-            dt: *dt,
-            cycles: *cycles,
-            cycles_per_block: *cycles_per_block,
-            samples_per_block: *samples_per_block,
-            converged: *converged,
-            modulus: *modulus,
-            blocks,
-            samples,
-            exact: *exact,
-        }),
+        FigureData::Oscillation(o) => Some(o),
         _ => None,
     }
 }
@@ -142,11 +102,11 @@ pub(super) fn stress_signal(
                 key.p0,
                 mode.name()
             ),
-            r.samples,
+            &r.samples,
             omega,
             r.amplitude,
         ));
-        rows.push((key.id(), r.samples));
+        rows.push((key.id(), r.samples.as_slice()));
     }
     finish(input, stem, &rows, panels, notes)
 }
@@ -196,7 +156,7 @@ pub(super) fn blocks(
         let shown = r.samples.len();
         let mut a = signal_panel(
             format!("({la}) {} p0 = {}: signal and blocks", fam.name, key.p0),
-            r.samples,
+            &r.samples,
             r.omega,
             r.amplitude,
         );
@@ -274,7 +234,7 @@ pub(super) fn blocks(
         ));
         panels.push(a);
         panels.push(b);
-        rows.push((key.id(), r.samples));
+        rows.push((key.id(), r.samples.as_slice()));
     }
     finish(input, stem, &rows, panels, notes)
 }
