@@ -188,8 +188,10 @@ fn relax_logs_progress_with_verbose() {
     let (code, _, err) = run(&args);
     assert_eq!(code, 0, "{err}");
     assert!(err.is_empty(), "{err}");
+    // FIRE alone up to 20000 iterations (by default it hands over to the
+    // Newton polish after 5000), so that a FIRE log line is due
     let mut verbose = args.to_vec();
-    verbose.push("-v");
+    verbose.extend(["-v", "--newton-after", "20000"]);
     let (code, _, err) = run(&verbose);
     assert_eq!(code, 0, "{err}");
     let first = err.lines().next().unwrap_or_default();

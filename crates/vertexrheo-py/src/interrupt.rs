@@ -13,7 +13,7 @@ use std::ops::ControlFlow;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::RecvTimeoutError;
 use std::time::Duration;
-use vertexrheo::solvers::{FireObserver, FireStatus};
+use vertexrheo::solvers::{FireObserver, FireStatus, NewtonStatus};
 use vertexrheo::tissue::Tissue;
 use vertexrheo_study::StudyObserver;
 
@@ -30,6 +30,14 @@ impl Cancel<'_> {
 
 impl FireObserver for Cancel<'_> {
     fn observe(&mut self, _tissue: &Tissue, _status: &FireStatus) -> ControlFlow<()> {
+        if self.requested() {
+            ControlFlow::Break(())
+        } else {
+            ControlFlow::Continue(())
+        }
+    }
+
+    fn polish_step(&mut self, _status: &NewtonStatus) -> ControlFlow<()> {
         if self.requested() {
             ControlFlow::Break(())
         } else {

@@ -58,8 +58,13 @@ use vertexrheo::io::IoError;
 /// junction lengths computed once per step and its stress summed in a fixed
 /// split (time-method and protocol points change at round-off), and the
 /// `auto` linear back end by measured cost (the protocols' linear
-/// references of small systems now from Krylov, within 2e-11).
-pub const NUMERICS_VERSION: u32 = 7;
+/// references of small systems now from Krylov, within 2e-11); 8 = the
+/// relaxation hands a slow FIRE run over to the Newton polish after 5000
+/// iterations, and the polish is a sparse trust-region Newton method
+/// (disordered tissues that FIRE relaxed in more than 5000 iterations reach
+/// a minimum to the same tolerance by another path; a few reach another
+/// minimum: `docs/performance.md`).
+pub const NUMERICS_VERSION: u32 = 8;
 
 /// A definition with its canonical text and digest.
 #[derive(Debug, Clone, PartialEq)]

@@ -5,7 +5,7 @@
 //! `cargo run --release --example relax_diag -- [p0] [seed] [N] [L] [max_iter]`
 //!
 //! Runs FIRE with T1s (`max_iter`, default 300 000) and, if it stalls, the
-//! Newton polish alone (`RANK_TOL`, `NEWTON_ITER` override its parameters);
+//! Newton polish alone (`MIN_SHIFT`, `NEWTON_ITER` override its parameters);
 //! `PROBE=1` adds a finite-difference check of the Hessian and the energy
 //! along Newton steps with three zero-mode cutoffs. With `RELAX=1` it runs
 //! `solvers::relax` as `study::compute::build_tissue` does and prints one
@@ -277,8 +277,8 @@ fn main() {
     }
     if r.is_err() {
         let mut np = NewtonParams::default();
-        if let Ok(v) = std::env::var("RANK_TOL") {
-            np.rank_tol = v.parse().unwrap();
+        if let Ok(v) = std::env::var("MIN_SHIFT") {
+            np.min_shift = v.parse().unwrap();
         }
         if let Ok(v) = std::env::var("NEWTON_ITER") {
             np.max_iter = v.parse().unwrap();

@@ -5,7 +5,7 @@ use common::*;
 use vertexrheo::fit::{fit, FitResult, ModelSpec, ModuliData};
 use vertexrheo::geometry::StrainMode;
 use vertexrheo::rheology::{log_frequencies, Spectrum, SpectrumOptions};
-use vertexrheo::solvers::{polish, relax, FireParams, NewtonParams, RelaxParams};
+use vertexrheo::solvers::{relax, FireParams, RelaxParams};
 use vertexrheo::tissue::Tissue;
 
 #[test]
@@ -104,15 +104,4 @@ fn newton_polish_finishes_what_fire_started() {
         .expect("FIRE alone cannot converge in 300 iterations");
     assert!(newton.max_force <= 1e-12);
     assert!((newton.energy - reference).abs() < 1e-12 * reference);
-    // too large a system is refused with a clear error
-    let mut big = hex(4, 3.5, 0.01, 3);
-    let err = polish(
-        &NewtonParams {
-            max_dofs: 10,
-            ..NewtonParams::default()
-        },
-        &mut big,
-    )
-    .unwrap_err();
-    assert!(err.to_string().contains("exceed the limit"));
 }

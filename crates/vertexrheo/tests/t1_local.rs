@@ -40,7 +40,13 @@ fn relaxed(cells: usize, seed: u64, p0: f64) -> (Tissue, RelaxReport) {
         ..Default::default()
     };
     let mut t = disordered(&opts).unwrap();
-    let report = relax(&RelaxParams::for_tiling(TilingClass::Disordered), &mut t).unwrap();
+    // FIRE alone, as when the references were computed: the pins are of the
+    // topology updates, not of when the relaxation hands over to Newton
+    let params = RelaxParams {
+        newton_after: usize::MAX,
+        ..RelaxParams::for_tiling(TilingClass::Disordered)
+    };
+    let report = relax(&params, &mut t).unwrap();
     (t, report)
 }
 

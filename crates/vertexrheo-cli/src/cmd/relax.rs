@@ -26,6 +26,15 @@ pub enum T1Arg {
     Off,
 }
 
+/// The FIRE variant (`FireVariant`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum FireArg {
+    /// Bitzek et al. 2006 (the default).
+    Classic,
+    /// FIRE 2.0 with its recommended parameters (`FireParams::fire2`).
+    Fire2,
+}
+
 /// How a short junction changes topology (`T1Rule`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum T1RuleArg {
@@ -52,9 +61,17 @@ pub struct RelaxOptions {
     #[arg(long, default_value_t = RelaxParams::default().fire.ftol, value_parser = crate::args::positive)]
     pub ftol: f64,
     /// FIRE iteration limit of one round (rounds alternate FIRE and
-    /// Newton polishing, at most 12).
+    /// Newton polishing).
     #[arg(long, default_value_t = RelaxParams::default().fire.max_iter, value_parser = crate::args::count)]
     pub max_iter: usize,
+    /// FIRE iterations after which FIRE hands a state with a largest force
+    /// below 1e-6 over to the Newton polish (per round).
+    #[arg(long, default_value_t = RelaxParams::default().newton_after)]
+    pub newton_after: usize,
+    /// FIRE variant: classic (Bitzek et al. 2006) or fire2 (Guenole et al.
+    /// 2020, with its recommended parameters).
+    #[arg(long, value_enum, default_value_t = FireArg::Classic)]
+    pub fire: FireArg,
     /// T1 transitions: auto (on, except for hexagonal tilings), on or off.
     #[arg(long, value_enum, default_value_t = T1Arg::Auto)]
     pub t1: T1Arg,
@@ -72,8 +89,8 @@ pub struct RelaxOptions {
     #[arg(long)]
     pub no_polish: bool,
     /// Log the relaxation's progress (FIRE iterations, largest force, T1
-    /// transitions, elapsed time) to stderr every 10000 iterations; on a
-    /// terminal a status line shows it anyway.
+    /// transitions, elapsed time) to stderr every 10000 FIRE iterations and
+    /// every 10 Newton steps; on a terminal a status line shows it anyway.
     #[arg(short = 'v', long)]
     pub verbose: bool,
 }
@@ -85,6 +102,10 @@ impl RelaxOptions {
         let mut p = RelaxParams::for_tiling(class);
         p.fire.ftol = self.ftol;
         p.fire.max_iter = self.max_iter;
+        if self.fire == FireArg::Fire2 {
+            p.fire = p.fire.fire2();
+        }
+        p.newton_after = self.newton_after;
         p.polish = !self.no_polish;
         let t1 = T1Params {
             threshold: self.t1_threshold,
@@ -128,6 +149,7 @@ struct RelaxProgress {
     verbose: bool,
     cells: usize,
     iterations: usize,
+    newton_steps: usize,
     t1: usize,
     start: std::time::Instant,
 }
@@ -147,6 +169,7 @@ impl RelaxProgress {
             verbose,
             cells,
             iterations: 0,
+            newton_steps: 0,
             t1: 0,
             start: std::time::Instant::now(),
         }
@@ -183,7 +206,26 @@ impl FireObserver for RelaxProgress {
     fn t1_events(&mut self, _iteration: usize, events: &[vertexrheo::t1::T1Event]) {
         self.t1 += events.iter().filter(|e| e.changed_topology()).count();
     }
+
+    fn polish_step(&mut self, s: &vertexrheo::solvers::NewtonStatus) -> std::ops::ControlFlow<()> {
+        self.newton_steps += 1;
+        let line = format!(
+            "{}; Newton step {} (max force {:.3e})",
+            self.line(s.max_force),
+            self.newton_steps,
+            s.max_force
+        );
+        self.bar.set_message(line.clone());
+        self.bar.tick();
+        if self.verbose && self.newton_steps.is_multiple_of(NEWTON_LOG_EVERY) {
+            self.bar.suspend(|| eprintln!("{line}"));
+        }
+        std::ops::ControlFlow::Continue(())
+    }
 }
+
+/// Log a Newton step every this many steps with `-v`.
+const NEWTON_LOG_EVERY: usize = 10;
 
 /// Options of `relax`.
 #[derive(Debug, Args)]

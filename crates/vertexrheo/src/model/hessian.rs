@@ -92,6 +92,19 @@ impl Hessian {
     pub fn nnz(&self) -> usize {
         self.values.len()
     }
+
+    /// Gershgorin bound of the largest eigenvalue magnitude: the largest
+    /// absolute column sum (`K A0`).
+    pub fn gershgorin_bound(&self) -> f64 {
+        (0..self.n)
+            .map(|c| {
+                self.values[self.col_ptr[c]..self.col_ptr[c + 1]]
+                    .iter()
+                    .map(|v| v.abs())
+                    .sum::<f64>()
+            })
+            .fold(0.0, f64::max)
+    }
 }
 
 /// Second-order quantities of a tissue for one strain mode.
@@ -224,4 +237,16 @@ fn assemble<T: EnergyTerm>(
         }
     }
     (Hessian::from_triplets(n, trip), xi, d2e, g2)
+}
+
+/// Orthonormal projection removing uniform translations: subtract the mean
+/// x and mean y components of a vector of `2 n_vertices` degrees of freedom
+/// (ordered `x0, y0, x1, y1, ...`).
+pub fn remove_translations(v: &mut [f64]) {
+    let n = (v.len() / 2).max(1) as f64;
+    let mx = v.iter().step_by(2).sum::<f64>() / n;
+    let my = v.iter().skip(1).step_by(2).sum::<f64>() / n;
+    for (i, x) in v.iter_mut().enumerate() {
+        *x -= [mx, my][i & 1];
+    }
 }

@@ -23,7 +23,8 @@ pub use energy::{
     evaluate, force_unit, Workspace,
 };
 pub use hessian::{
-    affine_modulus, hessian, second_derivatives, second_derivatives_of, Hessian, SecondDerivatives,
+    affine_modulus, hessian, remove_translations, second_derivatives, second_derivatives_of,
+    Hessian, SecondDerivatives,
 };
 pub use params::{
     ranges as param_ranges, require_positive, short_number, CellParams, ModelParams, ParamError,

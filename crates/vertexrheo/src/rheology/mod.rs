@@ -233,14 +233,4 @@ pub fn log_frequencies(w_min: f64, w_max: f64, n: usize) -> Result<Vec<f64>, Rhe
         .collect())
 }
 
-/// Orthonormal projection removing uniform translations: subtract the mean
-/// x and mean y components of a vector of `2 n_vertices` degrees of freedom
-/// (ordered `x0, y0, x1, y1, ...`).
-pub fn remove_translations(v: &mut [f64]) {
-    let n = (v.len() / 2).max(1) as f64;
-    let mx = v.iter().step_by(2).sum::<f64>() / n;
-    let my = v.iter().skip(1).step_by(2).sum::<f64>() / n;
-    for (i, x) in v.iter_mut().enumerate() {
-        *x -= [mx, my][i & 1];
-    }
-}
+pub use crate::model::remove_translations;

@@ -127,20 +127,9 @@ pub fn require_stable(
     }
 }
 
-fn gershgorin(h: &Hessian) -> f64 {
-    (0..h.n)
-        .map(|c| {
-            h.values[h.col_ptr[c]..h.col_ptr[c + 1]]
-                .iter()
-                .map(|v| v.abs())
-                .sum::<f64>()
-        })
-        .fold(0.0, f64::max)
-}
-
 fn sparse_stability(h: &Hessian, tol: f64, steps: usize) -> Result<Stability, RheologyError> {
     use faer::sparse::{SparseColMat, Triplet};
-    let shift = tol * gershgorin(h);
+    let shift = tol * h.gershgorin_bound();
     let mut entries = Vec::with_capacity(h.values.len() / 2 + h.n);
     for c in 0..h.n {
         entries.push(Triplet::new(c, c, shift));

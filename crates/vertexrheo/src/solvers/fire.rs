@@ -50,6 +50,39 @@ pub struct FireParams {
     /// T1 transitions during the minimisation (default `None`: topology
     /// fixed). See the module documentation.
     pub t1: Option<T1Params>,
+    /// The integrator and restart rule (default [`FireVariant::Classic`]).
+    pub variant: FireVariant,
+    /// Smallest time step after reductions (FIRE 2.0 only; default 0:
+    /// none; FIRE 2.0 recommends `0.02 dt_start`).
+    pub dt_min: f64,
+    /// Stop early, with [`Termination::Handoff`], for a second-order method
+    /// to finish (default `None`; [`crate::solvers::relax`] sets it).
+    pub handoff: Option<Handoff>,
+}
+
+/// When FIRE hands a nearly relaxed state over (to the Newton polish).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Handoff {
+    /// After at least this many iterations,
+    pub after: usize,
+    /// as soon as the largest relative force is at most this.
+    pub below: f64,
+}
+
+/// Which FIRE.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum FireVariant {
+    /// Bitzek et al. 2006: mixing before the velocity update, velocities
+    /// zeroed when `P <= 0`.
+    #[default]
+    Classic,
+    /// Guenole et al., Comput. Mater. Sci. 173, 109584 (2020), "FIRE 2.0":
+    /// semi-implicit Euler with the mixing after the velocity update, a
+    /// half step back when `P <= 0`, no time-step reduction during the first
+    /// `n_min` iterations, and `dt >= dt_min`.
+    Fire2,
 }
 
 impl Default for FireParams {
@@ -66,6 +99,9 @@ impl Default for FireParams {
             f_alpha: 0.99,
             max_iter: 2_000_000,
             t1: None,
+            variant: FireVariant::Classic,
+            dt_min: 0.0,
+            handoff: None,
         }
     }
 }
@@ -78,6 +114,8 @@ pub enum Termination {
     Converged,
     /// The observer asked to stop.
     ObserverStop,
+    /// The [`Handoff`] criterion was met (not converged).
+    Handoff,
 }
 
 /// Snapshot passed to observers every iteration.
@@ -93,7 +131,8 @@ pub struct FireStatus {
     pub dt: f64,
 }
 
-/// Observer of a FIRE run (progress, logging, snapshots).
+/// Observer of a FIRE run, or of a relaxation (FIRE rounds and the Newton
+/// polish; progress, logging, snapshots).
 pub trait FireObserver {
     /// Called every iteration before the convergence check; return
     /// `ControlFlow::Break(())` to stop early.
@@ -104,6 +143,13 @@ pub trait FireObserver {
     /// Called after every T1 sweep that found candidates, with the FIRE
     /// iteration and the candidates' outcomes (`time` = iteration).
     fn t1_events(&mut self, _iteration: usize, _events: &[T1Event]) {}
+
+    /// Called after every accepted step of a Newton polish that follows
+    /// FIRE ([`crate::solvers::relax`], [`crate::solvers::newton::polish_observed`]);
+    /// return `ControlFlow::Break(())` to stop.
+    fn polish_step(&mut self, _status: &crate::solvers::newton::NewtonStatus) -> ControlFlow<()> {
+        ControlFlow::Continue(())
+    }
 }
 
 /// The observer that does nothing.
@@ -213,6 +259,8 @@ pub fn minimize(
     let mut dt = params.dt_start;
     let mut alpha = params.alpha_start;
     let mut n_pos = 0usize;
+    // iteration of the last restart (FIRE 2.0's initial delay)
+    let mut restart = 0usize;
     let mut history = std::collections::VecDeque::with_capacity(101);
     let (mut n_t1, mut n_skip, mut n_merged) = (0usize, 0usize, 0usize);
     let mut repeats: std::collections::HashMap<[u32; 4], usize> = Default::default();
@@ -263,6 +311,7 @@ pub fn minimize(
                         dt = params.dt_start;
                         alpha = params.alpha_start;
                         n_pos = 0;
+                        restart = it;
                         history.clear();
                         e = energy_and_forces(tissue, &mut ws, &mut f);
                         fmax = max_norm(&f) / unit;
@@ -286,13 +335,18 @@ pub fn minimize(
             dt,
         };
         let stop = observer.observe(tissue, &status).is_break();
-        if fmax <= params.ftol || stop {
+        let handoff = params
+            .handoff
+            .is_some_and(|h| it >= h.after && fmax <= h.below);
+        if fmax <= params.ftol || stop || handoff {
             tissue.wrap_vertices();
             return Ok(FireReport {
                 termination: if fmax <= params.ftol {
                     Termination::Converged
-                } else {
+                } else if stop {
                     Termination::ObserverStop
+                } else {
+                    Termination::Handoff
                 },
                 iterations: it,
                 energy: e,
@@ -310,46 +364,28 @@ pub fn minimize(
                 ftol: params.ftol,
             });
         }
-        // FIRE mixing
-        let p: f64 = v
+        match params.variant {
+            FireVariant::Classic => {
+                classic_step(params, &mut v, &f, &mut dt, &mut alpha, &mut n_pos);
+            }
+            FireVariant::Fire2 => {
+                fire2_step(
+                    params,
+                    it - restart,
+                    &mut v,
+                    &f,
+                    &mut tissue.positions,
+                    &mut dt,
+                    &mut alpha,
+                    &mut n_pos,
+                );
+            }
+        }
+        // capped displacement
+        let big = v
             .iter()
-            .zip(&f)
-            .map(|(a, b)| a[0] * b[0] + a[1] * b[1])
-            .sum();
-        if p > 0.0 {
-            let vn = v
-                .iter()
-                .map(|a| a[0] * a[0] + a[1] * a[1])
-                .sum::<f64>()
-                .sqrt();
-            let fnorm = f
-                .iter()
-                .map(|a| a[0] * a[0] + a[1] * a[1])
-                .sum::<f64>()
-                .sqrt();
-            let mix = alpha * vn / fnorm.max(f64::MIN_POSITIVE);
-            for (vi, fi) in v.iter_mut().zip(&f) {
-                vi[0] = (1.0 - alpha) * vi[0] + mix * fi[0];
-                vi[1] = (1.0 - alpha) * vi[1] + mix * fi[1];
-            }
-            if n_pos > params.n_min {
-                dt = (dt * params.f_inc).min(params.dt_max);
-                alpha *= params.f_alpha;
-            }
-            n_pos += 1;
-        } else {
-            v.iter_mut().for_each(|vi| *vi = [0.0; 2]);
-            dt *= params.f_dec;
-            alpha = params.alpha_start;
-            n_pos = 0;
-        }
-        // semi-implicit Euler step with unit mass, capped displacement
-        let mut big: f64 = 0.0;
-        for (vi, fi) in v.iter_mut().zip(&f) {
-            vi[0] += dt * fi[0];
-            vi[1] += dt * fi[1];
-            big = big.max((vi[0] * vi[0] + vi[1] * vi[1]).sqrt() * dt);
-        }
+            .map(|vi| (vi[0] * vi[0] + vi[1] * vi[1]).sqrt() * dt)
+            .fold(0.0, f64::max);
         let scale = if big > params.max_step {
             params.max_step / big
         } else {
@@ -361,4 +397,110 @@ pub fn minimize(
         }
     }
     unreachable!("the loop returns at max_iter")
+}
+
+fn dot(a: &[Vec2], b: &[Vec2]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| x[0] * y[0] + x[1] * y[1])
+        .sum()
+}
+
+/// Bitzek et al.: mix `v` towards `F` when `P = F.v > 0` (else stop), then
+/// the velocity half of the semi-implicit Euler step.
+fn classic_step(
+    params: &FireParams,
+    v: &mut [Vec2],
+    f: &[Vec2],
+    dt: &mut f64,
+    alpha: &mut f64,
+    n_pos: &mut usize,
+) {
+    if dot(v, f) > 0.0 {
+        let mix = *alpha * dot(v, v).sqrt() / dot(f, f).sqrt().max(f64::MIN_POSITIVE);
+        for (vi, fi) in v.iter_mut().zip(f) {
+            vi[0] = (1.0 - *alpha) * vi[0] + mix * fi[0];
+            vi[1] = (1.0 - *alpha) * vi[1] + mix * fi[1];
+        }
+        if *n_pos > params.n_min {
+            *dt = (*dt * params.f_inc).min(params.dt_max);
+            *alpha *= params.f_alpha;
+        }
+        *n_pos += 1;
+    } else {
+        v.iter_mut().for_each(|vi| *vi = [0.0; 2]);
+        *dt *= params.f_dec;
+        *alpha = params.alpha_start;
+        *n_pos = 0;
+    }
+    for (vi, fi) in v.iter_mut().zip(f) {
+        vi[0] += *dt * fi[0];
+        vi[1] += *dt * fi[1];
+    }
+}
+
+/// FIRE 2.0 (Guenole et al. 2020, algorithm 2): when `P <= 0`, a half step
+/// back and `v = 0` (the time step is not reduced during the first `n_min`
+/// iterations, nor below `dt_min`); then `v += dt F` and the mixing.
+#[allow(clippy::too_many_arguments)]
+fn fire2_step(
+    params: &FireParams,
+    it: usize,
+    v: &mut [Vec2],
+    f: &[Vec2],
+    x: &mut [Vec2],
+    dt: &mut f64,
+    alpha: &mut f64,
+    n_pos: &mut usize,
+) {
+    if dot(v, f) > 0.0 {
+        *n_pos += 1;
+        if *n_pos > params.n_min {
+            *dt = (*dt * params.f_inc).min(params.dt_max);
+            *alpha *= params.f_alpha;
+        }
+    } else {
+        *n_pos = 0;
+        if it >= params.n_min {
+            if *dt * params.f_dec >= params.dt_min {
+                *dt *= params.f_dec;
+            }
+            *alpha = params.alpha_start;
+        }
+        for (xi, vi) in x.iter_mut().zip(v.iter()) {
+            xi[0] -= 0.5 * *dt * vi[0];
+            xi[1] -= 0.5 * *dt * vi[1];
+        }
+        v.iter_mut().for_each(|vi| *vi = [0.0; 2]);
+    }
+    for (vi, fi) in v.iter_mut().zip(f) {
+        vi[0] += *dt * fi[0];
+        vi[1] += *dt * fi[1];
+    }
+    let mix = *alpha * dot(v, v).sqrt() / dot(f, f).sqrt().max(f64::MIN_POSITIVE);
+    for (vi, fi) in v.iter_mut().zip(f) {
+        vi[0] = (1.0 - *alpha) * vi[0] + mix * fi[0];
+        vi[1] = (1.0 - *alpha) * vi[1] + mix * fi[1];
+    }
+}
+
+impl FireParams {
+    /// These parameters with FIRE 2.0 and its recommended values (Guenole
+    /// et al. 2020, table 1): `alpha_start` 0.25, `n_min` (the delay) 20,
+    /// `dt_max = 10 dt_start`, `dt_min = 0.02 dt_start`, `f_inc` 1.1,
+    /// `f_dec` 0.5, `f_alpha` 0.99. The tolerance, step cap, iteration
+    /// limit and T1s are kept.
+    pub fn fire2(&self) -> FireParams {
+        FireParams {
+            variant: FireVariant::Fire2,
+            alpha_start: 0.25,
+            n_min: 20,
+            dt_max: 10.0 * self.dt_start,
+            dt_min: 0.02 * self.dt_start,
+            f_inc: 1.1,
+            f_dec: 0.5,
+            f_alpha: 0.99,
+            ..self.clone()
+        }
+    }
 }

@@ -1,4 +1,6 @@
-//! Solvers: FIRE energy minimisation and explicit Euler overdamped dynamics.
+//! Solvers: FIRE energy minimisation, trust-region Newton on the sparse
+//! Hessian, the relaxation that combines them, and explicit Euler overdamped
+//! dynamics.
 //!
 //! Each solver has one parameter struct (its fields document defaults and
 //! units; it is also the TOML schema), takes its state explicitly, reports a
@@ -9,10 +11,12 @@ pub mod euler;
 pub mod fire;
 pub mod newton;
 pub mod relax;
+pub mod shifted;
 
 pub use euler::{EulerParams, EulerState};
 pub use fire::{
-    minimize, FireError, FireObserver, FireParams, FireReport, FireStatus, Termination,
+    minimize, FireError, FireObserver, FireParams, FireReport, FireStatus, FireVariant, Handoff,
+    Termination,
 };
-pub use newton::{polish, NewtonError, NewtonParams, NewtonReport};
+pub use newton::{polish, polish_observed, NewtonError, NewtonParams, NewtonReport, NewtonStatus};
 pub use relax::{relax, relax_observed, RelaxError, RelaxParams, RelaxReport, TilingClass};

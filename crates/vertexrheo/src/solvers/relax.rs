@@ -1,20 +1,23 @@
-//! Relaxation to a force-free state: FIRE (optionally with T1s), then, if
-//! FIRE stalls along the soft directions of a minimum near the rigidity
-//! transition, trust-region Newton polishing ([`super::newton`]), in
-//! rounds.
+//! Relaxation to a force-free state: FIRE (optionally with T1s), then, once
+//! FIRE is close to a minimum but slow, trust-region Newton polishing on the
+//! sparse Hessian ([`super::newton`]), in rounds.
 //!
 //! One round is a FIRE run of at most `fire.max_iter` iterations. If it
-//! converges, the relaxation is done (a tissue FIRE relaxes within one round
-//! is relaxed exactly as before rounds existed). If it stalls with a largest
-//! force at most `polish_below`, Newton polishing follows; with T1s on, the
-//! polish stops as soon as a junction shrinks below the T1 threshold, a T1
-//! sweep runs, and the next round starts with FIRE on the new topology (the
-//! same when the polish itself stalls). A polished state is accepted only
-//! after a T1 sweep that changes nothing, as in FIRE. When the polish has to
-//! exchange the same four cells a second time (both topologies collapse the
-//! junction: a stable four-fold vertex, which FIRE flips back and forth),
-//! the junction is merged into a four-fold vertex, as FIRE does after
-//! `t1.max_repeats` flips; [`FireError::T1Cycling`] if that is impossible.
+//! converges within `newton_after` iterations, the relaxation is done. After
+//! `newton_after` iterations FIRE hands over to the Newton polish as soon as
+//! its largest force is at most `polish_below` ([`Termination::Handoff`]):
+//! near the transition FIRE needs hundreds of thousands of iterations along
+//! the soft modes, which Newton resolves in a few (issue 15, section 2;
+//! `docs/performance.md`). It also polishes when FIRE stops at its iteration
+//! limit below `polish_below`. With T1s on, the polish stops as soon as a
+//! junction shrinks below the T1 threshold, a T1 sweep runs, and the next
+//! round starts with FIRE on the new topology (the same when the polish
+//! itself stalls). A polished state is accepted only after a T1 sweep that
+//! changes nothing, as in FIRE. When the polish has to exchange the same
+//! four cells a second time (both topologies collapse the junction: a
+//! stable four-fold vertex, which FIRE flips back and forth), the junction
+//! is merged into a four-fold vertex, as FIRE does after `t1.max_repeats`
+//! flips; [`FireError::T1Cycling`] if that is impossible.
 //!
 //! # One relaxation everywhere
 //!
@@ -29,8 +32,10 @@
 //! honeycomb topology. [`RelaxParams::record`] is what goes into a tissue's
 //! provenance.
 
-use super::fire::{minimize, FireError, FireObserver, FireParams, FireReport, Termination};
-use super::newton::{polish, NewtonError, NewtonParams, NewtonReport};
+use super::fire::{
+    minimize, FireError, FireObserver, FireParams, FireReport, Handoff, Termination,
+};
+use super::newton::{polish_observed, NewtonError, NewtonParams, NewtonReport};
 use crate::model::{energy_and_forces, force_unit, Workspace};
 use crate::t1::{merge_junction, t1_sweep, T1Params};
 use crate::tissue::Tissue;
@@ -48,7 +53,13 @@ pub struct RelaxParams {
     pub newton: NewtonParams,
     /// Largest relative force from which Newton polishing is attempted.
     pub polish_below: f64,
-    /// Largest number of FIRE + Newton rounds (default 12).
+    /// FIRE iterations (per round) after which FIRE hands a state with a
+    /// largest force below `polish_below` over to the Newton polish
+    /// (default 5000).
+    pub newton_after: usize,
+    /// Largest number of FIRE + Newton rounds (default 50; a round ends
+    /// with a T1 the polish runs into, and tissues near the transition need
+    /// up to a few tens of them).
     pub max_rounds: usize,
     /// Newton polishing on (default `true`); off, the relaxation is one FIRE
     /// run of `fire.max_iter` iterations.
@@ -80,7 +91,8 @@ impl RelaxParams {
     }
 
     /// The record of a relaxation for a tissue's provenance: tolerance,
-    /// iteration limit per round, polish on/off, T1 threshold and
+    /// iteration limit per round, polish on/off and when FIRE hands over
+    /// to it, the FIRE variant, T1 threshold and
     /// new-junction length (`sqrt(A0)`; `null` without T1s), the T1
     /// parameters, the final largest force and the report.
     pub fn record(&self, report: &RelaxReport, t: &Tissue) -> serde_json::Value {
@@ -88,6 +100,8 @@ impl RelaxParams {
             "ftol": self.fire.ftol,
             "max_iter": self.fire.max_iter,
             "polish": self.polish,
+            "newton_after": self.newton_after,
+            "fire_variant": self.fire.variant,
             "t1_threshold": self.fire.t1.map(|t1| t1.threshold),
             "new_junction_length": self.fire.t1.map(|t1| t1.threshold * t1.new_length_factor),
             "t1": self.fire.t1,
@@ -112,7 +126,8 @@ impl Default for RelaxParams {
             },
             newton: NewtonParams::default(),
             polish_below: 1e-6,
-            max_rounds: 12,
+            newton_after: 5000,
+            max_rounds: 50,
             polish: true,
         }
     }
@@ -127,6 +142,9 @@ pub struct RelaxReport {
     pub fire_iterations: usize,
     /// Newton's report, when the final polish converged.
     pub newton: Option<NewtonReport>,
+    /// T1 transitions carried out by FIRE, over all rounds.
+    #[serde(default)]
+    pub fire_t1_transitions: usize,
     /// Rounds used (1 when FIRE converged at once).
     #[serde(default)]
     pub rounds: usize,
@@ -186,6 +204,7 @@ pub fn relax_observed(
         fire: None,
         fire_iterations: 0,
         newton: None,
+        fire_t1_transitions: 0,
         rounds: 0,
         newton_steps: 0,
         polish_t1_transitions: 0,
@@ -196,17 +215,29 @@ pub fn relax_observed(
         t1_threshold: params.fire.t1.map(|t1| t1.threshold),
         ..params.newton
     };
+    let fire = FireParams {
+        handoff: params.polish.then_some(Handoff {
+            after: params.newton_after,
+            below: params.polish_below,
+        }),
+        ..params.fire.clone()
+    };
     let mut last_error = None;
     let mut repeats: std::collections::HashMap<[u32; 4], usize> = Default::default();
     for _ in 0..params.max_rounds.max(1) {
         report.rounds += 1;
-        let (iterations, max_force) = match minimize(&params.fire, t, observer) {
+        let (iterations, max_force) = match minimize(&fire, t, observer) {
             Ok(r) if r.termination == Termination::ObserverStop => {
                 return Err(RelaxError::Stopped {
                     iterations: report.fire_iterations + r.iterations,
                 })
             }
+            Ok(r) if r.termination == Termination::Handoff => {
+                report.fire_t1_transitions += r.t1_transitions;
+                (r.iterations, r.max_force)
+            }
             Ok(r) => {
+                report.fire_t1_transitions += r.t1_transitions;
                 report.fire_iterations += r.iterations;
                 report.fire = Some(r);
                 return Ok(report);
@@ -219,12 +250,19 @@ pub fn relax_observed(
             Err(e) => return Err(e.into()),
         };
         report.fire_iterations += iterations;
-        let outcome = polish(&newton, t);
+        let outcome = polish_observed(&newton, t, observer);
+        if let Err(NewtonError::Stopped(steps)) = outcome {
+            report.newton_steps += steps;
+            return Err(RelaxError::Stopped {
+                iterations: report.fire_iterations,
+            });
+        }
         report.newton_steps += match &outcome {
             Ok(n) => n.iterations,
             Err(NewtonError::NotConverged { iterations, .. })
+            | Err(NewtonError::Stopped(iterations))
             | Err(NewtonError::ShortJunction { iterations, .. }) => *iterations,
-            Err(NewtonError::TooLarge(_) | NewtonError::Eigen) => {
+            Err(NewtonError::Factorisation(_)) => {
                 return Err(RelaxError::Newton {
                     fire_force: max_force,
                     fire_iterations: report.fire_iterations,
