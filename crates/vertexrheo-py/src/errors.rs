@@ -133,12 +133,14 @@ impl Error {
         }
     }
 
-    /// A rheology error: Krylov non-convergence is a `ConvergenceError`,
+    /// A rheology error: Krylov or Lanczos non-convergence is a `ConvergenceError`,
     /// numerical failures `RuntimeError`, the rest bad input (`ValueError`).
     pub fn rheology(context: &str, e: &RheologyError) -> Error {
         let m = with_context(context, e);
         match e {
-            RheologyError::NotConverged { .. } => Error::Convergence(m),
+            RheologyError::NotConverged { .. } | RheologyError::LanczosNotConverged { .. } => {
+                Error::Convergence(m)
+            }
             RheologyError::Factorisation(_)
             | RheologyError::Eigen(_)
             | RheologyError::NonFinite(_)

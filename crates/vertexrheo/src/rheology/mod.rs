@@ -58,7 +58,9 @@ pub mod engine;
 pub mod flow;
 pub mod krylov;
 pub mod laos;
+pub mod kpm;
 pub mod linear;
+pub mod lowest_modes;
 pub mod quasistatic;
 pub mod retardation;
 pub mod shift;
@@ -86,6 +88,8 @@ pub use linear::{
     sweep_linear_stoppable, LinearMethod, LinearOptions, LinearPoint, LinearSweep, Shift, Stop,
     AUTO_DENSE_MAX_DOFS_INTERNAL, DENSE_MAX_DOFS,
 };
+pub use kpm::{integrated, jackson, kpm_counts, KpmCounts, KpmOptions};
+pub use lowest_modes::{gershgorin_bound, lowest_modes, LowestModes, LowestModesOptions};
 pub use quasistatic::{
     analyse_quasistatic, net_t1_transitions, quasistatic, QuasistaticAnalysis, QuasistaticParams,
     QuasistaticStep, StressDrop,
@@ -163,6 +167,18 @@ pub enum RheologyError {
         tolerance: f64,
         /// Stress evaluations done.
         evaluations: usize,
+    },
+    /// Shift-invert Lanczos did not converge ([`lowest_modes`]).
+    #[error("shift-invert Lanczos: {converged} of the {wanted} lowest eigenvalues converged to relative residual {tolerance:.1e} after {steps} steps; raise max_steps")]
+    LanczosNotConverged {
+        /// Eigenvalues converged.
+        converged: usize,
+        /// Eigenvalues asked for.
+        wanted: usize,
+        /// Lanczos steps done.
+        steps: usize,
+        /// Relative tolerance asked for.
+        tolerance: f64,
     },
     /// The caller asked to stop ([`linear::Stop`]).
     #[error("interrupted")]
