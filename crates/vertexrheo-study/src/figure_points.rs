@@ -9,6 +9,7 @@
 //! | `blocks`        | the protocol to steady state (at most [`BLOCKS_MAX_CYCLES`]), the block estimates, the first [`BLOCKS_SHOWN`] blocks' samples and the exact steady state of the discrete scheme |
 //! | `overlay`       | the tissue strained by [`PROBE_STRAIN`] and relaxed at fixed box (no T1s) |
 //! | `procedure`     | the RSA seed points and the periodic Voronoi tessellation of the first disordered family |
+//! | `slow-modes`    | on **every** tissue of each family: the lowest [`SLOW_MODES_COUNT`] Hessian eigenvalues (shift-invert Lanczos, [`vertexrheo::rheology::lowest_modes`]) and the cumulative count of modes on [`slow_mode_grid`] (dense up to `DENSE_MAX_DOFS`, else the kernel polynomial method with [`slow_modes_kpm`]) |
 //!
 //! A plot picks, per family, the study tissue nearest its `p0` (then its
 //! `seed`; the first in study order on ties). A figure point's definition
@@ -27,7 +28,8 @@ use serde_json::Value;
 use vertexrheo::geometry::{Predeformation, StrainMode};
 use vertexrheo::io::Provenance;
 use vertexrheo::rheology::{
-    oscillate_observed, sweep_linear, BlockEstimate, LinearOptions, Sample, TimeDomainParams,
+    kpm_counts, lowest_modes, oscillate_observed, sweep_linear, BlockEstimate, KpmOptions,
+    LinearOptions, LowestModesOptions, Sample, TimeDomainParams, DENSE_MAX_DOFS,
 };
 use vertexrheo::solvers::{relax, RelaxParams};
 use vertexrheo::tissue::Tissue;
@@ -44,6 +46,49 @@ pub const BLOCKS_SHOWN: usize = 4;
 
 /// Cycles a stress-signal figure simulates by default.
 pub const SIGNAL_CYCLES: usize = 6;
+
+/// Lowest eigenvalues a slow-modes figure point computes (at most all
+/// non-trivial modes).
+pub const SLOW_MODES_COUNT: usize = 60;
+
+/// The eigenvalues (`K A0`) at which a slow-modes figure point counts the
+/// modes below: 57 log-spaced values from `1e-6` to `10` (8 per decade).
+pub fn slow_mode_grid() -> Vec<f64> {
+    (0..57).map(|i| 10f64.powf(-6.0 + i as f64 / 8.0)).collect()
+}
+
+/// The kernel polynomial parameters of a slow-modes figure point (2000
+/// moments, 10 random vectors, seed 1).
+pub fn slow_modes_kpm() -> KpmOptions {
+    KpmOptions {
+        moments: 2000,
+        vectors: 10,
+        ..KpmOptions::default()
+    }
+}
+
+/// The slow modes of one tissue (a slow-modes figure point).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SlowModes {
+    /// Cells.
+    pub cells: usize,
+    /// Degrees of freedom (`2 Nv`).
+    pub dofs: usize,
+    /// The lowest non-trivial eigenvalues (`K A0`), ascending.
+    pub lowest: Vec<f64>,
+    /// Their relative residuals (shift-invert Lanczos).
+    pub residuals: Vec<f64>,
+    /// Where the cumulative count is evaluated (`K A0`).
+    pub lambda: Vec<f64>,
+    /// Non-trivial modes with eigenvalue `<= lambda`.
+    pub count: Vec<f64>,
+    /// Standard error of `count` (0 for the dense count).
+    pub count_stderr: Vec<f64>,
+    /// How `count` was computed: `dense` or `kpm`.
+    pub counted_by: String,
+    /// Wall time of the computation (s; not part of any result).
+    pub seconds: f64,
+}
 
 /// One figure point: a plot (by its file stem) and one of its tissues.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -118,6 +163,8 @@ pub enum FigureData {
         /// as the study builds it (tissue-file record).
         voronoi: Value,
     },
+    /// The slow modes of a tissue.
+    SlowModes(SlowModes),
 }
 
 /// A stored figure point.
@@ -151,7 +198,11 @@ impl FigurePoint {
 pub fn computes(kind: PlotKind) -> bool {
     matches!(
         kind,
-        PlotKind::StressSignal | PlotKind::Blocks | PlotKind::Overlay | PlotKind::Procedure
+        PlotKind::StressSignal
+            | PlotKind::Blocks
+            | PlotKind::Overlay
+            | PlotKind::Procedure
+            | PlotKind::SlowModes
     )
 }
 
@@ -187,6 +238,19 @@ pub fn figure_keys(study: &Study) -> Vec<(FigureKey, &PlotSpec)> {
             .filter(|f| super::figures::selected(spec, &f.name))
             .filter(|f| spec.kind != PlotKind::Procedure || f.kind == TilingKind::Disordered);
         for fam in fams {
+            if spec.kind == PlotKind::SlowModes {
+                // every tissue of the family
+                for (k, _) in all.iter().filter(|(k, _)| k.family == fam.name) {
+                    out.push((
+                        FigureKey {
+                            tissue: k.clone(),
+                            plot: plot.clone(),
+                        },
+                        spec,
+                    ));
+                }
+                continue;
+            }
             if let Some(k) = pick(spec, &all, &fam.name) {
                 out.push((
                     FigureKey {
@@ -247,6 +311,14 @@ pub fn figure_definition(study: &Study, key: &FigureKey, spec: &PlotSpec) -> Def
             figure["mode"] = serde_json::json!(mode_of(spec));
             figure["strain"] = serde_json::json!(PROBE_STRAIN);
             figure["relax"] = serde_json::to_value(RelaxParams::default()).expect("serialises");
+        }
+        PlotKind::SlowModes => {
+            figure["count"] = serde_json::json!(SLOW_MODES_COUNT);
+            figure["lanczos"] =
+                serde_json::to_value(LowestModesOptions::default()).expect("serialises");
+            figure["kpm"] = serde_json::to_value(slow_modes_kpm()).expect("serialises");
+            figure["grid"] = serde_json::json!(slow_mode_grid());
+            figure["dense_max_dofs"] = serde_json::json!(DENSE_MAX_DOFS);
         }
         _ => {}
     }
@@ -352,6 +424,59 @@ pub fn compute_figure_point(
                 voronoi: tissue_record(&voronoi, &Provenance::default()),
             })
         }
+        PlotKind::SlowModes => slow_modes(t).map(FigureData::SlowModes),
         other => Err(format!("plot kind {other:?} computes no figure point")),
     }
+}
+
+/// The slow modes of `t` (module docs): the Hessian's lowest eigenvalues
+/// and the cumulative count of its modes.
+fn slow_modes(t: &Tissue) -> Result<SlowModes, String> {
+    let start = std::time::Instant::now();
+    let h = vertexrheo::model::hessian(t);
+    let count = SLOW_MODES_COUNT.min(h.n.saturating_sub(2));
+    let low = lowest_modes(
+        &h,
+        &LowestModesOptions {
+            count,
+            ..LowestModesOptions::default()
+        },
+    )
+    .map_err(|e| format!("lowest modes: {e}"))?;
+    let lambda = slow_mode_grid();
+    let (count, count_stderr, counted_by) = if h.n <= DENSE_MAX_DOFS {
+        let mut ev = h
+            .to_dense()
+            .self_adjoint_eigenvalues(faer::Side::Lower)
+            .map_err(|e| format!("dense eigenvalues: {e:?}"))?;
+        ev.sort_by(f64::total_cmp);
+        // the two translations are the two eigenvalues nearest zero
+        let mut by_mag: Vec<usize> = (0..ev.len()).collect();
+        by_mag.sort_by(|&a, &b| ev[a].abs().total_cmp(&ev[b].abs()));
+        let skip = [by_mag[0], by_mag[1]];
+        let counts: Vec<f64> = lambda
+            .iter()
+            .map(|&l| {
+                ev.iter()
+                    .enumerate()
+                    .filter(|(i, &x)| !skip.contains(i) && x <= l)
+                    .count() as f64
+            })
+            .collect();
+        (counts, vec![0.0; lambda.len()], "dense".to_string())
+    } else {
+        let k = kpm_counts(&h, &lambda, &slow_modes_kpm()).map_err(|e| format!("KPM: {e}"))?;
+        (k.count, k.stderr, "kpm".to_string())
+    };
+    Ok(SlowModes {
+        cells: t.n_cells(),
+        dofs: h.n,
+        lowest: low.eigenvalues,
+        residuals: low.residuals,
+        lambda,
+        count,
+        count_stderr,
+        counted_by,
+        seconds: start.elapsed().as_secs_f64(),
+    })
 }

@@ -134,6 +134,9 @@ fn figure_seconds(study: &Study, spec: &PlotSpec, fam: &TissueFamily) -> f64 {
         // and one exact linear point
         PlotKind::Blocks => steps(BLOCKS_MAX_CYCLES as f64 / 10.0) + point_seconds(study, fam),
         PlotKind::Overlay => cells * SOLID_ITERATIONS * FIRE_SECONDS_PER_CELL_ITERATION,
+        // Lanczos and 10 x 1000 Hessian products of the KPM estimate
+        // (measured about 0.5 ms per degree of freedom at 25600 cells)
+        PlotKind::SlowModes => 2.0 * vertices * 5e-4,
         _ => cells * FIRE_SECONDS_PER_CELL_ITERATION,
     }
 }

@@ -217,7 +217,11 @@ pub fn report(
                 }
                 s.push('\n');
             }
-            PlotKind::Dos | PlotKind::Slopes | PlotKind::Elements => {}
+            PlotKind::Dos
+            | PlotKind::Slopes
+            | PlotKind::SystemSize
+            | PlotKind::SlowModes
+            | PlotKind::Elements => {}
             _ => {
                 let mode = spec.mode.unwrap_or(vertexrheo::geometry::StrainMode::Shear);
                 let _ = writeln!(s, "| family | p0 | pre-deformation | phase | members | model | fit quality | parameters |\n|---|---|---|---|---|---|---|---|");

@@ -598,6 +598,19 @@ pub enum PlotKind {
     /// frequency, with its plateau and crossover in the report (paper Fig.
     /// S12).
     Slopes,
+    /// The system-size question (issue 15): each family is one size `N`;
+    /// the local exponent of `G''` (mean and standard error over seeds),
+    /// each seed's plateau slope and crossover frequency, their means with
+    /// standard errors against `N`, and the fit `w_c ~ N^-z`
+    /// (`figures::system_size`).
+    SystemSize,
+    /// The slow modes of every tissue of the selected families (figure
+    /// points): the lowest Hessian eigenvalues by shift-invert Lanczos and
+    /// the cumulative count of modes per cell against `lambda` (dense up to
+    /// `DENSE_MAX_DOFS`, kernel polynomial method above), with the lowest
+    /// relaxation rate against `N` beside the crossover frequency
+    /// (`figures::slow_modes`).
+    SlowModes,
     /// Step strain: `G(t)` of each `p0` (mean over seeds) against time,
     /// the exact linear prediction dashed (protocol points).
     Relaxation,

@@ -228,6 +228,17 @@ pub fn dense_spectrum(dofs: u64) -> Estimate {
     }
 }
 
+/// The lowest `count` modes by shift-invert Lanczos
+/// ([`crate::rheology::lowest_modes`]): the basis of about `3 count + 100`
+/// vectors and the sparse Cholesky factor (as the sparse path's).
+pub fn partial_spectrum(dofs: u64, count: u64) -> Estimate {
+    let steps = mul(count, 3).saturating_add(100).min(dofs);
+    Estimate {
+        bytes: mul(mul(dofs, steps), 8).saturating_add(mul(dofs, SPARSE_BYTES_PER_DOF)),
+        what: format!("the lowest {count} modes of {dofs} degrees of freedom"),
+    }
+}
+
 /// A linear sweep of `points` frequencies over `members` tissues of `dofs`
 /// degrees of freedom each (one at a time per thread, `threads` threads),
 /// with or without internal dissipation (which decides the path of

@@ -204,7 +204,12 @@ fn jackson_kernel_of_exact_moments_reproduces_a_flat_count() {
     let g = jackson(m);
     assert!((g[0] - 1.0).abs() < 1e-12);
     let damped: Vec<f64> = (0..m)
-        .map(|n| g[n] * [-0.5f64, 0.5].iter().map(|x| (n as f64 * x.acos()).cos()).sum::<f64>())
+        .map(|n| {
+            g[n] * [-0.5f64, 0.5]
+                .iter()
+                .map(|x| (n as f64 * x.acos()).cos())
+                .sum::<f64>()
+        })
         .collect();
     for (x, want) in [(-0.9, 0.0), (0.0, 1.0), (0.9, 2.0)] {
         let got = integrated(&damped, x);

@@ -3,6 +3,15 @@
 //! Normal modes of the Hessian (dense eigendecomposition, `O(n^3)`: meant
 //! for systems up to a few thousand vertices), the cumulative density of
 //! states and the discrete relaxation spectrum of the strain mode.
+//!
+//! For large tissues, without any dense eigendecomposition:
+//! `--lowest K` gives the K lowest non-trivial eigenvalues of the Hessian by
+//! shift-invert Lanczos (`rheology::lowest_modes`), `--kpm` the cumulative
+//! count of non-trivial modes by the kernel polynomial method
+//! (`rheology::kpm`, `--moments`, `--vectors`, `--kpm-seed`) at 8 values per
+//! decade from `1e-6` to the Gershgorin bound of `lambda_max` (`K A0`); the
+//! two can be combined. They describe the Hessian (substrate friction: rates
+//! `lambda/gamma`); the dissipation options do not apply to them.
 
 use crate::cmd::ensemble::{members, GenerateArgs};
 use crate::cmd::sweep::ModeArg;
@@ -11,7 +20,10 @@ use crate::output::{emit, json};
 use anyhow::Context;
 use clap::Args;
 use std::path::PathBuf;
-use vertexrheo::rheology::{require_force_free, Phase, Spectrum, SpectrumOptions, FORCE_TOLERANCE};
+use vertexrheo::rheology::{
+    gershgorin_bound, kpm_counts, lowest_modes, require_force_free, KpmOptions, LowestModesOptions,
+    Phase, Spectrum, SpectrumOptions, FORCE_TOLERANCE,
+};
 
 /// Options of `spectrum`.
 #[derive(Debug, Args)]
@@ -32,6 +44,23 @@ pub struct SpectrumArgs {
     /// Zero-mode tolerance relative to the largest eigenvalue.
     #[arg(long, default_value_t = 1e-8, value_parser = crate::args::positive)]
     pub zero_tolerance: f64,
+    /// The K lowest non-trivial eigenvalues of the Hessian by shift-invert
+    /// Lanczos (sparse; any size) instead of the dense spectrum.
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    pub lowest: Option<u64>,
+    /// The cumulative count of modes by the kernel polynomial method
+    /// (sparse; any size) instead of the dense spectrum.
+    #[arg(long)]
+    pub kpm: bool,
+    /// Chebyshev moments of `--kpm`.
+    #[arg(long, default_value_t = 2000, value_parser = clap::value_parser!(u64).range(2..=1_000_000))]
+    pub moments: u64,
+    /// Random vectors of `--kpm`.
+    #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u64).range(2..=100_000))]
+    pub vectors: u64,
+    /// Seed of the random vectors of `--kpm`.
+    #[arg(long, default_value_t = 1)]
+    pub kpm_seed: u64,
     /// Output JSON (stdout if absent).
     #[arg(short, long)]
     pub output: Option<PathBuf>,
@@ -39,6 +68,9 @@ pub struct SpectrumArgs {
 
 /// Compute and write the spectrum.
 pub fn run(a: &SpectrumArgs) -> anyhow::Result<()> {
+    if a.lowest.is_some() || a.kpm {
+        return partial(a);
+    }
     let members = members(&a.inputs, &a.generate, |dofs, _| {
         vertexrheo::resources::dense_spectrum(dofs)
     })?;
@@ -148,4 +180,59 @@ fn check_summary(s: &Spectrum) -> anyhow::Result<()> {
         check_finite("spectrum", v, || name.to_string())?;
     }
     Ok(())
+}
+
+/// `--lowest` and `--kpm`: the partial spectrum of each member.
+fn partial(a: &SpectrumArgs) -> anyhow::Result<()> {
+    let count = a.lowest.unwrap_or(0);
+    let members = members(&a.inputs, &a.generate, |dofs, _| {
+        vertexrheo::resources::partial_spectrum(dofs, count)
+    })?;
+    let mut out = Vec::new();
+    for (label, t) in &members {
+        require_force_free(t, FORCE_TOLERANCE).with_context(|| label.clone())?;
+        let h = vertexrheo::model::hessian(t);
+        let mut v = serde_json::json!({
+            "member": label,
+            "cells": t.n_cells(),
+            "vertices": t.n_vertices(),
+            "dofs": h.n,
+            "units": "eigenvalues K A0 (of the Hessian; relaxation rates lambda/gamma with substrate friction gamma)",
+        });
+        if let Some(k) = a.lowest {
+            let opts = LowestModesOptions {
+                count: usize::try_from(k).unwrap_or(usize::MAX),
+                ..LowestModesOptions::default()
+            };
+            let l = lowest_modes(&h, &opts).with_context(|| label.clone())?;
+            check_all_finite("spectrum", &l.eigenvalues, |i| {
+                format!("lowest eigenvalue {i}")
+            })?;
+            v["lowest"] = serde_json::to_value(&l)?;
+        }
+        if a.kpm {
+            let hi = gershgorin_bound(&h);
+            check_finite("spectrum", hi, || "Gershgorin bound".into())?;
+            let decades = (hi.max(1e-6) / 1e-6).log10();
+            let n = (8.0 * decades).ceil() as usize + 1;
+            let lambda: Vec<f64> = (0..n)
+                .map(|i| 1e-6 * 10f64.powf(decades * i as f64 / (n - 1).max(1) as f64))
+                .collect();
+            let opts = KpmOptions {
+                moments: a.moments as usize,
+                vectors: a.vectors as usize,
+                seed: a.kpm_seed,
+                ..KpmOptions::default()
+            };
+            let k = kpm_counts(&h, &lambda, &opts).with_context(|| label.clone())?;
+            v["kpm"] = serde_json::to_value(&k)?;
+        }
+        out.push(v);
+    }
+    let v = if out.len() == 1 {
+        out.pop().expect("one member")
+    } else {
+        serde_json::json!({ "members": out })
+    };
+    emit(a.output.as_deref(), &json(&v)?)
 }

@@ -18,7 +18,9 @@ mod nonlinear;
 mod phase;
 mod protocol;
 mod slopes;
+mod slow_modes;
 mod snapshots;
+pub mod system_size;
 
 use super::compute::{ModeElements, PointResult};
 use super::ensemble::phase_name;
@@ -246,6 +248,8 @@ pub fn figure(input: &FigureInput, spec: &PlotSpec, stem: &str) -> Result<Option
         PlotKind::Blocks => return protocol::blocks(input, spec, stem),
         PlotKind::Fits => return models::fits(input, spec),
         PlotKind::Slopes => return slopes::slopes(input, spec),
+        PlotKind::SystemSize => return system_size::figure(input, spec, stem),
+        PlotKind::SlowModes => return slow_modes::figure(input, spec, stem),
         PlotKind::Laos | PlotKind::Lissajous | PlotKind::LaosOnset => {
             return laos::figure(input, spec)
         }
@@ -766,6 +770,8 @@ fn point_figure(input: &FigureInput, spec: &PlotSpec) -> Option<Figure> {
         | PlotKind::Blocks
         | PlotKind::Fits
         | PlotKind::Slopes
+        | PlotKind::SystemSize
+        | PlotKind::SlowModes
         | PlotKind::Relaxation
         | PlotKind::Creep
         | PlotKind::StressStrain

@@ -37,6 +37,7 @@ pub mod flow_curve;
 mod guess;
 pub mod lm;
 pub mod models;
+pub mod power_law;
 pub mod quality;
 mod result;
 pub mod select;
@@ -52,6 +53,7 @@ pub use flow_curve::{
 pub use models::{
     burgers_pq_modulus, maxwell_element, sls_modulus, Layout, Model, ModelSpec, ParseModelError,
 };
+pub use power_law::{fit_power_law, PowerLaw, PowerLawError};
 pub use quality::{Quality, QUALITY_THRESHOLD};
 pub use result::{Candidate, FitResult, Named};
 pub use select::fit;

@@ -218,7 +218,11 @@ pub fn kpm_counts(
     let mut stderr = Vec::with_capacity(lambda.len());
     for i in 0..lambda.len() {
         let mean = per_vector.iter().map(|v| v[i]).sum::<f64>() / rn;
-        let var = per_vector.iter().map(|v| (v[i] - mean).powi(2)).sum::<f64>() / (rn - 1.0);
+        let var = per_vector
+            .iter()
+            .map(|v| (v[i] - mean).powi(2))
+            .sum::<f64>()
+            / (rn - 1.0);
         count.push(mean);
         stderr.push((var / rn).sqrt());
     }

@@ -107,7 +107,10 @@ pub fn gershgorin_bound(h: &Hessian) -> f64 {
 }
 
 /// Sparse Cholesky factor of `H + s I` (lower triangle).
-fn factor(h: &Hessian, s: f64) -> Result<faer::sparse::linalg::solvers::Llt<usize, f64>, RheologyError> {
+fn factor(
+    h: &Hessian,
+    s: f64,
+) -> Result<faer::sparse::linalg::solvers::Llt<usize, f64>, RheologyError> {
     let mut entries = Vec::with_capacity(h.values.len() / 2 + h.n);
     for c in 0..h.n {
         entries.push(Triplet::new(c, c, s));

@@ -56,9 +56,9 @@ pub mod blocks;
 pub mod creep;
 pub mod engine;
 pub mod flow;
+pub mod kpm;
 pub mod krylov;
 pub mod laos;
-pub mod kpm;
 pub mod linear;
 pub mod lowest_modes;
 pub mod quasistatic;
@@ -81,6 +81,7 @@ pub use flow::{
     flow, reduce_shear_box, startup_stress, steady_shear, zero_rate_viscosity, FlowParams,
     FlowPoint, FlowSample,
 };
+pub use kpm::{integrated, jackson, kpm_counts, KpmCounts, KpmOptions};
 pub use krylov::{KrylovOptions, KrylovResponse, KrylovSolution};
 pub use laos::{laos, onset_amplitude, LaosParams, LaosResult, LaosRow, SignalPoint};
 pub use linear::{
@@ -88,7 +89,6 @@ pub use linear::{
     sweep_linear_stoppable, LinearMethod, LinearOptions, LinearPoint, LinearSweep, Shift, Stop,
     AUTO_DENSE_MAX_DOFS_INTERNAL, DENSE_MAX_DOFS,
 };
-pub use kpm::{integrated, jackson, kpm_counts, KpmCounts, KpmOptions};
 pub use lowest_modes::{gershgorin_bound, lowest_modes, LowestModes, LowestModesOptions};
 pub use quasistatic::{
     analyse_quasistatic, net_t1_transitions, quasistatic, QuasistaticAnalysis, QuasistaticParams,
