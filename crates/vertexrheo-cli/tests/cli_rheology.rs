@@ -216,3 +216,38 @@ fn creep_time_and_linear_discrete_agree() {
     let j0 = s["linear"]["glassy_compliance"].as_f64().unwrap();
     assert!(j0 > 0.0 && s["linear"]["zero_shear_viscosity"].is_null());
 }
+
+#[test]
+fn spectrum_lowest_and_kpm_agree_with_the_dense_summary() {
+    // a relaxed 40-cell disordered tiling at p0 = 3.71 (a solid)
+    let gen = [
+        "--seeds",
+        "1",
+        "--cells",
+        "40",
+        "--box",
+        "6.3245553",
+        "--p0",
+        "3.71",
+    ];
+    let mut dense = vec!["spectrum"];
+    dense.extend_from_slice(&gen);
+    let (code, out, err) = run(&dense);
+    assert_eq!(code, 0, "{err}");
+    let d: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let l1 = d["members"][0]["lambda_min_nontrivial"].as_f64().unwrap();
+    let mut partial = vec!["spectrum", "--lowest", "5", "--kpm", "--moments", "400"];
+    partial.extend_from_slice(&gen);
+    let (code, out, err) = run(&partial);
+    assert_eq!(code, 0, "{err}");
+    let p: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let low = p["lowest"]["eigenvalues"].as_array().unwrap();
+    assert_eq!(low.len(), 5);
+    let got = low[0].as_f64().unwrap();
+    assert!((got - l1).abs() <= 1e-8 * l1, "{got} vs {l1}");
+    // the KPM count reaches every non-trivial mode at the top of its grid
+    let counts = p["kpm"]["count"].as_array().unwrap();
+    let modes = p["kpm"]["modes"].as_f64().unwrap();
+    let top = counts.last().unwrap().as_f64().unwrap();
+    assert!((top - modes).abs() < 0.05 * modes, "{top} vs {modes}");
+}

@@ -82,7 +82,8 @@ pub fn fit_power_law(x: &[f64], y: &[f64], s: &[f64]) -> Result<PowerLaw, PowerL
         swuv += w * u * v;
     }
     let det = sw * swuu - swu * swu;
-    if !(det > 1e-12 * sw * swuu.max(f64::MIN_POSITIVE)) {
+    // not finite, or zero up to round-off: all x (nearly) equal
+    if det.is_nan() || det <= 1e-12 * sw * swuu.max(f64::MIN_POSITIVE) {
         return Err(PowerLawError::Degenerate);
     }
     let b = (sw * swuv - swu * swv) / det;
