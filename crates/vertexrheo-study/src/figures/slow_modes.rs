@@ -9,7 +9,8 @@
 //!   seeds: exact below the largest of the lowest eigenvalues found by
 //!   shift-invert Lanczos (the count of those at or below `lambda`), the
 //!   dense count (up to `DENSE_MAX_DOFS`) or the kernel polynomial estimate
-//!   above it;
+//!   above it, where it is resolved (`lambda >= ` [`KPM_RESOLVED`]; the
+//!   curve has a gap between the two otherwise);
 //! - (b) against `N`: the lowest relaxation rate `lambda_1/gamma`
 //!   (geometric mean and standard error of `ln` over seeds) beside the
 //!   crossover frequency `w_c`, with the fit `lambda_1 ~ N^-z1`.
@@ -27,17 +28,31 @@ use crate::schema::PlotSpec;
 use std::fmt::Write;
 use vertexrheo::fit::fit_power_law;
 
-/// The exact-below, estimate-above count of one tissue on its grid.
-pub fn combined_count(m: &SlowModes) -> Vec<f64> {
+/// Smallest `lambda` (`K A0`) at which the kernel polynomial count of a
+/// slow-modes figure point (2000 moments) is drawn. Measured on a relaxed
+/// 12800-cell tiling at p0 = 3.71 (expansion interval `[0, 27.4]`,
+/// `vertexrheo spectrum --kpm --moments 2000|8000 --vectors 4`): the
+/// count per cell and per `lambda` is within 10% of its value at `1e-2`
+/// (4.4, and of the Lanczos-exact count below) from `3e-3` up, but biased
+/// up below it by the kernel's resolution at the spectral edge (70
+/// spurious modes at `lambda = 1e-4` with 2000 moments, 18 with 8000).
+pub const KPM_RESOLVED: f64 = 3e-3;
+
+/// The exact-below, estimate-above count of one tissue on its grid
+/// (`None` where neither is available: above the Lanczos modes and below
+/// [`KPM_RESOLVED`] for a kernel polynomial count).
+pub fn combined_count(m: &SlowModes) -> Vec<Option<f64>> {
     let top = m.lowest.last().copied().unwrap_or(f64::NEG_INFINITY);
     m.lambda
         .iter()
         .zip(&m.count)
         .map(|(&l, &c)| {
             if l <= top {
-                m.lowest.iter().filter(|&&x| x <= l).count() as f64
+                Some(m.lowest.iter().filter(|&&x| x <= l).count() as f64)
+            } else if m.counted_by == "kpm" && l < KPM_RESOLVED {
+                None
             } else {
-                c
+                Some(c)
             }
         })
         .collect()
@@ -83,10 +98,21 @@ pub(super) fn figure(
             ));
             continue;
         }
-        let counts: Vec<Vec<f64>> = ms.iter().map(|m| combined_count(m)).collect();
+        let counts: Vec<Vec<Option<f64>>> = ms.iter().map(|m| combined_count(m)).collect();
         let (mut x, mut y) = (Vec::new(), Vec::new());
+        let mut runs = Vec::new();
         for (j, &l) in lambda.iter().enumerate() {
-            let v: Vec<f64> = counts.iter().map(|c| c[j] / cells).collect();
+            let Some(v) = counts
+                .iter()
+                .map(|c| c[j].map(|x| x / cells))
+                .collect::<Option<Vec<f64>>>()
+            else {
+                // a gap: close the drawn run
+                if !x.is_empty() {
+                    runs.push((std::mem::take(&mut x), std::mem::take(&mut y)));
+                }
+                continue;
+            };
             let (m, se) = mean_se(&v).expect("members exist");
             let _ = writeln!(
                 csv,
@@ -101,13 +127,20 @@ pub(super) fn figure(
                 y.push(m);
             }
         }
+        if !x.is_empty() {
+            runs.push((x, y));
+        }
         let label = format!(
             "N = {} ({} seeds, {})",
             ms[0].cells,
             ms.len(),
             ms[0].counted_by
         );
-        curves.push(Series::new(label, x, y, SeriesStyle::line(i)));
+        for (r, (x, y)) in runs.into_iter().enumerate() {
+            // one legend entry per size
+            let l = if r == 0 { label.clone() } else { String::new() };
+            curves.push(Series::new(l, x, y, SeriesStyle::line(i)));
+        }
         let lows: Vec<f64> = ms
             .iter()
             .filter_map(|m| m.lowest.first().copied())
@@ -231,6 +264,26 @@ mod tests {
             counted_by: "kpm".into(),
             seconds: 0.0,
         };
-        assert_eq!(combined_count(&m), vec![0.0, 1.0, 3.0, 7.0]);
+        // exact below 0.05; above it the estimate, not drawn below KPM_RESOLVED
+        assert_eq!(
+            combined_count(&m),
+            vec![Some(0.0), Some(1.0), Some(3.0), Some(7.0)]
+        );
+        let m2 = SlowModes {
+            lowest: vec![1e-4, 2e-4],
+            lambda: vec![1e-4, 1e-3, 1e-2],
+            count: vec![0.5, 9.0, 40.0],
+            count_stderr: vec![0.0; 3],
+            ..m.clone()
+        };
+        assert_eq!(combined_count(&m2), vec![Some(1.0), None, Some(40.0)]);
+        let dense = SlowModes {
+            counted_by: "dense".into(),
+            ..m2
+        };
+        assert_eq!(
+            combined_count(&dense),
+            vec![Some(1.0), Some(9.0), Some(40.0)]
+        );
     }
 }
