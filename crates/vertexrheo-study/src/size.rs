@@ -2,8 +2,9 @@
 //! (see [`vertexrheo::resources`] for the per-item figures): the tissues being
 //! built and probed at once (one per thread), each with its linear-response
 //! solver (and the dense spectrum that decides the phase, up to
-//! [`super::compute::PHASE_MAX_DOFS`]), plus every point's results, which
-//! the merge holds together.
+//! [`super::compute::PHASE_MAX_DOFS`], and the partial spectrum of a
+//! slow-modes figure point), plus every point's results, which the merge
+//! holds together.
 
 use super::points::tissues;
 use super::schema::{Study, TilingKind};
@@ -43,6 +44,18 @@ pub fn estimate(study: &Study, threads: usize) -> Estimate {
         // system (bounded by the dense spectrum's memory)
         if dofs <= super::compute::PHASE_MAX_DOFS as u64 {
             solver.bytes = solver.bytes.max(resources::dense_spectrum(dofs).bytes);
+        }
+        // a slow-modes figure point: the Lanczos basis and Cholesky factor
+        // of the lowest modes (or the dense count up to DENSE_MAX_DOFS)
+        if study
+            .plots
+            .iter()
+            .any(|p| p.kind == super::schema::PlotKind::SlowModes)
+        {
+            let count = super::figure_points::SLOW_MODES_COUNT as u64;
+            solver.bytes = solver
+                .bytes
+                .max(resources::partial_spectrum(dofs, count).bytes);
         }
         let tissue = resources::tissue(cells, "a tissue");
         per_tissue = per_tissue.max(solver.bytes.saturating_add(tissue.bytes));
