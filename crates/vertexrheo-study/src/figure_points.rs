@@ -47,8 +47,8 @@ pub const BLOCKS_SHOWN: usize = 4;
 /// Cycles a stress-signal figure simulates by default.
 pub const SIGNAL_CYCLES: usize = 6;
 
-/// Lowest eigenvalues a slow-modes figure point computes (at most all
-/// non-trivial modes).
+/// Lowest eigenvalues a slow-modes figure point computes (at most half the
+/// non-trivial modes, the limit of [`lowest_modes`]).
 pub const SLOW_MODES_COUNT: usize = 60;
 
 /// The eigenvalues (`K A0`) at which a slow-modes figure point counts the
@@ -434,7 +434,8 @@ pub fn compute_figure_point(
 fn slow_modes(t: &Tissue) -> Result<SlowModes, String> {
     let start = std::time::Instant::now();
     let h = vertexrheo::model::hessian(t);
-    let count = SLOW_MODES_COUNT.min(h.n.saturating_sub(2));
+    // at most half the non-trivial modes (rheology::lowest_modes)
+    let count = SLOW_MODES_COUNT.min((h.n.saturating_sub(2) / 2).max(1));
     let low = lowest_modes(
         &h,
         &LowestModesOptions {

@@ -41,6 +41,39 @@ fn lowest_twenty_eigenvalues_match_the_dense_spectrum() {
 }
 
 #[test]
+fn half_the_modes_of_a_small_tiling_match_the_dense_spectrum() {
+    // half the non-trivial modes (the most that may be asked for): the
+    // Krylov space fills the whole complement of the translations
+    let t = relaxed_disordered(30, 3.71, 2);
+    let d = dense(&t);
+    let h = hessian(&t);
+    let l = lowest_modes(
+        &h,
+        &LowestModesOptions {
+            count: (h.n - 2) / 2,
+            ..LowestModesOptions::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(l.eigenvalues.len(), d.len() / 2);
+    for (i, (a, b)) in l.eigenvalues.iter().zip(&d).enumerate() {
+        let e = (a - b).abs() / b.abs();
+        assert!(e <= 1e-8, "mode {i}: Lanczos {a:e}, dense {b:e}, rel {e:e}");
+    }
+    // one more is refused
+    assert_bad_parameter(
+        lowest_modes(
+            &h,
+            &LowestModesOptions {
+                count: (h.n - 2) / 2 + 1,
+                ..LowestModesOptions::default()
+            },
+        ),
+        "half the",
+    );
+}
+
+#[test]
 fn lowest_modes_refuse_bad_input_in_one_line() {
     let t = relaxed_disordered(30, 3.71, 1);
     let h = hessian(&t);

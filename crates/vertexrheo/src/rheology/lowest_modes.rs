@@ -20,8 +20,15 @@
 //! at most `tolerance * theta_i`; the relative error of `lambda_i` is then
 //! at most about `tolerance (lambda_i + s)/lambda_i` (the eigenvalue error
 //! is bounded by the residual). The run stops when the `count` largest
-//! Ritz values have converged, or fails with
-//! [`RheologyError::LanczosNotConverged`] after `max_steps` steps.
+//! Ritz values have converged (or the Krylov space is invariant, e.g. the
+//! whole complement of the translations: the Ritz values are then the
+//! eigenvalues up to round-off; measured: the lower half of them, which is
+//! all that may be asked for, to `1e-8`), or fails with
+//! [`RheologyError::LanczosNotConverged`] after `max_steps` steps. The
+//! inverse operator is applied to round-off relative to its largest
+//! eigenvalue `1/(lambda_1 + s)`, so the relative error of `lambda_i` grows
+//! with `lambda_i/lambda_1`: `1e-8` or better for the lowest 20 modes of
+//! relaxed disordered tilings (tests/partial_spectrum.rs).
 //!
 //! Limitations: a single start vector finds one vector per eigenspace in
 //! exact arithmetic, so an exactly degenerate eigenvalue (symmetric tilings,
@@ -46,7 +53,9 @@ use serde::{Deserialize, Serialize};
 #[serde(deny_unknown_fields, default)]
 pub struct LowestModesOptions {
     /// Number of lowest non-trivial eigenvalues wanted (default 50, at
-    /// least 1, at most `2 Nv - 2`).
+    /// least 1, at most half the `2 Nv - 2` non-trivial modes: the upper
+    /// end of a Krylov space that fills the whole space is not reliable in
+    /// floating point; the dense spectrum gives more).
     pub count: usize,
     /// Shift `s` of the factorised `H + s I` relative to the Gershgorin
     /// bound of `lambda_max` (default 1e-8, as the zero-mode tolerance of
@@ -144,9 +153,10 @@ fn checked_steps(opts: &LowestModesOptions, n: usize) -> Result<usize, RheologyE
         ));
     }
     let r = n - 2;
-    if opts.count == 0 || opts.count > r {
+    let most = (r / 2).max(1);
+    if opts.count == 0 || opts.count > most {
         return Err(RheologyError::BadParameter(format!(
-            "lowest-mode count {} must be in 1..={r} (the non-trivial modes of {n} degrees of freedom)",
+            "lowest-mode count {} must be in 1..={most} (half the {r} non-trivial modes of {n} degrees of freedom; use the dense spectrum for more)",
             opts.count
         )));
     }
@@ -228,6 +238,7 @@ pub fn lowest_modes(h: &Hessian, opts: &LowestModesOptions) -> Result<LowestMode
     let check_every = 10;
     for step in 0..max_steps {
         let mut w = apply(&basis[step]);
+        let w0 = dot(&w, &w).sqrt();
         let a = dot(&w, &basis[step]);
         alpha.push(a);
         for _ in 0..2 {
@@ -238,22 +249,34 @@ pub fn lowest_modes(h: &Hessian, opts: &LowestModesOptions) -> Result<LowestMode
         }
         let bn = dot(&w, &w).sqrt();
         let m = alpha.len();
-        // an invariant subspace (exact) ends the recurrence
-        let exhausted = bn <= 1e-14 * a.abs().max(f64::MIN_POSITIVE);
+        // an invariant subspace ends the recurrence: the whole complement of
+        // the translations spanned (the Ritz values are then the
+        // eigenvalues), or a new vector that is round-off of the old ones
+        let exhausted = m == n - 2 || bn <= 1e-12 * w0;
+        if exhausted && m < k {
+            // an invariant subspace smaller than the count (degenerate
+            // eigenvalues, module docs)
+            return Err(RheologyError::LanczosNotConverged {
+                converged: 0,
+                wanted: k,
+                steps: m,
+                tolerance: opts.tolerance,
+            });
+        }
         if m >= k && (m % check_every == 0 || m == max_steps || exhausted) {
             let r = ritz(&alpha, &beta)?;
             let res: Vec<f64> = r
                 .iter()
                 .take(k)
-                .map(|&(theta, last)| {
-                    if exhausted {
-                        0.0
-                    } else {
-                        (bn * last).abs() / theta.abs().max(f64::MIN_POSITIVE)
-                    }
-                })
+                .map(|&(theta, last)| (bn * last).abs() / theta.abs().max(f64::MIN_POSITIVE))
                 .collect();
-            let converged = res.iter().filter(|&&x| x <= opts.tolerance).count();
+            // in an invariant subspace the Ritz values are eigenvalues: the
+            // residuals are round-off
+            let converged = if exhausted {
+                k
+            } else {
+                res.iter().filter(|&&x| x <= opts.tolerance).count()
+            };
             if converged == k {
                 let mut pairs: Vec<(f64, f64)> = r
                     .iter()
