@@ -34,8 +34,9 @@ use vertexrheo::fit::fit_power_law;
 /// `vertexrheo spectrum --kpm --moments 2000|8000 --vectors 4`): the
 /// count per cell and per `lambda` is within 10% of its value at `1e-2`
 /// (4.4, and of the Lanczos-exact count below) from `3e-3` up, but biased
-/// up below it by the kernel's resolution at the spectral edge (70
-/// spurious modes at `lambda = 1e-4` with 2000 moments, 18 with 8000).
+/// up below it by the kernel's resolution at the spectral edge (70 modes
+/// counted at `lambda = 1.3e-4` with 2000 moments, 18 with 8000, where
+/// there are 4 to 8).
 pub const KPM_RESOLVED: f64 = 3e-3;
 
 /// The exact-below, estimate-above count of one tissue on its grid
