@@ -43,8 +43,7 @@
 
 use super::{remove_translations, RheologyError};
 use crate::model::Hessian;
-use faer::linalg::solvers::SolveCore;
-use faer::sparse::{SparseColMat, Triplet};
+use crate::solvers::shifted::{Factor, ShiftedHessian};
 use rand::{Rng, SeedableRng};
 use serde::{Deserialize, Serialize};
 
@@ -102,43 +101,21 @@ pub struct LowestModes {
     pub dofs: usize,
 }
 
-/// Gershgorin bound of the largest absolute eigenvalue of `h`: the largest
-/// absolute row (= column) sum (`K A0`).
+/// Gershgorin bound of the largest absolute eigenvalue of `h`
+/// ([`Hessian::gershgorin_bound`]).
 pub fn gershgorin_bound(h: &Hessian) -> f64 {
-    (0..h.n)
-        .map(|c| {
-            h.values[h.col_ptr[c]..h.col_ptr[c + 1]]
-                .iter()
-                .map(|v| v.abs())
-                .sum::<f64>()
-        })
-        .fold(0.0, f64::max)
+    h.gershgorin_bound()
 }
 
-/// Sparse Cholesky factor of `H + s I` (lower triangle).
-fn factor(
-    h: &Hessian,
-    s: f64,
-) -> Result<faer::sparse::linalg::solvers::Llt<usize, f64>, RheologyError> {
-    let mut entries = Vec::with_capacity(h.values.len() / 2 + h.n);
-    for c in 0..h.n {
-        entries.push(Triplet::new(c, c, s));
-        for k in h.col_ptr[c]..h.col_ptr[c + 1] {
-            if h.row_idx[k] >= c {
-                entries.push(Triplet::new(h.row_idx[k], c, h.values[k]));
-            }
-        }
-    }
-    let m = SparseColMat::<usize, f64>::try_new_from_triplets(h.n, h.n, &entries)
-        .map_err(|e| RheologyError::Factorisation(format!("{e:?}")))?;
-    match m.sp_cholesky(faer::Side::Lower) {
-        Ok(l) => Ok(l),
-        Err(faer::sparse::linalg::LltError::Numeric(_)) => Err(RheologyError::Unstable {
+/// Sparse Cholesky factor of `H + s I` ([`ShiftedHessian`]).
+fn factor(h: &Hessian, s: f64) -> Result<Factor, RheologyError> {
+    ShiftedHessian::new(h)
+        .map_err(|e| RheologyError::Factorisation(e.to_string()))?
+        .factor(h, s)
+        .ok_or(RheologyError::Unstable {
             lambda_min: -s,
             tolerance: s,
-        }),
-        Err(e) => Err(RheologyError::Factorisation(format!("{e:?}"))),
-    }
+        })
 }
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
@@ -221,9 +198,7 @@ pub fn lowest_modes(h: &Hessian, opts: &LowestModesOptions) -> Result<LowestMode
     let s = opts.relative_shift * bound;
     let llt = factor(h, s)?;
     let apply = |v: &[f64]| -> Vec<f64> {
-        let mut m = faer::Mat::<f64>::from_fn(n, 1, |i, _| v[i]);
-        llt.solve_in_place_with_conj(faer::Conj::No, m.as_mut());
-        let mut w: Vec<f64> = (0..n).map(|i| m[(i, 0)]).collect();
+        let mut w = llt.solve(v);
         remove_translations(&mut w);
         w
     };

@@ -25,6 +25,7 @@ use super::backend::LinearMethod;
 use super::spectrum::{Phase, Spectrum, SpectrumOptions};
 use super::{remove_translations, RheologyError};
 use crate::model::{Hessian, SecondDerivatives};
+use crate::solvers::shifted::ShiftedHessian;
 use serde::{Deserialize, Serialize};
 
 /// Options of the stability check.
@@ -128,34 +129,21 @@ pub fn require_stable(
 }
 
 fn sparse_stability(h: &Hessian, tol: f64, steps: usize) -> Result<Stability, RheologyError> {
-    use faer::sparse::{SparseColMat, Triplet};
     let shift = tol * h.gershgorin_bound();
-    let mut entries = Vec::with_capacity(h.values.len() / 2 + h.n);
-    for c in 0..h.n {
-        entries.push(Triplet::new(c, c, shift));
-        for k in h.col_ptr[c]..h.col_ptr[c + 1] {
-            if h.row_idx[k] >= c {
-                entries.push(Triplet::new(h.row_idx[k], c, h.values[k]));
-            }
-        }
-    }
-    let m = SparseColMat::<usize, f64>::try_new_from_triplets(h.n, h.n, &entries)
-        .map_err(|e| RheologyError::Factorisation(format!("{e:?}")))?;
-    match m.sp_cholesky(faer::Side::Lower) {
-        Ok(_) => Ok(Stability {
-            method: StabilityMethod::Cholesky,
-            stable: true,
-            lambda_min: None,
-            tolerance: shift,
-        }),
-        Err(faer::sparse::linalg::LltError::Numeric(_)) => Ok(Stability {
-            method: StabilityMethod::Cholesky,
-            stable: false,
-            lambda_min: Some(lanczos_lowest(h, steps)?),
-            tolerance: shift,
-        }),
-        Err(e) => Err(RheologyError::Factorisation(format!("{e:?}"))),
-    }
+    let positive = ShiftedHessian::new(h)
+        .map_err(|e| RheologyError::Factorisation(e.to_string()))?
+        .factor(h, shift)
+        .is_some();
+    Ok(Stability {
+        method: StabilityMethod::Cholesky,
+        stable: positive,
+        lambda_min: if positive {
+            None
+        } else {
+            Some(lanczos_lowest(h, steps)?)
+        },
+        tolerance: shift,
+    })
 }
 
 /// Lowest Ritz value of `steps` Lanczos steps (full reorthogonalisation)

@@ -10,13 +10,17 @@ use faer::sparse::linalg::LltError;
 use faer::sparse::{SparseColMat, SymbolicSparseColMat};
 use faer::Side;
 
+/// No entry of the Hessian (an inserted diagonal entry).
+const NONE: usize = usize::MAX;
+
 /// The lower triangle of a Hessian's pattern and its symbolic Cholesky
 /// factorisation.
 pub struct ShiftedHessian {
     /// Pattern of the Hessian it was made for (to detect a changed one).
     col_ptr: Vec<usize>,
     row_idx: Vec<usize>,
-    /// Lower triangle: for each stored entry, its index in the Hessian.
+    /// Lower triangle (diagonal first in each column): for each stored
+    /// entry, its index in the Hessian, or [`NONE`].
     from: Vec<usize>,
     /// Position of each diagonal entry in the lower triangle.
     diagonal: Vec<usize>,
@@ -28,9 +32,6 @@ pub struct ShiftedHessian {
 /// A failed factorisation.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ShiftError {
-    /// The Hessian has no stored diagonal entry in some column.
-    #[error("the Hessian has no diagonal entry in column {0}")]
-    NoDiagonal(usize),
     /// The symbolic factorisation failed (out of memory).
     #[error("symbolic Cholesky factorisation failed: {0}")]
     Symbolic(String),
@@ -44,14 +45,16 @@ impl ShiftedHessian {
         let mut diagonal = Vec::with_capacity(n);
         for c in 0..n {
             let start = row_idx.len();
+            // the diagonal first (an explicit zero when the Hessian has none)
+            row_idx.push(c);
+            from.push(NONE);
             for k in h.col_ptr[c]..h.col_ptr[c + 1] {
-                if h.row_idx[k] >= c {
+                if h.row_idx[k] == c {
+                    from[start] = k;
+                } else if h.row_idx[k] > c {
                     row_idx.push(h.row_idx[k]);
                     from.push(k);
                 }
-            }
-            if row_idx.get(start) != Some(&c) {
-                return Err(ShiftError::NoDiagonal(c));
             }
             diagonal.push(start);
             col_ptr.push(row_idx.len());
@@ -80,7 +83,7 @@ impl ShiftedHessian {
     pub fn factor(&mut self, h: &Hessian, mu: f64) -> Option<Factor> {
         debug_assert!(self.fits(h));
         for (v, &k) in self.values.iter_mut().zip(&self.from) {
-            *v = h.values[k];
+            *v = if k == NONE { 0.0 } else { h.values[k] };
         }
         for &d in &self.diagonal {
             self.values[d] += mu;
@@ -142,5 +145,17 @@ mod tests {
         assert!(s.factor(&h, -0.5).is_none());
         assert!(s.fits(&h));
         assert!(!s.fits(&laplacian(6)));
+    }
+
+    #[test]
+    fn a_missing_diagonal_entry_is_a_zero() {
+        // [[0, 1], [1, 0]] (eigenvalues -1, 1): + 2 I is positive definite,
+        // + 0.5 I is not
+        let h = Hessian::from_triplets(2, vec![(0, 1, 1.0), (1, 0, 1.0)]);
+        let mut s = ShiftedHessian::new(&h).unwrap();
+        let x = s.factor(&h, 2.0).unwrap().solve(&[1.0, 0.0]);
+        // (H + 2 I)^{-1} e_0 = [2, -1] / 3
+        assert!((x[0] - 2.0 / 3.0).abs() < 1e-15 && (x[1] + 1.0 / 3.0).abs() < 1e-15);
+        assert!(s.factor(&h, 0.5).is_none());
     }
 }
