@@ -194,10 +194,40 @@ fn relax_logs_progress_with_verbose() {
     verbose.extend(["-v", "--newton-after", "20000"]);
     let (code, _, err) = run(&verbose);
     assert_eq!(code, 0, "{err}");
-    let first = err.lines().next().unwrap_or_default();
+    // the memory estimate up front, then the progress
+    let mut lines = err.lines();
+    let estimate = lines.next().unwrap_or_default();
+    assert!(
+        estimate.starts_with("relaxing 400 cells: estimated memory ") && estimate.ends_with("MB"),
+        "{err}"
+    );
+    let first = lines.next().unwrap_or_default();
     assert!(
         first.starts_with("relaxing 400 cells: 10000 FIRE iterations, max force "),
         "{err}"
     );
     assert!(first.contains(" T1s, "), "{first}");
+}
+
+/// The relaxation's memory estimate (Newton polish on the sparse Hessian)
+/// is checked before anything is built.
+#[test]
+fn relaxing_beyond_the_memory_limit_is_refused_up_front() {
+    let (code, out, err) = run(&[
+        "tissue",
+        "disordered",
+        "--cells",
+        "100000",
+        "--relax",
+        "--memory-limit",
+        "100M",
+    ]);
+    assert_ne!(code, 0);
+    assert!(out.is_empty());
+    assert!(
+        err.contains("relaxing a disordered tiling of 100000 cells needs about")
+            && err.contains("more than the limit of 100.0 MB"),
+        "{err}"
+    );
+    assert_eq!(err.lines().count(), 1, "{err}");
 }

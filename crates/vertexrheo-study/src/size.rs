@@ -58,7 +58,11 @@ pub fn estimate(study: &Study, threads: usize) -> Estimate {
                 .max(resources::partial_spectrum(dofs, count).bytes);
         }
         let tissue = resources::tissue(cells, "a tissue");
-        per_tissue = per_tissue.max(solver.bytes.saturating_add(tissue.bytes));
+        // building a tissue relaxes it (the Newton polish) before any point
+        let relax = resources::relaxation(cells, "a tissue");
+        per_tissue = per_tissue
+            .max(solver.bytes.saturating_add(tissue.bytes))
+            .max(relax.bytes);
         let members = all.iter().filter(|(_, f)| f.name == fam.name).count() as u64;
         // stored point: moduli per frequency, the density of states per dof
         let point = freqs

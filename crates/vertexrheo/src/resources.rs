@@ -32,6 +32,13 @@ pub const DENSE_MATRICES: u64 = 6;
 pub const SPARSE_BYTES_PER_DOF: u64 = 32 * 1024;
 /// Bytes per degree of freedom of a Krylov (Lanczos) sweep.
 pub const KRYLOV_BYTES_PER_DOF: u64 = 2048;
+/// Bytes per degree of freedom of a relaxation's Newton polish (the sparse
+/// Hessian, its assembly and two sparse Cholesky factors). Measured peak of
+/// a whole relaxation (`vertexrheo tissue disordered --relax`, p0 = 3.85):
+/// 25 MB for 10^3 cells, 236 MB for 10^4 cells (4 10^4 degrees of freedom),
+/// i.e. about 6 kB per degree of freedom with the tissue; 8 kB leaves room
+/// for the slow growth of the Cholesky fill (`n log n`).
+pub const RELAX_BYTES_PER_DOF: u64 = 8 * 1024;
 /// Bytes per frequency and member of a sweep's results and output.
 pub const BYTES_PER_FREQUENCY: u64 = 256;
 /// Share of the physical memory in the default budget.
@@ -215,6 +222,16 @@ pub fn tissue(cells: u64, what: &str) -> Estimate {
     }
 }
 
+/// Relaxing a tissue of `cells` cells (FIRE, then the Newton polish on the
+/// sparse Hessian: [`RELAX_BYTES_PER_DOF`]), the tissue included.
+pub fn relaxation(cells: u64, what: &str) -> Estimate {
+    Estimate {
+        bytes: mul(cells, BYTES_PER_CELL)
+            .saturating_add(mul(dofs_of_cells(cells), RELAX_BYTES_PER_DOF)),
+        what: format!("relaxing {what} of {cells} cells"),
+    }
+}
+
 /// Degrees of freedom (two per vertex, two vertices per cell) of `cells`.
 pub fn dofs_of_cells(cells: u64) -> u64 {
     mul(cells, 4)
@@ -291,6 +308,7 @@ mod tests {
     fn estimates_saturate_instead_of_overflowing() {
         assert_eq!(hex_cells(usize::MAX), u64::MAX);
         assert_eq!(tissue(u64::MAX, "x").bytes, u64::MAX);
+        assert_eq!(relaxation(u64::MAX, "x").bytes, u64::MAX);
         assert_eq!(dense_spectrum(u64::MAX).bytes, u64::MAX);
     }
 

@@ -126,6 +126,15 @@ impl RelaxOptions {
     /// Relax `t` in place; the record for the provenance.
     pub fn relax(&self, t: &mut Tissue, class: TilingClass) -> anyhow::Result<serde_json::Value> {
         let params = self.params(class)?;
+        let estimate = vertexrheo::resources::relaxation(t.n_cells() as u64, "a tissue");
+        crate::budget().check(&estimate)?;
+        if self.verbose {
+            eprintln!(
+                "relaxing {} cells: estimated memory {}",
+                t.n_cells(),
+                vertexrheo::resources::human(estimate.bytes)
+            );
+        }
         let mut progress = RelaxProgress::new(self.verbose, t.n_cells());
         let report = relax_observed(&params, t, &mut progress);
         progress.finish();

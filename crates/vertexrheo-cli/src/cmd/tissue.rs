@@ -69,7 +69,11 @@ pub struct DisorderedArgs {
 }
 
 fn run_disordered(a: &DisorderedArgs) -> anyhow::Result<()> {
-    crate::budget().check(&resources::tissue(a.cells as u64, "a disordered tiling"))?;
+    crate::budget().check(&if a.relax {
+        resources::relaxation(a.cells as u64, "a disordered tiling")
+    } else {
+        resources::tissue(a.cells as u64, "a disordered tiling")
+    })?;
     let mut model = ModelParams::default()
         .with_p0(a.p0)
         .with_line_tension(a.line_tension);

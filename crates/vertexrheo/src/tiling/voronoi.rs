@@ -37,7 +37,7 @@
 
 use crate::geometry::Vec2;
 use crate::topology::{Corner, Topology, TopologyError};
-use spade::{DelaunayTriangulation, Point2, Triangulation};
+use spade::{DelaunayTriangulation, HierarchyHintGenerator, Point2, Triangulation};
 use std::collections::HashMap;
 
 /// Errors of the periodic Voronoi construction.
@@ -137,7 +137,11 @@ pub fn periodic_voronoi(seeds_frac: &[Vec2], side: f64) -> Result<Voronoi, Voron
             "seed {u:?} is outside the unit cell [0,1)^2"
         )));
     }
-    let mut dt: DelaunayTriangulation<Point2<f64>> = DelaunayTriangulation::new();
+    // point location from a hierarchy: O(log n) per insertion, where the
+    // default walk from the last vertex is O(sqrt n) for points that are not
+    // inserted in spatial order (the triangulation is the same)
+    let mut dt: DelaunayTriangulation<Point2<f64>, (), (), (), HierarchyHintGenerator<f64>> =
+        DelaunayTriangulation::new();
     // handle index -> (seed, image)
     let mut label: Vec<(u32, [i32; 2])> = Vec::with_capacity(9 * n);
     let mut primary = vec![usize::MAX; n];
