@@ -44,3 +44,22 @@ fn fire_reports_the_iteration_limit() {
         other => panic!("expected NotConverged, got {other:?}"),
     }
 }
+
+#[test]
+fn fire2_relaxes_and_bad_fire2_parameters_are_refused() {
+    // FIRE 2.0 reaches the regular hexagon as the classic FIRE does
+    let reference = vertexrheo::model::energy(&hex(5, 3.5, 0.0, 0));
+    let mut t = hex(5, 3.5, 0.01, 42);
+    let report = fire::minimize(&FireParams::default().fire2(), &mut t, &mut ()).unwrap();
+    assert_eq!(report.termination, Termination::Converged);
+    assert!(rel_err(report.energy, reference, 1e-12) < 1e-10);
+    let bad = FireParams {
+        dt_min: f64::NAN,
+        ..FireParams::default().fire2()
+    };
+    let err = fire::minimize(&bad, &mut t, &mut ()).unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        "invalid FIRE parameter: dt_min = NaN must be >= 0"
+    );
+}

@@ -230,6 +230,20 @@ impl FireParams {
                 return Err(FireError::BadParams(format!("{name} = {v} must be > 0")));
             }
         }
+        if !(self.dt_min.is_finite() && self.dt_min >= 0.0) {
+            return Err(FireError::BadParams(format!(
+                "dt_min = {} must be >= 0",
+                self.dt_min
+            )));
+        }
+        if let Some(h) = &self.handoff {
+            if !(h.below.is_finite() && h.below > 0.0) {
+                return Err(FireError::BadParams(format!(
+                    "handoff.below = {} must be > 0",
+                    h.below
+                )));
+            }
+        }
         if let Some(t1) = &self.t1 {
             t1.validate().map_err(FireError::BadParams)?;
         }

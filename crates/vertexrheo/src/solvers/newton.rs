@@ -180,8 +180,8 @@ struct Damped {
 
 /// The trust-region step: the smallest shift from `mu` up (factors of 4)
 /// with a positive definite `H + mu I` and a step `(H + mu I)^{-1} F`
-/// (translations removed) no longer than `radius`; `None` when the shift
-/// overflows.
+/// (translations removed) no longer than `radius`; `None` when 64 factors
+/// of 4 do not give one (a non-finite Hessian).
 fn damped_step(
     sh: &mut ShiftedHessian,
     h: &crate::model::Hessian,
@@ -190,7 +190,11 @@ fn damped_step(
     radius: f64,
 ) -> Option<Damped> {
     let mut constrained = false;
-    while mu.is_finite() {
+    // from `min_shift` a factor 4^64 covers any scale of the spectrum
+    for _ in 0..64 {
+        if !mu.is_finite() {
+            break;
+        }
         if let Some(fac) = sh.factor(h, mu) {
             let mut d = fac.solve(f);
             remove_translations(&mut d);
