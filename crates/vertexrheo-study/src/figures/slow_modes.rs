@@ -20,7 +20,7 @@
 //! modes' terminal regime, that number stays of order one at every `N`.
 //! Data: `data/<stem>.csv` (per family and grid point).
 
-use super::system_size::{mean_se, size_rows};
+use super::system_size::{crossover_series, mean_se, size_rows};
 use super::{figure_points_of, grid, Built, FigureInput};
 use crate::figure_points::{FigureData, SlowModes};
 use crate::plot::{xy_panel, Marker, Scale, Series, SeriesStyle};
@@ -200,25 +200,10 @@ pub(super) fn figure(
         SeriesStyle::markers(0, Marker::Circle),
     )
     .with_err(l1.iter().zip(&l1_se).map(|(l, s)| l * s).collect())];
-    let with_c: Vec<_> = rows.iter().filter(|r| r.crossover.is_some()).collect();
-    if !with_c.is_empty() {
-        let wc: Vec<f64> = with_c.iter().map(|r| r.crossover.unwrap().0).collect();
-        b_series.push(
-            Series::new(
-                "ω_c, crossover of G″ (geometric mean ± s.e.)",
-                with_c.iter().map(|r| r.cells as f64).collect(),
-                wc.clone(),
-                SeriesStyle::markers(1, Marker::Square),
-            )
-            .with_err(
-                with_c
-                    .iter()
-                    .zip(&wc)
-                    .map(|(r, w)| w * r.crossover.unwrap().1.unwrap_or(0.0))
-                    .collect(),
-            ),
-        );
-    }
+    b_series.extend(crossover_series(
+        &rows,
+        "ω_c, crossover of G″ (geometric mean ± s.e.)",
+    ));
     let errs: Vec<f64> = l1_se.iter().map(|s| s.max(1e-3)).collect();
     if let Ok(f) = fit_power_law(&nn, &l1, &errs) {
         notes.push(format!(

@@ -211,6 +211,30 @@ pub fn size_rows(input: &FigureInput, spec: &PlotSpec) -> (Vec<SizeRow>, Vec<Str
 }
 
 /// The fit `w_c = A N^-z` over the rows with a crossover error.
+/// The crossover frequency against N (geometric mean over seeds, error bar
+/// its standard error), over the sizes that have one; `None` when none has.
+pub fn crossover_series(rows: &[SizeRow], label: &str) -> Option<Series> {
+    let with_c: Vec<&SizeRow> = rows.iter().filter(|r| r.crossover.is_some()).collect();
+    if with_c.is_empty() {
+        return None;
+    }
+    let wc: Vec<f64> = with_c.iter().map(|r| r.crossover.unwrap().0).collect();
+    let err = with_c
+        .iter()
+        .zip(&wc)
+        .map(|(r, w)| w * r.crossover.unwrap().1.unwrap_or(0.0))
+        .collect();
+    Some(
+        Series::new(
+            label,
+            with_c.iter().map(|r| r.cells as f64).collect(),
+            wc,
+            SeriesStyle::markers(1, Marker::Square),
+        )
+        .with_err(err),
+    )
+}
+
 pub fn crossover_fit(rows: &[SizeRow]) -> Option<PowerLaw> {
     let use_rows: Vec<(f64, f64, f64)> = rows
         .iter()
@@ -384,22 +408,14 @@ pub(super) fn figure(
         Scale::Linear,
         bsr,
     );
-    let with_c: Vec<&SizeRow> = rows.iter().filter(|r| r.crossover.is_some()).collect();
-    let n_c: Vec<f64> = with_c.iter().map(|r| r.cells as f64).collect();
-    let wc: Vec<f64> = with_c.iter().map(|r| r.crossover.unwrap().0).collect();
-    let mut csr = vec![Series::new(
-        "w_c (geometric mean ± s.e.)",
-        n_c.clone(),
-        wc.clone(),
-        SeriesStyle::markers(1, Marker::Square),
-    )
-    .with_err(
-        with_c
-            .iter()
-            .zip(&wc)
-            .map(|(r, w)| w * r.crossover.unwrap().1.unwrap_or(0.0))
-            .collect(),
-    )];
+    let n_c: Vec<f64> = rows
+        .iter()
+        .filter(|r| r.crossover.is_some())
+        .map(|r| r.cells as f64)
+        .collect();
+    let mut csr: Vec<Series> = crossover_series(&rows, "w_c (geometric mean ± s.e.)")
+        .into_iter()
+        .collect();
     match crossover_fit(&rows) {
         Some(f) => {
             notes.push(format!(

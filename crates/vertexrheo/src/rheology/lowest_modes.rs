@@ -163,9 +163,9 @@ fn checked_steps(opts: &LowestModesOptions, n: usize) -> Result<usize, RheologyE
     Ok(steps.min(r))
 }
 
-/// Ritz values (descending) of the tridiagonal `(alpha, beta)` with the
-/// last components of their eigenvectors.
-fn ritz(alpha: &[f64], beta: &[f64]) -> Result<Vec<(f64, f64)>, RheologyError> {
+/// The symmetric tridiagonal matrix of a Lanczos run (diagonal `alpha`,
+/// off-diagonal `beta`, `beta.len() >= alpha.len() - 1`).
+pub(crate) fn tridiagonal(alpha: &[f64], beta: &[f64]) -> faer::Mat<f64> {
     let m = alpha.len();
     let mut t = faer::Mat::<f64>::zeros(m, m);
     for i in 0..m {
@@ -175,7 +175,14 @@ fn ritz(alpha: &[f64], beta: &[f64]) -> Result<Vec<(f64, f64)>, RheologyError> {
             t[(i, i + 1)] = beta[i];
         }
     }
-    let evd = t
+    t
+}
+
+/// Ritz values (descending) of the tridiagonal `(alpha, beta)` with the
+/// last components of their eigenvectors.
+fn ritz(alpha: &[f64], beta: &[f64]) -> Result<Vec<(f64, f64)>, RheologyError> {
+    let m = alpha.len();
+    let evd = tridiagonal(alpha, beta)
         .self_adjoint_eigen(faer::Side::Lower)
         .map_err(|e| RheologyError::Eigen(format!("{e:?}")))?;
     let s = evd.S().column_vector();

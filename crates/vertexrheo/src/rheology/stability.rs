@@ -179,16 +179,7 @@ fn lanczos_lowest(h: &Hessian, steps: usize) -> Result<f64, RheologyError> {
         w.iter_mut().for_each(|x| *x /= bn);
         basis.push(w);
     }
-    let m = alpha.len();
-    let mut t = faer::Mat::<f64>::zeros(m, m);
-    for i in 0..m {
-        t[(i, i)] = alpha[i];
-        if i + 1 < m {
-            t[(i + 1, i)] = beta[i];
-            t[(i, i + 1)] = beta[i];
-        }
-    }
-    let ev = t
+    let ev = super::lowest_modes::tridiagonal(&alpha, &beta)
         .self_adjoint_eigenvalues(faer::Side::Lower)
         .map_err(|e| RheologyError::Eigen(format!("{e:?}")))?;
     Ok(ev[0])

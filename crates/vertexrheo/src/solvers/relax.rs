@@ -251,17 +251,15 @@ pub fn relax_observed(
         };
         report.fire_iterations += iterations;
         let outcome = polish_observed(&newton, t, observer);
-        if let Err(NewtonError::Stopped(steps)) = outcome {
-            report.newton_steps += steps;
-            return Err(RelaxError::Stopped {
-                iterations: report.fire_iterations,
-            });
-        }
         report.newton_steps += match &outcome {
             Ok(n) => n.iterations,
             Err(NewtonError::NotConverged { iterations, .. })
-            | Err(NewtonError::Stopped(iterations))
             | Err(NewtonError::ShortJunction { iterations, .. }) => *iterations,
+            Err(NewtonError::Stopped(_)) => {
+                return Err(RelaxError::Stopped {
+                    iterations: report.fire_iterations,
+                })
+            }
             Err(NewtonError::Factorisation(_)) => {
                 return Err(RelaxError::Newton {
                     fire_force: max_force,

@@ -7,7 +7,7 @@ use crate::model::Hessian;
 use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
 use faer::sparse::linalg::LltError;
-use faer::sparse::{SparseColMat, SymbolicSparseColMat};
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
 use faer::Side;
 
 /// No entry of the Hessian (an inserted diagonal entry).
@@ -88,8 +88,8 @@ impl ShiftedHessian {
         for &d in &self.diagonal {
             self.values[d] += mu;
         }
-        let m = SparseColMat::new(self.pattern.clone(), self.values.clone());
-        match Llt::try_new_with_symbolic(self.symbolic.clone(), m.as_ref(), Side::Lower) {
+        let m = SparseColMatRef::new(self.pattern.as_ref(), &self.values);
+        match Llt::try_new_with_symbolic(self.symbolic.clone(), m, Side::Lower) {
             Ok(llt) => Some(Factor { llt }),
             Err(LltError::Numeric(_)) => None,
             Err(LltError::Generic(_)) => None,
